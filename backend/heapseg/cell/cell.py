@@ -1,0 +1,109 @@
+"""The work cell: one MuJoCo model and its state, the heap in it, and the sensors that read it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from heapseg.cell.config import CellConfig
+from heapseg.cell.heap import SettleReport, in_tray, place, pour, settle
+from heapseg.cell.model import ObjectEntry, build_spec
+from heapseg.cell.objects import sample_objects
+from heapseg.cell.sensor import RangeSensor
+from heapseg.perception.image import RangeImage
+from heapseg.scene.spec import SceneSpec
+
+
+@dataclass(frozen=True)
+class ObjectState:
+    """Where an object is now, from simulation truth (never shown to perception or control)."""
+
+    id: int
+    name: str
+    kind: str
+    position: tuple[float, float, float]
+    quat: tuple[float, float, float, float]
+    in_tray: bool
+
+
+class Cell:
+    """A cell built from a scene. `seed` drives the random heap and the sensor noise."""
+
+    def __init__(self, scene: SceneSpec, config: CellConfig | None = None, seed: int | None = None) -> None:
+        base = config or CellConfig()
+        self.config = replace(base, tray_size=scene.tray_size)
+        self.scene = scene.with_seed(seed)
+        self.seed = seed if seed is not None else (self.scene.random.seed if self.scene.random else 0)
+        self.rng = np.random.default_rng(self.seed)
+        objects = list(self.scene.objects)
+        if self.scene.random is not None:
+            objects += sample_objects(self.scene.random, self.scene.tray_size)
+        self.spec, self.objects = build_spec(self.config, objects)
+        self.m = self.spec.compile()
+        self.d = mujoco.MjData(self.m)
+        self.body_ids = [mujoco.mj_name2id(self.m, mujoco.mjtObj.mjOBJ_BODY, e.body) for e in self.objects]
+        self.geom_to_object = self._geom_to_object()
+        for b in self.body_ids:
+            self.m.body_gravcomp[b] = 1.0
+        mujoco.mj_forward(self.m, self.d)
+        self.settle_report = self._build_heap()
+        self.sensor = RangeSensor(self.m, self.config)
+
+    def _geom_to_object(self) -> NDArray[np.int32]:
+        out = np.zeros(self.m.ngeom, dtype=np.int32)
+        for entry, body in zip(self.objects, self.body_ids, strict=True):
+            out[self.m.geom_bodyid == body] = entry.id
+        return out
+
+    def _build_heap(self) -> SettleReport:
+        n_declared = len(self.scene.objects)
+        declared, poured = self.objects[:n_declared], self.objects[n_declared:]
+        for e in declared:
+            place(self.m, self.d, e)
+        mujoco.mj_forward(self.m, self.d)
+        report = SettleReport(0.0, 0.0, 0, 0, True)
+        if poured:
+            spread = self.scene.random.spread if self.scene.random else 0.5
+            report = pour(self.m, self.d, poured, self.config.inner_half, spread, self.rng)
+        if self.scene.settle and declared:
+            seconds, at_rest = settle(self.m, self.d, self.body_ids)
+            report = replace(report, sim_seconds=report.sim_seconds + seconds, at_rest=at_rest and report.at_rest)
+        mujoco.mj_forward(self.m, self.d)
+        return report
+
+    def close(self) -> None:
+        self.sensor.close()
+
+    def __enter__(self) -> Cell:
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        self.close()
+
+    def sense(self) -> RangeImage:
+        """One noisy range image of the tray."""
+        return self.sensor.capture(self.d, self.rng)
+
+    def label_image(self) -> NDArray[np.int32]:
+        """Ground truth: object id per pixel (0 = tray or nothing). For evaluation only."""
+        return self.sensor.labels(self.d, self.geom_to_object)
+
+    def entry(self, object_id: int) -> ObjectEntry:
+        return self.objects[object_id - 1]
+
+    def object_states(self) -> list[ObjectState]:
+        out = []
+        for e, b in zip(self.objects, self.body_ids, strict=True):
+            pos = self.d.xpos[b]
+            q = self.d.xquat[b]
+            out.append(ObjectState(e.id, e.spec.name or e.body, e.spec.kind, (float(pos[0]), float(pos[1]),
+                                   float(pos[2])), (float(q[0]), float(q[1]), float(q[2]), float(q[3])),
+                                   in_tray(pos, self.config.inner_half)))
+        return out
+
+    def objects_in_tray(self) -> list[ObjectEntry]:
+        return [e for e, b in zip(self.objects, self.body_ids, strict=True)
+                if in_tray(self.d.xpos[b], self.config.inner_half)]

@@ -1,0 +1,138 @@
+"""Building a heap: placing declared objects, pouring random ones in waves, letting physics settle them."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from heapseg.cell.model import GROUP_OBJECT, GROUP_TRAY, ObjectEntry, rpy_to_quat
+from heapseg.errors import HeapsegError
+from heapseg.cell.physics import is_asleep, max_speed, set_free_pose, wake_all
+
+class SimulationError(HeapsegError):
+    """MuJoCo diverged (and reset its state): the heap is no longer what it was."""
+
+
+REST_SPEED = 0.005
+"""m/s: below this every object counts as at rest (or MuJoCo has put it to sleep)."""
+
+
+@dataclass(frozen=True)
+class SettleReport:
+    """How a heap came to rest."""
+
+    sim_seconds: float
+    wall_seconds: float
+    waves: int
+    redropped: int
+    """Objects that left the tray and were dropped again (never silently lost)."""
+    at_rest: bool
+
+
+def supporting_height(m: mujoco.MjModel, d: mujoco.MjData, x: float, y: float, radius: float) -> float:
+    """The highest tray or object surface under a disc of `radius` around (x, y), by ray casting down."""
+    mujoco.mj_forward(m, d)
+    groups = np.zeros(6, dtype=np.uint8)
+    groups[GROUP_TRAY] = groups[GROUP_OBJECT] = 1
+    top = 0.0
+    gid = np.zeros(1, dtype=np.int32)
+    for dx, dy in ((0, 0), (radius, 0), (-radius, 0), (0, radius), (0, -radius),
+                   (0.7 * radius, 0.7 * radius), (-0.7 * radius, 0.7 * radius),
+                   (0.7 * radius, -0.7 * radius), (-0.7 * radius, -0.7 * radius)):
+        start = np.array([x + dx, y + dy, 2.0])
+        dist = mujoco.mj_ray(m, d, start, np.array([0.0, 0.0, -1.0]), groups, 1, -1, gid)
+        if dist >= 0 and gid[0] >= 0:
+            top = max(top, 2.0 - dist)
+    return top
+
+
+def vertical_half_extent(entry: ObjectEntry, quat: np.ndarray) -> float:
+    """Half the height of the object's world-aligned bounding box in the given orientation."""
+    rot = np.zeros(9)
+    mujoco.mju_quat2Mat(rot, quat)
+    r = rot.reshape(3, 3)
+    return float(np.abs(r[2]) @ np.array(entry.spec.half_extents))
+
+
+def drop_pose(m: mujoco.MjModel, d: mujoco.MjData, entry: ObjectEntry, x: float, y: float,
+              rpy_deg: tuple[float, float, float], clearance: float = 0.006) -> tuple[np.ndarray, np.ndarray]:
+    quat = rpy_to_quat(rpy_deg)
+    radius = 0.6 * max(entry.spec.half_extents[:2])
+    z = supporting_height(m, d, x, y, radius) + vertical_half_extent(entry, quat) + clearance
+    return np.array([x, y, z]), quat
+
+
+def place(m: mujoco.MjModel, d: mujoco.MjData, entry: ObjectEntry) -> None:
+    """Put a declared object where its scene file says (or drop it onto whatever is below), unpark it."""
+    body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, entry.body)
+    spec = entry.spec
+    if spec.dropped:
+        pos, quat = drop_pose(m, d, entry, spec.position[0], spec.position[1], spec.rpy_deg)
+    else:
+        pos, quat = np.array(spec.position, dtype=float), rpy_to_quat(spec.rpy_deg)
+    set_free_pose(m, d, body, pos, quat)
+    m.body_gravcomp[body] = 0.0
+
+
+def in_tray(pos: np.ndarray, inner_half: tuple[float, float], margin: float = 0.0) -> bool:
+    return bool(abs(pos[0]) < inner_half[0] - margin and abs(pos[1]) < inner_half[1] - margin and pos[2] > -0.02)
+
+
+def settle(m: mujoco.MjModel, d: mujoco.MjData, bodies: list[int], max_seconds: float = 6.0,
+           min_seconds: float = 0.3) -> tuple[float, bool]:
+    """Step until every body is asleep or slower than REST_SPEED. Returns (sim seconds, at rest)."""
+    wake_all(m, d)
+    start = d.time
+    check_every = max(1, int(0.05 / m.opt.timestep))
+    steps = 0
+    bad = int(d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number)
+    while d.time - start < max_seconds:
+        mujoco.mj_step(m, d)
+        steps += 1
+        if d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number != bad:
+            raise SimulationError(f"the simulation became unstable while settling at t={d.time:.3f} s")
+        if steps % check_every or d.time - start < min_seconds:
+            continue
+        if all(is_asleep(m, d, b) for b in bodies) or max_speed(m, d, bodies) < REST_SPEED:
+            return d.time - start, True
+    return d.time - start, False
+
+
+def pour(m: mujoco.MjModel, d: mujoco.MjData, entries: list[ObjectEntry], inner_half: tuple[float, float],
+         spread: float, rng: np.random.Generator, wave_size: int = 4, settle_each: bool = True,
+         ) -> SettleReport:
+    """Pour `entries` in waves onto the tray; objects that leave it are dropped again."""
+    wall = time.perf_counter()
+    sim = 0.0
+    redropped = 0
+    at_rest = True
+    ids = {e.id: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, e.body) for e in entries}
+    poured: list[ObjectEntry] = []
+    waves = 0
+    for first in range(0, len(entries), wave_size):
+        wave = entries[first : first + wave_size]
+        waves += 1
+        for e in wave:
+            place(m, d, e)
+            poured.append(e)
+        if not settle_each and first + wave_size < len(entries):
+            continue
+        for attempt in range(6):
+            seconds, at_rest = settle(m, d, [ids[e.id] for e in poured])
+            sim += seconds
+            escaped = [e for e in poured if not in_tray(d.xpos[ids[e.id]], inner_half, 0.005)]
+            if not escaped or attempt == 5:
+                break
+            for e in escaped:
+                redropped += 1
+                hx, hy = inner_half[0] * spread, inner_half[1] * spread
+                x, y = rng.uniform(-hx, hx), rng.uniform(-hy, hy)
+                if attempt >= 3:  # keeps escaping: drop it on the middle of the heap
+                    x, y = 0.0, 0.0
+                pos, quat = drop_pose(m, d, e, float(x), float(y), e.spec.rpy_deg)
+                set_free_pose(m, d, ids[e.id], pos, quat)
+    mujoco.mj_forward(m, d)
+    return SettleReport(sim, time.perf_counter() - wall, waves, redropped, at_rest)

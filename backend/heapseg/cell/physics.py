@@ -1,0 +1,49 @@
+"""Small MuJoCo helpers shared by the cell's parts: poses, waking, rest detection."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+
+def free_qpos_adr(m: mujoco.MjModel, body: int) -> int:
+    return int(m.jnt_qposadr[m.body_jntadr[body]])
+
+
+def free_dof_adr(m: mujoco.MjModel, body: int) -> int:
+    return int(m.jnt_dofadr[m.body_jntadr[body]])
+
+
+def set_free_pose(m: mujoco.MjModel, d: mujoco.MjData, body: int, pos: np.ndarray, quat: np.ndarray) -> None:
+    """Teleport a free body and stop it."""
+    a = free_qpos_adr(m, body)
+    d.qpos[a : a + 3] = pos
+    d.qpos[a + 3 : a + 7] = quat
+    v = free_dof_adr(m, body)
+    d.qvel[v : v + 6] = 0.0
+
+
+def wake_all(m: mujoco.MjModel, d: mujoco.MjData) -> None:
+    """Wake every sleeping tree: sleeping bodies ignore `ctrl` and report no new contacts.
+
+    A tiny velocity is MuJoCo's own signal that a tree moves; it is far below the sleep tolerance's scale
+    of motion and is damped within a step.
+    """
+    asleep = np.flatnonzero(d.tree_asleep >= 0)
+    for tree in asleep:
+        dof = int(m.tree_dofadr[tree])
+        d.qvel[dof] += 1e-7
+
+
+def is_asleep(m: mujoco.MjModel, d: mujoco.MjData, body: int) -> bool:
+    tree = int(m.body_treeid[body])
+    return tree >= 0 and bool(d.tree_asleep[tree] >= 0)
+
+
+def max_speed(m: mujoco.MjModel, d: mujoco.MjData, bodies: list[int]) -> float:
+    """Largest linear speed among `bodies`, m/s."""
+    best = 0.0
+    for b in bodies:
+        v = free_dof_adr(m, b)
+        best = max(best, float(np.linalg.norm(d.qvel[v : v + 3])))
+    return best
