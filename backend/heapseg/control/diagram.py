@@ -1,0 +1,61 @@
+"""A small graph model of a strategy's automaton, for a browser to render (the active state is a flag)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from heapseg.control.model import Strategy
+
+
+@dataclass(frozen=True)
+class DiagramState:
+    name: str
+    kind: str
+    active: bool
+    declared: bool
+    note: str
+
+
+@dataclass(frozen=True)
+class DiagramEdge:
+    """One (transition, outcome) pair; `transition` is the index shared by a transition's edges."""
+
+    transition: int
+    source: str
+    target: str
+    action: str
+    label: str
+    guard: str
+    priority: float
+
+
+@dataclass(frozen=True)
+class Diagram:
+    name: str
+    initial: str
+    goal: str
+    states: tuple[DiagramState, ...]
+    edges: tuple[DiagramEdge, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "initial": self.initial,
+            "goal": self.goal,
+            "states": [vars(s) for s in self.states],
+            "edges": [vars(e) for e in self.edges],
+        }
+
+
+def diagram(strategy: Strategy, active: str | None = None) -> Diagram:
+    """The automaton of `strategy`, with `active` marked."""
+    states = tuple(
+        DiagramState(s.name, s.kind, s.name == active, s.declared, s.note) for s in strategy.states.values()
+    )
+    edges = tuple(
+        DiagramEdge(t.index, t.source, target, t.action, t.label, t.when.text if t.when else "", t.priority)
+        for t in strategy.transitions
+        for target in t.targets
+    )
+    return Diagram(strategy.name, strategy.initial, strategy.goal, states, edges)

@@ -1,0 +1,317 @@
+"""The automaton engine: in a state, given an observation, choose a transition and resolve its action.
+
+A run, as the runner drives it::
+
+    engine = Engine(strategy, seed)
+    obs = Observation.initial()
+    while not strategy.is_terminal(engine.state):
+        decision = engine.decide(obs)            # transition + ActionRequest + why
+        ...execute decision.request; Look again (unless it was a stop); detect pathological states...
+        engine.advance(decision, next_state, obs)  # obs: the new Look, outcome, sensors, tool
+
+`decide` evaluates every outgoing transition of the current state: its guard (recording the values it
+read), then its target and tool (rules 1, 2, 4, 7-10, in `heapseg.control.resolve`), then rules 5 and 6 (shake
+before local displacement in AMBIGUOUS / UNSTABLE, at most ``max_shakes``) and rule 3 (a pick beats a push).
+Among the enabled transitions, ``choice: priority`` takes the highest priority, then file order; ``choice:
+random`` draws uniformly with the engine's seeded generator. When nothing is enabled the decision has no
+transition and asks for a stop (fatal unless at the goal); the verifier warns about states where this can
+happen.
+
+Counter semantics are in `heapseg.control.vocabulary.COUNTERS`.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from typing import Any
+
+from heapseg.control.diagram import Diagram, diagram
+from heapseg.control.guards import GuardEvalError, Value
+from heapseg.control.model import (
+    ActionRequest,
+    Alternative,
+    Decision,
+    Observation,
+    Strategy,
+    Transition,
+    frozen_map,
+)
+from heapseg.control.resolve import Context, LastAction, resolve
+from heapseg.control.vocabulary import COUNTERS
+
+_MANIPULATIONS = ("pick", "push", "get_tool", "release_tool")
+
+
+class EngineError(ValueError):
+    """The runner asked the engine something impossible (an unknown state, a foreign decision)."""
+
+
+class _Inputs:
+    """Guard inputs in one situation."""
+
+    def __init__(self, engine: Engine, obs: Observation) -> None:
+        self.engine = engine
+        self.obs = obs
+
+    def value(self, parts: tuple[str, ...]) -> Value:
+        e, obs = self.engine, self.obs
+        root = parts[0]
+        if root == "scene":
+            return obs.scene or "none"
+        if root == "previous_scene":
+            return e.previous_scene or "none"
+        if root == "state":
+            return e.state
+        if root == "outcome":
+            return obs.outcome
+        if root == "tool":
+            return obs.tool
+        if root == "counters":
+            if parts[1] == "visits":
+                return e.visits.get(parts[2], 0)
+            return e.counters[parts[1]]
+        if root == "sensor":
+            return float(obs.sensors.get(parts[1], math.nan))
+        if root == "params":
+            return e.strategy.params[parts[1]]
+        if root == "rules":
+            return e.strategy.rules[parts[1]].params[parts[2]]
+        raise GuardEvalError(f"unknown name {'.'.join(parts)!r}")
+
+    def count(self, func: str, shape: str | None) -> int:
+        regions = [r for r in self.obs.regions if shape is None or r.shape == shape]
+        if func == "regions":
+            return len(regions)
+        return sum(1 for r in regions if getattr(r, func))
+
+
+class _Alt:
+    def __init__(self, t: Transition) -> None:
+        self.t = t
+        self.reason = ""
+        self.reads: dict[str, Value] = {}
+        self.request: ActionRequest | None = None
+
+    @property
+    def enabled(self) -> bool:
+        return not self.reason
+
+    def freeze(self) -> Alternative:
+        return Alternative(
+            self.t.index, self.t.label, self.enabled, self.reason, frozen_map(self.reads), self.request
+        )
+
+
+class Engine:
+    """Runs one strategy. Not thread-safe; one engine per run."""
+
+    def __init__(self, strategy: Strategy, seed: int | None = None) -> None:
+        self.strategy = strategy
+        self.seed = strategy.seed if seed is None else seed
+        self._rng = random.Random(self.seed)
+        self.state = strategy.initial
+        self.step = 0
+        self.counters: dict[str, int] = dict.fromkeys(COUNTERS, 0)
+        self.visits: dict[str, int] = {strategy.initial: 1}
+        self.scene: str | None = None
+        self.previous_scene: str | None = None
+        self._last: LastAction | None = None
+        self._failed_pick: LastAction | None = None
+        self._last_tool: str | None = None
+
+    # ------------------------------------------------------------ deciding
+
+    def _context(self) -> Context:
+        return Context(self.state, self.counters["repeats"], self._last, self._failed_pick, self._last_tool)
+
+    def decide(self, obs: Observation) -> Decision:
+        """Choose among the current state's transitions; `obs` is the latest observation."""
+        strategy = self.strategy
+        inputs = _Inputs(self, obs)
+        ctx = self._context()
+        alts = [_Alt(t) for t in strategy.outgoing(self.state)]
+        for alt in alts:
+            if alt.t.when is not None:
+                try:
+                    ok, alt.reads = alt.t.when.evaluate(inputs)
+                except GuardEvalError as exc:
+                    alt.reason = f"guard failed: {exc}"
+                    continue
+                if not ok:
+                    alt.reason = "guard is false"
+                    continue
+            alt.request, why = resolve(alt.t, strategy, obs, ctx)
+            if alt.request is None:
+                alt.reason = why
+        self._global_first(alts)
+        enabled = [a for a in alts if a.enabled]
+        if strategy.rule("acquisition_priority") and any(a.t.action == "pick" for a in enabled):
+            for a in enabled:
+                if a.t.action == "push":
+                    a.reason = "rule 3 (acquisition_priority): a pick is enabled"
+            enabled = [a for a in enabled if a.enabled]
+        frozen = tuple(a.freeze() for a in alts)
+        if not enabled:
+            return Decision(
+                self.step,
+                self.state,
+                None,
+                ActionRequest("stop", notes=("no enabled transition",)),
+                frozen_map(),
+                frozen,
+                "none",
+                f"no transition out of {self.state} is enabled: stop",
+            )
+        if strategy.choice == "random":
+            chosen = enabled[self._rng.randrange(len(enabled))] if len(enabled) > 1 else enabled[0]
+            reason = f"random choice among {len(enabled)} enabled (seed {self.seed})"
+        else:
+            chosen = max(enabled, key=lambda a: (a.t.priority, -a.t.index))
+            reason = f"highest priority ({chosen.t.priority:g}) of {len(enabled)} enabled"
+        assert chosen.request is not None
+        return Decision(
+            self.step,
+            self.state,
+            chosen.t,
+            chosen.request,
+            frozen_map(chosen.reads),
+            frozen,
+            strategy.choice,
+            reason,
+        )
+
+    def _global_first(self, alts: list[_Alt]) -> None:
+        """Rules 5 and 6: shake first (at most max_shakes in a row), then local actions."""
+        rule_name = {"AMBIGUOUS": "ambiguous_global_then_local", "UNSTABLE": "unstable_global"}.get(
+            self.state
+        )
+        rule = self.strategy.rule(rule_name) if rule_name else None
+        if rule is None:
+            return
+        limit = int(rule.params["max_shakes"])
+        shakes = [a for a in alts if a.enabled and a.t.action == "shake"]
+        if self.counters["shakes"] >= limit:
+            for a in shakes:
+                a.reason = f"rule {rule.number} ({rule.name}): {limit} shakes done"
+        elif shakes:
+            for a in alts:
+                if a.enabled and a.t.action in ("pick", "push"):
+                    a.reason = f"rule {rule.number} ({rule.name}): displace globally (shake) first"
+
+    # ------------------------------------------------------------ advancing
+
+    def advance(self, decision: Decision, next_state: str, obs: Observation) -> bool:
+        """Enter `next_state` after executing `decision`; `obs` is what the runner saw afterwards.
+
+        Returns whether `next_state` was among the transition's targets (the runner may log a surprise).
+        """
+        strategy = self.strategy
+        if next_state not in strategy.states:
+            raise EngineError(f"unknown state {next_state!r}")
+        if decision.state != self.state or decision.step != self.step:
+            raise EngineError(f"decision of step {decision.step} in {decision.state} is not the current one")
+        req = decision.request
+        kind = req.kind
+        c = self.counters
+        c["actions"] += 1
+        if kind == "pick":
+            c["picks"] += 1
+        elif kind == "push":
+            c["pushes"] += 1
+        elif kind == "look":
+            c["looks"] += 1
+        if kind == "shake":
+            c["shakes"] += 1
+        elif kind in _MANIPULATIONS:
+            c["shakes"] = 0
+        if kind not in ("look", "stop"):
+            current = LastAction(kind, req.target_region, req.target_centroid, req.tool)
+            tolerance = float(strategy.rules["no_repeat"].params["tolerance"])
+            c["repeats"] = c["repeats"] + 1 if self._same(current, tolerance) else 1
+            self._last = current
+            if kind == "pick":
+                self._failed_pick = current if next_state == "unable_to_pick" else None
+            if req.tool is not None and kind in ("pick", "push", "get_tool"):
+                self._last_tool = req.tool
+        kind_next = strategy.states[next_state].kind
+        if kind_next == "pathological":
+            c["failures"] += 1
+        elif kind_next in ("scene", "goal"):
+            c["failures"] = 0
+        if next_state == "lost_object_away_from_workspace":
+            c["lost"] += 1
+        self.visits[next_state] = self.visits.get(next_state, 0) + 1
+        if obs.scene is not None and kind != "stop":
+            self.previous_scene, self.scene = self.scene, obs.scene
+        self.state = next_state
+        self.step += 1
+        if decision.transition is None:
+            return strategy.states[next_state].kind == "stopped"
+        return next_state in decision.transition.targets
+
+    def _same(self, current: LastAction, tolerance: float) -> bool:
+        last = self._last
+        if last is None or last.kind != current.kind:
+            return False
+        if current.target is None and last.target is None:
+            return True
+        if current.centroid is not None and last.centroid is not None:
+            return math.dist(current.centroid, last.centroid) <= tolerance
+        return current.target == last.target
+
+    # ------------------------------------------------------------ timeline
+
+    def snapshot(self) -> dict[str, Any]:
+        """The engine's whole state as plain (JSON-able) data."""
+
+        def last(a: LastAction | None) -> dict[str, Any] | None:
+            if a is None:
+                return None
+            return {
+                "kind": a.kind,
+                "target": a.target,
+                "centroid": list(a.centroid) if a.centroid else None,
+                "tool": a.tool,
+            }
+
+        version, internal, gauss = self._rng.getstate()
+        return {
+            "state": self.state,
+            "step": self.step,
+            "counters": dict(self.counters),
+            "visits": dict(self.visits),
+            "scene": self.scene,
+            "previous_scene": self.previous_scene,
+            "last": last(self._last),
+            "failed_pick": last(self._failed_pick),
+            "last_tool": self._last_tool,
+            "rng": [version, list(internal), gauss],
+        }
+
+    def restore(self, snap: dict[str, Any]) -> None:
+        """Return to a `snapshot`."""
+
+        def last(d: dict[str, Any] | None) -> LastAction | None:
+            if d is None:
+                return None
+            centroid = tuple(d["centroid"]) if d["centroid"] is not None else None
+            return LastAction(d["kind"], d["target"], centroid, d["tool"])
+
+        if snap["state"] not in self.strategy.states:
+            raise EngineError(f"unknown state {snap['state']!r}")
+        self.state = snap["state"]
+        self.step = int(snap["step"])
+        self.counters = {k: int(snap["counters"].get(k, 0)) for k in COUNTERS}
+        self.visits = {k: int(v) for k, v in snap["visits"].items()}
+        self.scene = snap["scene"]
+        self.previous_scene = snap["previous_scene"]
+        self._last = last(snap["last"])
+        self._failed_pick = last(snap["failed_pick"])
+        self._last_tool = snap["last_tool"]
+        version, internal, gauss = snap["rng"]
+        self._rng.setstate((version, tuple(internal), gauss))
+
+    def diagram(self) -> Diagram:
+        """The strategy's automaton with the current state marked active."""
+        return diagram(self.strategy, self.state)

@@ -1,0 +1,320 @@
+"""The one loader of strategy files: YAML -> plain data with line marks -> JSON Schema -> `Strategy`.
+
+Every problem (unreadable file, YAML syntax, schema violation, unknown state/action/rule/input name, bad
+guard) is a `StrategyError` naming the file, the line and the field, e.g. ``line 12, transitions[3].when``.
+
+States the loader adds (``declared=False``): the five scene states (a Look can perceive any of them; the one
+named ``goal:`` has kind ``goal``), every pathological state some transition can lead to, the initial state
+when not declared (kind ``start``), and ``STOPPED`` when the file stops without declaring a stopped state.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import yaml
+
+from heapseg.control.guards import GuardError, Namespace, parse_guard
+from heapseg.control.model import StateSpec, Strategy, Transition, frozen_map
+from heapseg.control.rules import RULES, RuleConfig
+from heapseg.control.schema import FORMAT, load_published_schema
+from heapseg.control.vocabulary import (
+    ACTIONS,
+    DEFAULT_STOPPED,
+    PATHOLOGICAL_STATES,
+    SCENE_STATES,
+    default_targets,
+)
+from heapseg.errors import StrategyError
+
+PathT = tuple[str | int, ...]
+GROUPS = ("@scene", "@pathological", "@any")
+
+
+def field_name(path: Sequence[str | int]) -> str:
+    """``('transitions', 3, 'when')`` -> ``transitions[3].when``."""
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+class _Marks:
+    """Line numbers (1-based) of every key and item of the document."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        self.lines: dict[PathT, int] = {}
+
+    def walk(self, node: yaml.Node, at: PathT) -> None:
+        self.lines.setdefault(at, node.start_mark.line + 1)
+        if isinstance(node, yaml.MappingNode):
+            seen: set[str] = set()
+            for key_node, value_node in node.value:
+                key = str(key_node.value)
+                if key in seen:
+                    where = f"line {key_node.start_mark.line + 1}, {field_name((*at, key))}"
+                    raise StrategyError(self.path, where, f"duplicate key {key!r}")
+                seen.add(key)
+                self.lines[(*at, key)] = key_node.start_mark.line + 1
+                self.walk(value_node, (*at, key))
+        elif isinstance(node, yaml.SequenceNode):
+            for i, item in enumerate(node.value):
+                self.walk(item, (*at, i))
+
+    def where(self, at: Sequence[str | int]) -> str:
+        at = tuple(at)
+        for n in range(len(at), -1, -1):
+            if at[:n] in self.lines:
+                line = self.lines[at[:n]]
+                return f"line {line}, {field_name(at)}" if at else f"line {line}"
+        return field_name(at)
+
+    def error(self, at: Sequence[str | int], message: str) -> StrategyError:
+        return StrategyError(self.path, self.where(at), message)
+
+
+def _read(path: str, text: str) -> tuple[Any, _Marks]:
+    marks = _Marks(path)
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        data = yaml.safe_load(text)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        raise StrategyError(path, where, f"YAML syntax error: {exc.problem or exc.context}") from None
+    except yaml.YAMLError as exc:
+        raise StrategyError(path, "", f"YAML error: {exc}") from None
+    if node is None or not isinstance(data, dict):
+        raise StrategyError(path, "line 1", "a strategy file must be a YAML mapping")
+    marks.walk(node, ())
+    return data, marks
+
+
+def _schema_error(err: jsonschema.ValidationError, marks: _Marks) -> StrategyError:
+    at = list(err.absolute_path)
+    if err.validator == "additionalProperties" and isinstance(err.instance, dict):
+        allowed = set(err.schema.get("properties", {}))
+        extra = [k for k in err.instance if k not in allowed]
+        if extra:
+            key = extra[0]
+            what = "field"
+            if at == ["rules"]:
+                what = "rule"
+            elif at and at[-1] == "args" and len(at) >= 2:
+                what = "argument"
+            close = difflib.get_close_matches(key, sorted(allowed), n=1)
+            hint = (
+                f"; did you mean {close[0]!r}?"
+                if close
+                else f"; allowed: {', '.join(sorted(allowed)) or 'none'}"
+            )
+            return marks.error([*at, key], f"unknown {what} {key!r}{hint}")
+    if err.validator == "const" and at == ["format"]:
+        return marks.error(at, f"format must be {FORMAT!r}, got {err.instance!r}")
+    return marks.error(at, err.message)
+
+
+def _validate(data: dict[str, Any], marks: _Marks) -> None:
+    validator = jsonschema.Draft202012Validator(load_published_schema())
+    best = jsonschema.exceptions.best_match(validator.iter_errors(data))
+    if best is not None:
+        raise _schema_error(best, marks)
+
+
+def _rules(data: Mapping[str, Any]) -> dict[str, RuleConfig]:
+    out: dict[str, RuleConfig] = {}
+    for name, spec in RULES.items():
+        raw = data.get(name, False)
+        if isinstance(raw, bool):
+            enabled, given = raw, {}
+        else:
+            enabled, given = bool(raw.get("enabled", True)), {k: v for k, v in raw.items() if k != "enabled"}
+        params = {**spec.params, **given}
+        out[name] = RuleConfig(name, spec.number, enabled, frozen_map(params))
+    return out
+
+
+def _declared_states(data: Any, goal: str, marks: _Marks) -> dict[str, StateSpec]:
+    entries: list[tuple[str, str, str, PathT]] = []
+    if isinstance(data, list):
+        names: set[str] = set()
+        for i, item in enumerate(data):
+            if item["name"] in names:
+                raise marks.error(("states", i, "name"), f"state {item['name']!r} declared twice")
+            names.add(item["name"])
+            entries.append((item["name"], item["kind"], item.get("note", ""), ("states", i)))
+    elif isinstance(data, dict):
+        for name, value in data.items():
+            kind, note = (value, "") if isinstance(value, str) else (value["kind"], value.get("note", ""))
+            entries.append((name, kind, note, ("states", name)))
+    out: dict[str, StateSpec] = {}
+    for name, kind, note, at in entries:
+        problem = ""
+        if name in SCENE_STATES:
+            want = "goal" if name == goal else "scene"
+            if kind != want:
+                role = "the goal" if want == "goal" else "a scene state"
+                problem = f"{name} is {role}: kind must be {want!r}"
+        elif name in PATHOLOGICAL_STATES:
+            if kind != "pathological":
+                problem = f"{name} is a pathological state: kind must be 'pathological'"
+        elif kind in ("scene", "pathological", "goal"):
+            known = SCENE_STATES if kind in ("scene", "goal") else PATHOLOGICAL_STATES
+            close = difflib.get_close_matches(name, list(known), n=1)
+            hint = f"did you mean {close[0]!r}?" if close else f"known: {', '.join(known)}"
+            problem = f"unknown {kind} state {name!r}; {hint}"
+        if problem:
+            raise marks.error(at, problem)
+        out[name] = StateSpec(name, kind, note, True, marks.lines.get(at))
+    return out
+
+
+def _names(value: str | list[str]) -> list[str]:
+    return [value] if isinstance(value, str) else list(value)
+
+
+def _unknown_state(name: str, known: Sequence[str]) -> str:
+    close = difflib.get_close_matches(name, list(known), n=1)
+    return f"unknown state {name!r}" + (f"; did you mean {close[0]!r}?" if close else "")
+
+
+def parse_strategy(text: str, path: str = "<string>") -> Strategy:
+    """Load a strategy from YAML text (`path` only names it in errors)."""
+    data, marks = _read(path, text)
+    _validate(data, marks)
+
+    goal = data.get("goal", "EMPTY")
+    if goal not in SCENE_STATES:
+        raise marks.error(
+            ["goal"], f"the goal must be a scene state ({', '.join(SCENE_STATES)}), got {goal!r}"
+        )
+    params = dict(data.get("params", {}))
+    rules = _rules(data.get("rules", {}))
+    states = _declared_states(data.get("states", []), goal, marks)
+    for name in SCENE_STATES:
+        if name not in states:
+            states[name] = StateSpec(name, "goal" if name == goal else "scene", declared=False)
+    initial = data["initial"]
+    if initial not in states:
+        if initial in PATHOLOGICAL_STATES:
+            raise marks.error(
+                ["initial"], f"the initial state must have kind 'start', {initial} is pathological"
+            )
+        states[initial] = StateSpec(initial, "start", declared=False, line=marks.lines.get(("initial",)))
+    elif states[initial].kind != "start":
+        raise marks.error(
+            ["initial"], f"the initial state must have kind 'start', {initial} is {states[initial].kind}"
+        )
+    raw_transitions: list[dict[str, Any]] = data["transitions"]
+    if any(t["action"] == "stop" for t in raw_transitions) and not any(
+        s.kind == "stopped" for s in states.values()
+    ):
+        states[DEFAULT_STOPPED] = StateSpec(DEFAULT_STOPPED, "stopped", declared=False)
+    stopped = [s.name for s in states.values() if s.kind == "stopped"]
+
+    # Outcomes of every transition (explicit or default) join the state set before groups are expanded.
+    outcomes: list[tuple[str, ...]] = []
+    for i, raw in enumerate(raw_transitions):
+        action = raw["action"]
+        possible = default_targets(action, stopped[0] if stopped else DEFAULT_STOPPED)
+        if action == "stop":
+            possible = tuple(stopped)
+        if "to" in raw:
+            targets = tuple(dict.fromkeys(_names(raw["to"])))
+            for name in targets:
+                if name not in possible:
+                    known = [*states, *PATHOLOGICAL_STATES]
+                    msg = (
+                        f"{action} cannot lead to {name!r}; its outcomes are {', '.join(possible)}"
+                        if name in known
+                        else _unknown_state(name, known)
+                    )
+                    raise marks.error(("transitions", i, "to"), msg)
+        else:
+            targets = possible
+        outcomes.append(targets)
+        for name in targets:
+            if name not in states:
+                states[name] = StateSpec(name, "pathological", declared=False)
+
+    groups: dict[str, list[str]] = {
+        "@scene": [s for s in SCENE_STATES if s != goal],
+        "@pathological": [s for s in PATHOLOGICAL_STATES if s in states],
+    }
+    groups["@any"] = groups["@scene"] + groups["@pathological"]
+    ns = Namespace(frozenset(states), frozen_map(params))
+    transitions: list[Transition] = []
+    for i, raw in enumerate(raw_transitions):
+        action = raw["action"]
+        at: PathT = ("transitions", i)
+        sources: list[str] = []
+        for name in _names(raw["from"]):
+            if name.startswith("@"):
+                if name not in groups:
+                    raise marks.error((*at, "from"), f"unknown group {name!r}; groups: {', '.join(GROUPS)}")
+                sources += groups[name]
+            elif name not in states:
+                raise marks.error((*at, "from"), _unknown_state(name, list(states)))
+            else:
+                sources.append(name)
+        guard = None
+        if "when" in raw:
+            try:
+                guard = parse_guard(raw["when"], ns)
+            except GuardError as exc:
+                raise marks.error((*at, "when"), f"bad guard {raw['when']!r}: {exc}") from None
+        for source in dict.fromkeys(sources):
+            if states[source].kind == "stopped":
+                raise marks.error((*at, "from"), f"{source} is a stopped state: nothing can follow it")
+            if (
+                action == "push"
+                and source == "unable_to_pick"
+                and rules["displace_non_graspable"].enabled is False
+            ):
+                raise marks.error(
+                    (*at, "from"), "a push from unable_to_pick needs rule displace_non_graspable (rule 4)"
+                )
+            transitions.append(
+                Transition(
+                    index=len(transitions),
+                    source=source,
+                    action=action,
+                    args=frozen_map(raw.get("args", {})),
+                    when=guard,
+                    priority=float(raw.get("priority", 0)),
+                    targets=outcomes[i],
+                    explicit_to="to" in raw,
+                    note=raw.get("note", ""),
+                    line=marks.lines.get(at),
+                    field=field_name(at),
+                )
+            )
+    assert all(a in ACTIONS for a in (t.action for t in transitions))
+    return Strategy(
+        path=path,
+        name=data["name"],
+        description=data.get("description", ""),
+        initial=initial,
+        goal=goal,
+        choice=data.get("choice", "priority"),
+        seed=int(data.get("seed", 0)),
+        params=frozen_map(params),
+        rules=frozen_map(rules),
+        states=frozen_map(states),
+        transitions=tuple(transitions),
+    )
+
+
+def load_strategy(path: str | Path) -> Strategy:
+    """Load and check a ``heapseg-strategy/1`` file; raises `StrategyError`."""
+    name = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise StrategyError(name, "", f"cannot read the file: {exc}") from None
+    return parse_strategy(text, name)

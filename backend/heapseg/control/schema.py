@@ -1,0 +1,187 @@
+"""The JSON Schema of ``heapseg-strategy/1``, generated from the vocabulary and the rule registry.
+
+The published copy lives at ``heapseg/schemas/strategy.schema.json``; a test fails when it drifts from
+`strategy_schema()`. Regenerate with
+``python -m heapseg.control.schema > backend/heapseg/schemas/strategy.schema.json``.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from heapseg.control.rules import RULES
+from heapseg.control.vocabulary import (
+    ACTIONS,
+    COUNTERS,
+    KINDS,
+    PUSH_DIRECTIONS,
+    REGION_FUNCTIONS,
+    SCALAR_INPUTS,
+    SENSORS,
+    TARGETS,
+    TOOL_ARGS,
+    TOOLS,
+)
+
+SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "strategy.schema.json"
+FORMAT = "heapseg-strategy/1"
+
+_STATE_NAME = {"type": "string", "pattern": "^@?[A-Za-z][A-Za-z0-9_]*$"}
+_ARG_SCHEMAS: dict[str, dict[str, Any]] = {
+    "tool": {"enum": list(TOOL_ARGS)},
+    "target": {"enum": list(TARGETS)},
+    "distance": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "description": "push distance, m"},
+    "direction": {"enum": list(PUSH_DIRECTIONS)},
+    "amplitude": {"type": "number", "exclusiveMinimum": 0, "description": "shake amplitude, m"},
+    "frequency": {"type": "number", "exclusiveMinimum": 0, "description": "shake frequency, Hz"},
+    "duration": {"type": "number", "exclusiveMinimum": 0, "description": "shake duration, s"},
+}
+
+
+def _guard_vocabulary() -> str:
+    lines = ["Guard vocabulary (a `when:` expression):"]
+    lines += [f"  {k}: {v}" for k, v in SCALAR_INPUTS.items()]
+    lines += [f"  counters.{k}: {v}" for k, v in COUNTERS.items()]
+    lines.append("  counters.visits.<STATE>: entries into the state")
+    lines += [f"  sensor.{k}: {v}" for k, v in SENSORS.items()]
+    lines += [f"  {k}(shape=...): {v}" for k, v in REGION_FUNCTIONS.items()]
+    lines.append("  rules.<rule>.<param>, params.<name>: constants of the file")
+    lines.append(
+        "Operators: literals (numbers, 'strings', true/false, [lists]), == != < <= > >= in, not in, + - * /, "
+        "and, or, not, parentheses."
+    )
+    return "\n".join(lines)
+
+
+def _rule_schema(name: str) -> dict[str, Any]:
+    spec = RULES[name]
+    props: dict[str, Any] = {"enabled": {"type": "boolean", "default": True}}
+    for param, default in spec.params.items():
+        if isinstance(default, bool):
+            props[param] = {"type": "boolean", "default": default}
+        elif isinstance(default, int):
+            props[param] = {"type": "integer", "minimum": 0, "default": default}
+        else:
+            props[param] = {"type": "number", "minimum": 0, "default": default}
+    return {
+        "description": f"Rule {spec.number}: {spec.paper}\n{spec.effect}",
+        "oneOf": [
+            {"type": "boolean"},
+            {"type": "object", "properties": props, "additionalProperties": False},
+        ],
+    }
+
+
+def strategy_schema() -> dict[str, Any]:
+    """The schema as a dict (Draft 2020-12)."""
+    state_names = {"oneOf": [_STATE_NAME, {"type": "array", "items": _STATE_NAME, "minItems": 1}]}
+    state_entry = {
+        "type": "object",
+        "properties": {"name": _STATE_NAME, "kind": {"enum": list(KINDS)}, "note": {"type": "string"}},
+        "required": ["name", "kind"],
+        "additionalProperties": False,
+    }
+    state_value = {
+        "oneOf": [
+            {"enum": list(KINDS)},
+            {
+                "type": "object",
+                "properties": {"kind": {"enum": list(KINDS)}, "note": {"type": "string"}},
+                "required": ["kind"],
+                "additionalProperties": False,
+            },
+        ]
+    }
+    per_action = []
+    for action, spec in ACTIONS.items():
+        per_action.append(
+            {
+                "if": {"properties": {"action": {"const": action}}, "required": ["action"]},
+                "then": {
+                    "properties": {
+                        "args": {
+                            "type": "object",
+                            "properties": {a: _ARG_SCHEMAS[a] for a in spec.args},
+                            "additionalProperties": False,
+                        }
+                    }
+                },
+            }
+        )
+    transition = {
+        "type": "object",
+        "properties": {
+            "from": {
+                **state_names,
+                "description": "a state, a list of states, or a group: @scene (scene states but the goal), "
+                "@pathological (those the file's actions can produce), @any (@scene and @pathological)",
+            },
+            "action": {"enum": list(ACTIONS)},
+            "args": {"type": "object"},
+            "when": {"type": "string", "minLength": 1, "description": _guard_vocabulary()},
+            "priority": {"type": "number", "default": 0},
+            "to": {**state_names, "description": "narrow the action's possible outcomes"},
+            "note": {"type": "string"},
+        },
+        "required": ["from", "action"],
+        "additionalProperties": False,
+        "allOf": per_action,
+    }
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": "https://heapseg.invalid/schemas/strategy.schema.json",
+        "title": "Heapseg segmentation strategy (heapseg-strategy/1)",
+        "description": "An NDFSA controlling active scene segmentation after Tsikos & Bajcsy (1987). States "
+        "have kinds (start, scene, pathological, goal, stopped); transitions perform an action from the "
+        "catalogue ("
+        + ", ".join(ACTIONS)
+        + ") and lead to one of its outcomes. Tools: "
+        + ", ".join(TOOLS)
+        + ".\n"
+        + _guard_vocabulary(),
+        "type": "object",
+        "properties": {
+            "format": {"const": FORMAT},
+            "name": {"type": "string", "minLength": 1},
+            "description": {"type": "string"},
+            "initial": {**_STATE_NAME, "description": "the start state"},
+            "goal": {**_STATE_NAME, "default": "EMPTY"},
+            "choice": {"enum": ["priority", "random"], "default": "priority"},
+            "seed": {"type": "integer", "minimum": 0},
+            "params": {
+                "type": "object",
+                "propertyNames": {"pattern": "^[a-z][a-z0-9_]*$"},
+                "additionalProperties": {"type": ["number", "string", "boolean"]},
+            },
+            "rules": {
+                "type": "object",
+                "properties": {name: _rule_schema(name) for name in RULES},
+                "additionalProperties": False,
+            },
+            "states": {
+                "oneOf": [
+                    {"type": "array", "items": state_entry},
+                    {"type": "object", "additionalProperties": state_value},
+                ]
+            },
+            "transitions": {"type": "array", "items": transition, "minItems": 1},
+        },
+        "required": ["format", "name", "initial", "transitions"],
+        "additionalProperties": False,
+    }
+
+
+def load_published_schema() -> dict[str, Any]:
+    """The published schema file (what the loader validates against)."""
+    data: dict[str, Any] = json.loads(SCHEMA_PATH.read_text(encoding="utf-8"))
+    return data
+
+
+def render_schema() -> str:
+    return json.dumps(strategy_schema(), indent=2) + "\n"
+
+
+if __name__ == "__main__":
+    print(render_schema(), end="")
