@@ -1,0 +1,4 @@
+format: heapseg-scene/1
+name: empty
+description: An empty tray. The goal state, as the sensor sees it.
+objects: []
