@@ -13,6 +13,7 @@ import networkx as nx
 import numpy as np
 
 from heapseg.cell.cell import Cell
+from heapseg.cell.model import GROUP_OBJECT, GROUP_TRAY, ObjectEntry
 from heapseg.perception.state import SceneState, scene_state
 
 SHAPE_OF_KIND = {"parcel": "box", "flat": "flat", "tube": "tube"}
@@ -31,6 +32,9 @@ class Truth:
     state: SceneState
     hidden: tuple[int, ...]
     """Objects in the tray that the range sensor cannot see at all: vision alone cannot get them right."""
+    over: frozenset[tuple[int, int]] = frozenset()
+    """u -> v where u lies over v (rests on it, or covers part of it from above): the spatial relation a
+    range image can show, against which the perceived edges are scored."""
 
 
 def true_graph(cell: Cell) -> nx.DiGraph:
@@ -68,6 +72,67 @@ def true_graph(cell: Cell) -> nx.DiGraph:
     return g
 
 
+def lies_over(cell: Cell, samples: int = 6, layers: int = 6) -> set[tuple[int, int]]:
+    """Pairs (u, v): v is somewhere straight below u (u rests on v, or overhangs it, maybe with others between).
+
+    That is what a border between two regions in a range image can show: the higher side covers part of the
+    lower one. Samples a grid on each object's lowest face (boxes, flats) or bottom line (tubes) and casts
+    rays down from just inside it, through every object below in turn.
+    """
+    m, d = cell.m, cell.d
+    mujoco.mj_forward(m, d)
+    body_to_obj = {b: e.id for e, b in zip(cell.objects, cell.body_ids, strict=True)}
+    in_tray = {e.id for e in cell.objects_in_tray()}
+    groups = np.zeros(6, dtype=np.uint8)
+    groups[GROUP_TRAY] = groups[GROUP_OBJECT] = 1
+    down = np.array([0.0, 0.0, -1.0])
+    gid = np.zeros(1, dtype=np.int32)
+    out: set[tuple[int, int]] = set()
+    for e, b in zip(cell.objects, cell.body_ids, strict=True):
+        if e.id not in in_tray:
+            continue
+        hits: dict[int, int] = {}
+        for start in _underside_points(d.xpos[b], d.xmat[b].reshape(3, 3), e, samples):
+            exclude = b
+            for _ in range(layers):
+                dist = mujoco.mj_ray(m, d, start, down, groups, 1, exclude, gid)
+                if dist < 0 or gid[0] < 0:
+                    break
+                body = int(m.geom_bodyid[gid[0]])
+                other = body_to_obj.get(body)
+                if other is None:
+                    break  # the tray
+                if other in in_tray and other != e.id:
+                    hits[other] = hits.get(other, 0) + 1
+                start = start + down * (dist + 0.001)
+                exclude = body
+        out |= {(e.id, v) for v, n in hits.items() if n >= 2}
+    return out
+
+
+def _underside_points(pos: np.ndarray, rot: np.ndarray, e: ObjectEntry, samples: int) -> list[np.ndarray]:
+    """World points just inside the lowest face of a box or flat, or the bottom line of a tube."""
+    grid = np.linspace(-0.9, 0.9, samples)
+    hx, hy, hz = e.spec.half_extents
+    if e.spec.kind == "tube":
+        radial = rot.T @ np.array([0.0, 0.0, -1.0])
+        radial[0] = 0.0
+        radial = radial / (np.linalg.norm(radial) or 1.0)
+        local = [np.array([gx * hx, 0.0, 0.0]) + radial * hy * 0.97 for gx in grid]
+    else:
+        axis = int(np.argmax(np.abs(rot[2])))
+        half = np.array([hx, hy, hz])
+        a, b = [i for i in range(3) if i != axis]
+        local = []
+        for ga in grid:
+            for gb in grid:
+                p = np.zeros(3)
+                p[axis] = -np.sign(rot[2, axis]) * half[axis] * 0.97
+                p[a], p[b] = ga * half[a], gb * half[b]
+                local.append(p)
+    return [pos + rot @ p for p in local]
+
+
 def truth(cell: Cell, labels: np.ndarray | None = None) -> Truth:
     """The true relation and state; `labels` (the ground-truth label image) marks which objects are seen."""
     g = true_graph(cell)
@@ -78,4 +143,4 @@ def truth(cell: Cell, labels: np.ndarray | None = None) -> Truth:
     for n in g.nodes:
         g.nodes[n]["visible_pixels"] = int(seen.get(n, 0))
     hidden = tuple(sorted(n for n in g.nodes if g.nodes[n]["visible_pixels"] < MIN_VISIBLE_PIXELS))
-    return Truth(g, scene_state(g), hidden)
+    return Truth(g, scene_state(g), hidden, frozenset(lies_over(cell) | set(g.edges)))

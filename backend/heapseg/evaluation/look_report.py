@@ -29,6 +29,8 @@ class LookReport:
     settle_seconds: float
     settle_wall_seconds: float
     sensor_backend: str
+    object_labels: np.ndarray
+    """Ground truth: object id per pixel (evaluation only)."""
 
     @property
     def agrees(self) -> bool:
@@ -89,4 +91,4 @@ def look_at(cell: Cell) -> LookReport:
     matches = match_regions(np.asarray(look.labels), labels)
     r = cell.settle_report
     return LookReport(cell.scene, cell.seed, image, look, tr, matches, (t1 - t0) * 1e3, (t2 - t1) * 1e3,
-                      r.sim_seconds, r.wall_seconds, cell.sensor.backend)
+                      r.sim_seconds, r.wall_seconds, cell.sensor.backend, labels)

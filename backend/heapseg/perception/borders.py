@@ -1,0 +1,206 @@
+"""What lies between regions: each pixel's nearest surface, the shared borders, the height steps across them.
+
+Every pixel that is not a region or the tray (edges, walls, dropouts) is given to its nearest surface by a
+distance transform, so two surfaces share a border where their grown areas meet, even across a wall several
+pixels wide. At each pair of border pixels the two surfaces are compared pointwise: each side's tangent
+plane is followed (a short way) to the other side's seed, and the step is the smaller vertical gap between
+the two planes at the two ends, or zero where the planes cross in between. So a crease or a tilted plane
+shows no step, while an occluding surface, which hovers over the one below all along the gap, shows its
+height.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import cv2
+import numpy as np
+from numpy.typing import NDArray
+
+from heapseg.perception.params import LookParams
+from heapseg.perception.regions import Labels, Segmentation
+from heapseg.perception.surface import Surface
+
+I64 = NDArray[np.int64]
+F64 = NDArray[np.float64]
+
+
+@dataclass(frozen=True, eq=False)
+class Voronoi:
+    """Each pixel's nearest seed (a region pixel, a tray pixel, or a pixel outside the workspace)."""
+
+    seed_label: Labels
+    """(height, width): region id, `tray` id, `outside` id of the seed pixels; 0 elsewhere."""
+    nearest: I64
+    """(height * width,) flat index of the nearest seed pixel."""
+    grown: Labels
+    """(height, width) the label of the nearest seed."""
+    dist: NDArray[np.float32]
+    """(height, width) pixels to the nearest seed."""
+    tray: int
+    outside: int
+
+
+@dataclass(frozen=True, eq=False)
+class BorderEvidence:
+    """Per unordered pair of neighbouring surfaces (a < b, the tray included): the steps across their border.
+
+    Arrays are aligned, one entry per pair; `up` counts border points where a is higher than b by more than
+    the On-Top-Of step, `down` where b is higher than a; the medians are of those steps (metres, positive).
+    """
+
+    a: I64
+    b: I64
+    count: I64
+    up: I64
+    down: I64
+    up_median: F64
+    down_median: F64
+    up_mean: F64
+    down_mean: F64
+    tray: int
+
+    def __len__(self) -> int:
+        return len(self.a)
+
+    def above(self, min_points: int, min_fraction: float) -> Steps:
+        """The relations "upper is higher than lower" with enough support; both ways where both hold."""
+        frac_up = self.up / np.maximum(self.count, 1)
+        frac_down = self.down / np.maximum(self.count, 1)
+        fw = (self.up >= min_points) & (frac_up >= min_fraction)
+        bw = (self.down >= min_points) & (frac_down >= min_fraction)
+        return Steps(
+            np.r_[self.a[fw], self.b[bw]],
+            np.r_[self.b[fw], self.a[bw]],
+            np.r_[self.count[fw], self.count[bw]],
+            np.r_[frac_up[fw], frac_down[bw]],
+            np.r_[self.up_median[fw], self.down_median[bw]],
+            np.r_[self.up_mean[fw], self.down_mean[bw]],
+        )
+
+
+class Steps(NamedTuple):
+    """Directed steps down across shared borders, one entry per (upper, lower) relation."""
+
+    upper: I64
+    lower: I64
+    border: I64
+    """Border points shared by the two surfaces."""
+    fraction: F64
+    """Share of the border points where upper is higher by more than the On-Top-Of step."""
+    median_step: F64
+    mean_step: F64
+    """Of the step heights at those points, metres."""
+
+
+def voronoi(surface: Surface, seg: Segmentation) -> Voronoi:
+    """Grow the regions, the tray and the outside over the remaining pixels (nearest seed, Euclidean)."""
+    tray, outside = seg.count + 1, seg.count + 2
+    seed = seg.labels.copy()
+    seed[surface.tray] = tray
+    seed[~surface.inside] = outside
+    src = (seed == 0).astype(np.uint8)
+    flat_seed = np.flatnonzero(src.ravel() == 0)
+    if len(flat_seed) == 0 or not src.any():
+        nearest = np.arange(seed.size, dtype=np.int64)
+        return Voronoi(seed, nearest, seed, np.zeros(seed.shape, np.float32), tray, outside)
+    dist, lab = cv2.distanceTransformWithLabels(src, cv2.DIST_L2, 5, labelType=cv2.DIST_LABEL_PIXEL)
+    # DIST_LABEL_PIXEL numbers the seed pixels 1..k in raster order.
+    nearest = flat_seed[lab.ravel() - 1]
+    grown = seed.ravel()[nearest].reshape(seed.shape)
+    return Voronoi(seed, nearest, grown, dist, tray, outside)
+
+
+def _extrapolate(surface: Surface, seeds: I64, tx: F64, ty: F64, limit: float) -> F64:
+    """Height of each seed's tangent plane at (tx, ty), followed at most `limit` metres."""
+    x, y, z = (c.ravel()[seeds].astype(np.float64) for c in (surface.x, surface.y, surface.z))
+    gx, gy = surface.grad_x.ravel(), surface.grad_y.ravel()
+    dx, dy = tx - x, ty - y
+    length = np.hypot(dx, dy)
+    k = np.where(length > limit, limit / np.maximum(length, 1e-12), 1.0)
+    return np.asarray(z + k * (gx[seeds] * dx + gy[seeds] * dy), dtype=np.float64)
+
+
+def border_evidence(surface: Surface, vor: Voronoi, params: LookParams) -> BorderEvidence:
+    """Compare the heights on the two sides of every shared border, pointwise, and aggregate per pair."""
+    s = surface.scale
+    g, d = vor.grown, vor.dist
+    w = g.shape[1]
+    p_list, q_list = [], []
+    for gp, gq, dp, dq, off in (
+        (g[:, :-1], g[:, 1:], d[:, :-1], d[:, 1:], (0, 1)),
+        (g[:-1], g[1:], d[:-1], d[1:], (1, 0)),
+    ):
+        hit = (gp != gq) & (gp != vor.outside) & (gq != vor.outside) & (dp + dq <= params.max_gap_px * s)
+        r, c = np.nonzero(hit)
+        p_list.append(r * w + c)
+        q_list.append((r + off[0]) * w + c + off[1])
+    p, q = np.concatenate(p_list), np.concatenate(q_list)
+    lp, lq = g.ravel()[p].astype(np.int64), g.ravel()[q].astype(np.int64)
+    keep = ~((lp == vor.tray) & (lq == vor.tray))
+    p, q, lp, lq = p[keep], q[keep], lp[keep], lq[keep]
+    sp, sq = vor.nearest[p], vor.nearest[q]
+    xs, ys = surface.x.ravel(), surface.y.ravel()
+    xp, yp, xq, yq = (c.astype(np.float64) for c in (xs[sp], ys[sp], xs[sq], ys[sq]))
+    limit = params.extrapolate_px * s * surface.gsd
+    # The vertical gap between the two tangent planes at either end of the segment joining the seeds.
+    at_p = surface.z.ravel()[sp] - _extrapolate(surface, sq, xp, yp, limit)
+    at_q = _extrapolate(surface, sp, xq, yq, limit) - surface.z.ravel()[sq]
+    step = np.where(at_p * at_q <= 0.0, 0.0, np.where(np.abs(at_p) < np.abs(at_q), at_p, at_q))
+    swap = lp > lq
+    a, b = np.where(swap, lq, lp), np.where(swap, lp, lq)
+    step = np.where(swap, -step, step)
+    return _aggregate(a, b, step, params.on_top_step_m, vor.tray)
+
+
+def _aggregate(a: I64, b: I64, step: F64, t: float, tray: int) -> BorderEvidence:
+    """Per (a, b) group: counts, medians and means of the steps beyond +-t, by one sort and no loop."""
+    if len(a) == 0:
+        e = np.zeros(0, np.int64)
+        z = np.zeros(0)
+        return BorderEvidence(e, e, e, e, e, z, z, z, z, tray)
+    key = a * (tray + 2) + b
+    order = np.lexsort((step, key))
+    key, step = key[order], step[order]
+    starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+    ends = np.r_[starts[1:], len(key)]
+    group = np.repeat(np.arange(len(starts)), ends - starts)
+    up = np.bincount(group, step > t, minlength=len(starts)).astype(np.int64)
+    down = np.bincount(group, step < -t, minlength=len(starts)).astype(np.int64)
+    up_med = np.where(up > 0, step[np.clip(ends - up + up // 2, 0, len(step) - 1)], 0.0)
+    down_med = np.where(down > 0, -step[np.clip(starts + down // 2, 0, len(step) - 1)], 0.0)
+    up_mean = np.bincount(group, np.where(step > t, step, 0.0), minlength=len(starts)) / np.maximum(up, 1)
+    down_mean = np.bincount(group, np.where(step < -t, -step, 0.0), minlength=len(starts)) / np.maximum(
+        down, 1
+    )
+    gk = key[starts]
+    a_g, b_g = gk // (tray + 2), gk % (tray + 2)
+    return BorderEvidence(a_g, b_g, ends - starts, up, down, up_med, down_med, up_mean, down_mean, tray)
+
+
+def reclaim(surface: Surface, seg: Segmentation, vor: Voronoi, params: LookParams) -> Labels:
+    """Give back to each region the nearby edge pixels that lie on its tangent plane.
+
+    Edge detection marks a ring of pixels around each region (the derivative stencils straddle the edge);
+    those that are really on the region are needed to measure its size and centroid.
+    """
+    s = surface.scale
+    g = vor.grown
+    cand = (
+        (vor.seed_label == 0)
+        & (g > 0)
+        & (g <= seg.count)
+        & surface.valid
+        & (vor.dist <= params.reclaim_px * s)
+    )
+    idx = np.flatnonzero(cand.ravel())
+    labels = seg.labels.copy()
+    if len(idx) == 0:
+        return labels
+    seeds = vor.nearest[idx]
+    tx, ty = surface.x.ravel()[idx].astype(np.float64), surface.y.ravel()[idx].astype(np.float64)
+    pred = _extrapolate(surface, seeds, tx, ty, np.inf)
+    ok = np.abs(surface.z.ravel()[idx] - pred) <= params.reclaim_tol_m
+    labels.ravel()[idx[ok]] = g.ravel()[idx[ok]]
+    return labels

@@ -1,0 +1,281 @@
+"""Per-region measurements (the paper's X Y Z, O A T, L W H, C) and the generic shape class.
+
+A region is a visible surface, not an object: its size is the smallest box bounding what is seen, and its
+height H is how far it stands above what it borders below. A plate that hides a smaller box with only the
+tray around it therefore measures as a tall box, the deliberate failure of vision the paper names.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import StrEnum
+from functools import lru_cache
+from typing import NamedTuple
+
+import cv2
+import numpy as np
+from numpy.typing import NDArray
+
+from heapseg.perception.borders import Steps
+from heapseg.perception.params import LookParams
+from heapseg.perception.regions import Labels
+from heapseg.perception.surface import Surface
+
+Vec3 = tuple[float, float, float]
+
+
+class Shape(StrEnum):
+    """The paper's generic shapes."""
+
+    FLAT = "flat"
+    BOX = "box"
+    TUBE = "tube"
+
+
+@dataclass(frozen=True)
+class Region:
+    """One visible, spatially connected surface region and its measurements (tray frame, metres)."""
+
+    id: int
+    shape: Shape
+    centroid: Vec3
+    """Centre of gravity of the region's points."""
+    normal: Vec3
+    """Unit normal of the plane fitted to the points nearest the centroid, pointing up."""
+    size: Vec3
+    """(L, W, H): L >= W from the minimum-area rectangle of the points in plan; H above its support."""
+    yaw_deg: float
+    """Direction of L in the tray plane, degrees from +x, in (-90, 90]."""
+    curvature: float
+    """Maximum principal curvature (1/m) of a quadric fit: about 1/r on a tube, 0 on planes."""
+    pixels: int
+    top_z: float
+    """Height of the region's highest part (95th percentile), metres."""
+    bbox: tuple[int, int, int, int]
+    """Image bounding box (x, y, width, height), pixels."""
+    image_centroid: tuple[float, float]
+    """Mean pixel (u, v), for drawing."""
+
+
+class _Fits(NamedTuple):
+    """Per-region least-squares fits, all regions at once (arrays indexed by region order)."""
+
+    centroid: NDArray[np.float64]  # (n, 3)
+    normal: NDArray[np.float64]  # (n, 3)
+    curvature: NDArray[np.float64]  # (n,)
+
+
+def _fit_all(
+    pts: NDArray[np.float64],
+    counts: NDArray[np.intp],
+    centroid: NDArray[np.float64],
+    near_r2: NDArray[np.float64],
+    max_points: int,
+) -> _Fits:
+    """Plane normals near the centroid and quadric curvatures of all regions at once, with no Python loop.
+
+    `pts` are grouped by region (`counts` each, all > 0). The normal is the smallest-eigenvalue eigenvector of
+    the covariance of the points within sqrt(near_r2) of the centroid in plan (of all points where fewer than
+    6 are that close, e.g. a bent region whose centroid lies outside it). The curvature is that of the quadric
+    z = a x^2 + b xy + c y^2 + d x + e y + f fitted to every k-th point (at most about `max_points`): with
+    gradient p = (d, e) and Hessian K = [[2a, b], [b, 2c]] the principal curvatures are the eigenvalues of
+    I^-1 II, with I = 1 + p p^T and II = K / sqrt(1 + |p|^2) (the surface taken as a graph over the tray).
+    """
+    n = len(counts)
+    starts = np.r_[0, np.cumsum(counts)[:-1]]
+    rep = np.repeat(np.arange(n), counts)
+    q = pts - centroid[rep]
+    d2 = q[:, 0] ** 2 + q[:, 1] ** 2
+    near = d2 <= near_r2[rep]
+    few = np.bincount(rep[near], minlength=n) < 6
+    k = np.maximum(1, counts // max_points)
+    fit = ((np.arange(len(rep)) - starts[rep]) % k[rep]) == 0
+    near |= few[rep] & fit
+
+    g = rep[near]
+    x, y, z = q[near].T
+    m = np.stack(
+        [np.bincount(g, c, minlength=n) for c in (x, y, z, x * x, x * y, x * z, y * y, y * z, z * z)]
+    )
+    w = np.bincount(g, minlength=n).astype(np.float64)
+    mx, my, mz = m[:3] / w
+    sxx, sxy, sxz, syy, syz, szz = m[3:] / w
+    cov = np.stack(
+        [
+            np.stack([sxx - mx * mx, sxy - mx * my, sxz - mx * mz], -1),
+            np.stack([sxy - mx * my, syy - my * my, syz - my * mz], -1),
+            np.stack([sxz - mx * mz, syz - my * mz, szz - mz * mz], -1),
+        ],
+        axis=1,
+    )
+    _, vecs = np.linalg.eigh(cov)
+    normal = vecs[:, :, 0]
+    normal = normal * np.where(normal[:, 2:3] < 0, -1.0, 1.0)
+
+    g = rep[fit]
+    cnt = np.bincount(g, minlength=n).astype(np.float64)
+    # Per-region scale (about the region's radius) keeps the 6x6 normal equations well conditioned.
+    sc = np.sqrt(np.bincount(g, d2[fit], minlength=n) / cnt) + 1e-9
+    x, y, z = (q[fit] / sc[g][:, None]).T
+    xx, xy, yy = x * x, x * y, y * y
+    rows = [xx * xx, xx * xy, xx * yy, xy * yy, yy * yy, xx * x, xx * y, x * yy, y * yy, xx, xy, yy, x, y]
+    rows += [z * xx, z * xy, z * yy, z * x, z * y, z]
+    m = np.stack([np.bincount(g, r, minlength=n) for r in rows])
+    x4, x3y, x2y2, xy3, y4, x3, x2y, xy2, y3, x2, xy_, y2, x1, y1 = m[:14]
+    zx2, zxy, zy2, zx, zy, z1 = m[14:20]
+    ata = np.stack(
+        [
+            np.stack([x4, x3y, x2y2, x3, x2y, x2], -1),
+            np.stack([x3y, x2y2, xy3, x2y, xy2, xy_], -1),
+            np.stack([x2y2, xy3, y4, xy2, y3, y2], -1),
+            np.stack([x3, x2y, xy2, x2, xy_, x1], -1),
+            np.stack([x2y, xy2, y3, xy_, y2, y1], -1),
+            np.stack([x2, xy_, y2, x1, y1, cnt], -1),
+        ],
+        axis=1,
+    )
+    atb = np.stack([zx2, zxy, zy2, zx, zy, z1], -1)
+    ata += np.eye(6) * (1e-9 * np.trace(ata, axis1=1, axis2=2) + 1e-12)[:, None, None]
+    coef = np.linalg.solve(ata, atb[..., None])[..., 0]
+    # Back to metres: z/sc = A (x/sc)^2 + ... gives a = A / sc, the gradient unchanged.
+    a, b, c = coef[:, 0] / sc, coef[:, 1] / sc, coef[:, 2] / sc
+    p = coef[:, 3:5]
+    first = np.eye(2) + p[:, :, None] * p[:, None, :]
+    hess = np.stack([np.stack([2 * a, b], -1), np.stack([b, 2 * c], -1)], axis=1)
+    second = hess / np.sqrt(1.0 + (p * p).sum(-1))[:, None, None]
+    kappa = np.linalg.eigvals(np.linalg.solve(first, second))
+    curvature = np.where(cnt >= 12, np.abs(kappa).max(axis=1), 0.0)
+    return _Fits(centroid, normal, np.real(curvature))
+
+
+def _yaw(angle_deg: float, w: float, h: float) -> float:
+    """Direction of the long side of an OpenCV rotated rectangle, in (-90, 90]."""
+    yaw = angle_deg if w >= h else angle_deg + 90.0
+    yaw = (yaw + 90.0) % 180.0 - 90.0
+    return 90.0 if yaw == -90.0 else yaw
+
+
+def classify(curvature: float, width: float, height: float, params: LookParams) -> Shape:
+    """Tube when strongly curved (and wide enough to measure curvature), flat when thin, else box."""
+    if curvature >= params.tube_min_curvature and width >= params.tube_min_width_m:
+        return Shape.TUBE
+    if height < params.flat_max_height_m:
+        return Shape.FLAT
+    return Shape.BOX
+
+
+_CENTROID_POINTS = 400
+"""Target lattice points per region for the centroid (the stride is 1 to 3 whatever the size)."""
+
+
+def _boundary(labels: Labels) -> NDArray[np.bool_]:
+    """Region pixels with a 4-neighbour outside their region: enough for the minimum-area rectangle."""
+    b = np.zeros(labels.shape, bool)
+    b[:, 1:] |= labels[:, 1:] != labels[:, :-1]
+    b[:, :-1] |= labels[:, :-1] != labels[:, 1:]
+    b[1:] |= labels[1:] != labels[:-1]
+    b[:-1] |= labels[:-1] != labels[1:]
+    b[0], b[-1], b[:, 0], b[:, -1] = True, True, True, True
+    return b & (labels > 0)
+
+
+@lru_cache(maxsize=64)
+def _lattice_mask(shape: tuple[int, int], stride: int) -> NDArray[np.bool_]:
+    """Pixels whose row and column are both multiples of `stride`."""
+    m = np.zeros(shape, bool)
+    m[::stride, ::stride] = True
+    return m
+
+
+def _lattice(labels: Labels, stride: NDArray[np.intp]) -> NDArray[np.bool_]:
+    """Each region's pixels on its own square lattice (stride[label]; 0 = not measured)."""
+    per_pixel = stride[labels]
+    out = np.zeros(labels.shape, bool)
+    for k in np.unique(stride[stride > 0]).tolist():
+        out |= (per_pixel == k) & _lattice_mask(labels.shape, k)
+    return out
+
+
+def _group(labels: Labels, mask: NDArray[np.bool_]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Flat indices of the `mask` pixels grouped by label (a stable radix sort), and the count per label."""
+    flat = labels.ravel()
+    idx = np.flatnonzero(mask.ravel())
+    lab = flat[idx]
+    key = lab.astype(np.uint8 if labels.max() < 256 else np.uint16)
+    return idx[np.argsort(key, kind="stable")], np.bincount(lab, minlength=int(labels.max()) + 1)
+
+
+def measure_regions(
+    surface: Surface, labels: Labels, count: int, steps: Steps, surface_z: float, params: LookParams
+) -> tuple[Region, ...]:
+    """Measure every region 1..count of `labels`; H from `steps` (the supported steps down across borders).
+
+    Pixel counts use every pixel; centroids and plane fits a square lattice of each region (stride 1 to 3);
+    quadric fits at most about `params.max_fit_points` of those; the rectangle the boundary pixels.
+    """
+    flat = labels.ravel()
+    sizes = np.bincount(flat, minlength=count + 1)[: count + 1]
+    ids = np.flatnonzero(sizes[1:] >= 3) + 1
+    if len(ids) == 0:
+        return ()
+    counts = sizes[ids]
+    stride = np.zeros(count + 1, np.intp)
+    stride[ids] = np.clip(np.floor(np.sqrt(counts / _CENTROID_POINTS)), 1, 3).astype(np.intp)
+    sub, sub_sizes = _group(labels, _lattice(labels, stride))
+    sub_counts = sub_sizes[ids]
+    pts = np.stack([c.ravel()[sub] for c in (surface.x, surface.y, surface.z)], axis=1).astype(np.float64)
+    sub_starts = np.r_[0, np.cumsum(sub_counts)]
+    # A lattice of stride s shifts the mean by at most (s - 1) / 2 pixels (1 pixel, 2 mm, at s = 3).
+    centroid = np.add.reduceat(pts, sub_starts[:-1], axis=0) / sub_counts[:, None]
+    # Footprint of a pixel at the region's height: shrinks linearly towards the camera.
+    pix = (
+        np.maximum(surface.z_camera - centroid[:, 2], 0.0)
+        * surface.gsd
+        / max(surface.z_camera - surface_z, 1e-9)
+    )
+    # The disc holding `normal_fit_points` lattice points.
+    s2 = stride[ids].astype(np.float64) ** 2
+    near_r2 = params.normal_fit_points * s2 * pix**2 / np.pi
+    fits = _fit_all(pts, sub_counts, centroid, near_r2, params.max_fit_points)
+    border, bsizes = _group(labels, _boundary(labels))
+    bstarts = np.r_[0, np.cumsum(bsizes)]
+    w = labels.shape[1]
+    br, bc = np.divmod(border, w)
+    bx, by = surface.x.ravel()[border], surface.y.ravel()[border]
+    first = bstarts[ids]  # every measured region has boundary pixels
+    r0, r1 = np.minimum.reduceat(br, first), np.maximum.reduceat(br, first)
+    c0, c1 = np.minimum.reduceat(bc, first), np.maximum.reduceat(bc, first)
+    sub_r, sub_c = np.divmod(sub, w)
+    mean_r = np.add.reduceat(sub_r, sub_starts[:-1]) / sub_counts
+    mean_c = np.add.reduceat(sub_c, sub_starts[:-1]) / sub_counts
+    # The 95th percentile of height per region: sort the lattice points by (region, z).
+    group = np.repeat(np.arange(len(ids)), sub_counts)
+    z_sorted = pts[np.lexsort((pts[:, 2], group)), 2]
+    top = z_sorted[sub_starts[:-1] + (0.95 * (sub_counts - 1)).astype(np.intp)]
+    bxy = np.stack([bx, by], axis=1)
+    support: dict[int, float] = {}
+    for up, med in zip(steps.upper.tolist(), steps.median_step.tolist(), strict=True):
+        support[up] = min(support.get(up, np.inf), med)
+    rects = [cv2.minAreaRect(bxy[bstarts[rid] : bstarts[rid + 1]]) for rid in ids.tolist()]
+    out = []
+    for k, (rid, (_, (rw, rh), ang)) in enumerate(zip(ids.tolist(), rects, strict=True)):
+        length, width = max(rw, rh) + pix[k], min(rw, rh) + pix[k]
+        height = min(support.get(rid, np.inf), float(top[k]) - surface_z)
+        curv = float(fits.curvature[k])
+        cen, nor = centroid[k].tolist(), fits.normal[k].tolist()
+        out.append(
+            Region(
+                id=rid,
+                shape=classify(curv, width, height, params),
+                centroid=(cen[0], cen[1], cen[2]),
+                normal=(nor[0], nor[1], nor[2]),
+                size=(float(length), float(width), float(height)),
+                yaw_deg=_yaw(float(ang), float(rw), float(rh)),
+                curvature=curv,
+                pixels=int(counts[k]),
+                top_z=float(top[k]),
+                bbox=(int(c0[k]), int(r0[k]), int(c1[k] - c0[k]) + 1, int(r1[k] - r0[k]) + 1),
+                image_centroid=(float(mean_c[k]), float(mean_r[k])),
+            )
+        )
+    return tuple(out)

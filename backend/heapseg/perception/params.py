@@ -1,0 +1,60 @@
+"""The thresholds of the Look, in one frozen value.
+
+Pixel-valued fields are given for the reference 320x240 sensor (about 2 mm per pixel) and scaled with the
+image width, so the same `LookParams` works at 640x480. Metric fields (metres, degrees, 1/m) are
+resolution-free.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+REFERENCE_WIDTH = 320
+"""Image width the pixel-valued parameters are tuned for."""
+
+
+@dataclass(frozen=True)
+class LookParams:
+    """Every threshold of segmentation, features, On-Top-Of and classification."""
+
+    smooth_range_m: float = 0.0008
+    """Range sigma of the bilateral pre-filter: a few times the sensor noise, well under the smallest step."""
+    step_edge_m: float = 0.0009
+    """A depth discontinuity: the height jump between neighbours departs this much from the local planar
+    prediction (so tilted planes are not edges, while a 2 mm plate on a plate is)."""
+    level_slope: float = 0.15
+    """Surfaces flatter than this (dz/dx, about 8.5 deg) take their depth edges from the edge-preserving
+    filter, which would terrace steeper ones."""
+    crease_deg: float = 28.0
+    """A crease: neighbouring normals (one scale apart on either side) differ by more than this."""
+    steep_deg: float = 62.0
+    """Normals steeper than this from vertical are side walls seen at grazing angles, never region pixels."""
+    min_region_px: int = 30
+    """Regions smaller than this (at 320x240; scaled by area) are dropped as noise."""
+    reclaim_px: float = 2.0
+    """Edge pixels this close to a region and on its local plane are given back to it (for its true size)."""
+    reclaim_tol_m: float = 0.0012
+    max_gap_px: float = 16.0
+    """Two surfaces meet across at most this many wall/edge/dropout pixels (a tall wall seen obliquely)."""
+    extrapolate_px: float = 4.0
+    """Heights are compared at the border by following each side's tangent plane at most this far."""
+    on_top_step_m: float = 0.001
+    """One side of a border is on top when it is higher by more than this at a border point."""
+    on_top_min_fraction: float = 0.3
+    """... over at least this share of the shared border's points."""
+    on_top_min_px: int = 4
+    """... and over at least this many border points (at 320x240; scaled with width)."""
+    normal_fit_points: int = 80
+    """About this many (lattice) points nearest the centroid make the plane fit of the normal."""
+    max_fit_points: int = 150
+    """Points per region used for the quadric (curvature) fit, a regular subsample of larger regions."""
+    tube_min_curvature: float = 12.0
+    """Maximum curvature (1/m) above which a region is a tube: a radius under about 8 cm."""
+    tube_min_width_m: float = 0.024
+    """... and at least this wide, since the curvature of a narrow region is mostly noise."""
+    flat_max_height_m: float = 0.009
+    """A region standing less than this above its support is a flat."""
+
+    def scale(self, width: int) -> int:
+        """The integer pixel scale of an image `width` wide relative to the reference sensor."""
+        return max(1, round(width / REFERENCE_WIDTH))

@@ -1,0 +1,134 @@
+"""Region measurements and shape classes, as properties over random poses."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from synthetic import Box, Cylinder, plate, render, rotation
+
+from heapseg.perception import Shape, perceive
+from heapseg.perception.features import classify
+from heapseg.perception.params import LookParams
+
+NOISE = 0.0003
+SETTINGS = settings(max_examples=25, deadline=None)
+
+
+def _close(measured: float, true: float, rel: float = 0.1, abs_: float = 0.005) -> bool:
+    return abs(measured - true) <= max(rel * true, abs_)
+
+
+@SETTINGS
+@given(
+    length=st.floats(0.03, 0.15),
+    ratio=st.floats(0.4, 1.0),
+    height=st.floats(0.02, 0.12),
+    yaw=st.floats(-90, 90),
+    pitch=st.floats(-5, 5),
+    roll=st.floats(-5, 5),
+    x=st.floats(-0.15, 0.15),
+    y=st.floats(-0.1, 0.1),
+    seed=st.integers(0, 1000),
+)
+def test_a_box_is_one_box_region_of_its_size(
+    length: float,
+    ratio: float,
+    height: float,
+    yaw: float,
+    pitch: float,
+    roll: float,
+    x: float,
+    y: float,
+    seed: int,
+) -> None:
+    width = max(0.02, length * ratio)
+    r = rotation(yaw, pitch, roll)
+    half = np.array([length, width, height]) / 2
+    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
+    cz = -float((corners @ r.T)[:, 2].min())
+    box = Box.posed((x, y, cz), (length, width, height), r)
+    res = perceive(render([box], noise=NOISE, seed=seed))
+    assert len(res.regions) == 1
+    reg = res.regions[0]
+    assert reg.shape is Shape.BOX
+    top = np.array([x, y, cz]) + r @ np.array([0.0, 0.0, height / 2])
+    assert np.linalg.norm(np.array(reg.centroid) - top) <= 0.005
+    assert _close(reg.size[0], length) and _close(reg.size[1], width)
+    assert _close(reg.size[2], float(top[2]))
+    assert np.degrees(np.arccos(reg.normal[2])) <= np.degrees(np.arccos(r[2, 2])) + 3.0
+    if length - width > 0.01:
+        assert abs((reg.yaw_deg - yaw + 90) % 180 - 90) < 5.0
+
+
+@SETTINGS
+@given(
+    radius=st.floats(0.015, 0.04),
+    length=st.floats(0.12, 0.35),
+    yaw=st.floats(-90, 90),
+    x=st.floats(-0.05, 0.05),
+    y=st.floats(-0.05, 0.05),
+    seed=st.integers(0, 1000),
+)
+def test_a_tube_is_one_tube_region_with_curvature_near_one_over_r(
+    radius: float, length: float, yaw: float, x: float, y: float, seed: int
+) -> None:
+    res = perceive(render([Cylinder.lying(x, y, radius, length, yaw)], noise=NOISE, seed=seed))
+    assert len(res.regions) == 1
+    reg = res.regions[0]
+    assert reg.shape is Shape.TUBE
+    assert 0.7 / radius <= reg.curvature <= 1.6 / radius
+    assert _close(reg.size[0], length)
+
+
+@SETTINGS
+@given(
+    length=st.floats(0.08, 0.3),
+    ratio=st.floats(0.3, 1.0),
+    thickness=st.floats(0.002, 0.006),
+    yaw=st.floats(-90, 90),
+    seed=st.integers(0, 1000),
+)
+def test_a_thin_plate_is_flat_and_as_thick_as_it_is(
+    length: float, ratio: float, thickness: float, yaw: float, seed: int
+) -> None:
+    width = max(0.08, length * ratio)
+    res = perceive(render([plate(0.01, -0.02, (length, width, thickness), yaw)], noise=NOISE, seed=seed))
+    assert len(res.regions) == 1
+    reg = res.regions[0]
+    assert reg.shape is Shape.FLAT
+    assert abs(reg.size[2] - thickness) <= 0.0015
+    assert reg.curvature < 5.0
+
+
+def test_a_flat_hiding_a_smaller_box_is_seen_as_one_tall_box() -> None:
+    """The paper's deliberate vision failure: only tray around the plate, so it stands as high as the box."""
+    res = perceive(
+        render(
+            [Box.resting(0, 0, (0.08, 0.06, 0.05)), plate(0, 0, (0.2, 0.15, 0.003), 10, 0.05)], noise=NOISE
+        )
+    )
+    assert len(res.regions) == 1
+    assert res.regions[0].shape is Shape.BOX
+    assert abs(res.regions[0].size[2] - 0.053) < 0.004
+
+
+def test_a_flat_on_a_box_measures_its_own_thickness() -> None:
+    res = perceive(
+        render(
+            [Box.resting(0.05, 0, (0.1, 0.1, 0.04)), plate(-0.02, 0, (0.2, 0.08, 0.003), 0, 0.04)],
+            noise=NOISE,
+        )
+    )
+    shapes = sorted(r.shape.value for r in res.regions)
+    assert shapes == ["box", "flat"]
+    flat = next(r for r in res.regions if r.shape is Shape.FLAT)
+    assert abs(flat.size[2] - 0.003) < 0.0015
+
+
+def test_classify_thresholds() -> None:
+    p = LookParams()
+    assert classify(50.0, 0.03, 0.03, p) is Shape.TUBE
+    assert classify(50.0, 0.01, 0.03, p) is Shape.BOX  # too narrow for curvature to mean anything
+    assert classify(0.0, 0.1, 0.004, p) is Shape.FLAT
+    assert classify(0.0, 0.1, 0.04, p) is Shape.BOX
