@@ -123,36 +123,39 @@ class RangeSensor:
         return dist, geom
 
 
-def surface_normals(depth: NDArray[np.float32], camera: CameraModel) -> NDArray[np.float64]:
-    """Per-pixel unit normals (tray frame) from the depth image's gradients; NaN where undefined."""
-    pts = RangeImage(depth, camera).points()
-    du, dv = _one_sided(pts, 1), _one_sided(pts, 0)
-    n = np.cross(du, dv)
-    norm = np.linalg.norm(n, axis=-1, keepdims=True)
+def _smaller_step(z: NDArray[np.float32], axis: int) -> NDArray[np.float32]:
+    """Per pixel, the forward or the backward depth difference along `axis`, whichever is smaller: it does not
+    straddle an occluding edge, so the pixels beside an edge keep the slope of their own surface."""
+    fwd = np.diff(z, axis=axis, append=np.take(z, [-1], axis=axis))
+    bwd = np.diff(z, axis=axis, prepend=np.take(z, [0], axis=axis))
+    return np.where(np.abs(fwd) < np.abs(bwd), fwd, bwd)
+
+
+def incidence_cos(depth: NDArray[np.float32], camera: CameraModel) -> NDArray[np.float32]:
+    """|cos| of the angle between each pixel's ray and the surface normal there, from the depth gradients.
+
+    In the camera frame a surface z(u, v) has the normal (-dz/dx, -dz/dy, 1), with dz/dx = (dz/du) fx / z.
+    """
+    z = depth
     with np.errstate(invalid="ignore", divide="ignore"):
-        n = n / norm
-    return n
-
-
-def _one_sided(pts: NDArray[np.float64], axis: int) -> NDArray[np.float64]:
-    """The forward or backward difference along `axis`, whichever steps less in z: it does not straddle an
-    occluding edge, so the pixels beside an edge keep the normal of their own surface."""
-    fwd = np.diff(pts, axis=axis, append=np.take(pts, [-1], axis=axis))
-    bwd = np.diff(pts, axis=axis, prepend=np.take(pts, [0], axis=axis))
-    fz, bz = np.abs(np.nan_to_num(fwd[..., 2], nan=np.inf)), np.abs(np.nan_to_num(bwd[..., 2], nan=np.inf))
-    use_fwd = (fz <= bz) & (fz > 0) | (bz == 0)
-    return np.where(use_fwd[..., None], fwd, bwd)
+        gx = _smaller_step(z, 1) * np.float32(camera.fx) / z
+        gy = _smaller_step(z, 0) * np.float32(camera.fy) / z
+        u = (np.arange(camera.width, dtype=np.float32) - np.float32(camera.cx)) / np.float32(camera.fx)
+        v = (np.arange(camera.height, dtype=np.float32) - np.float32(camera.cy)) / np.float32(camera.fy)
+        dot = -gx * u[None, :] - gy * v[:, None] + 1.0
+        norm_n = np.sqrt(gx * gx + gy * gy + 1.0)
+        norm_r = np.sqrt(u[None, :] ** 2 + v[:, None] ** 2 + 1.0)
+        cos = np.abs(dot) / (norm_n * norm_r)
+    return np.where(z > 0, cos, np.float32(1.0)).astype(np.float32)
 
 
 def add_noise(depth: NDArray[np.float32], camera: CameraModel, s: SensorConfig,
               rng: np.random.Generator) -> NDArray[np.float32]:
+    """Gaussian range noise, dropouts that become certain towards grazing incidence, and random dropouts."""
     valid = depth > 0
-    normals = surface_normals(depth, camera)
-    rays = camera.ray_directions()
-    cos_inc = np.abs(np.einsum("hwc,hwc->hw", np.nan_to_num(normals), rays))
-    incidence = np.degrees(np.arccos(np.clip(cos_inc, 0.0, 1.0)))
-    ramp = np.clip((incidence - s.dropout_start_deg) / (s.dropout_full_deg - s.dropout_start_deg), 0.0, 1.0)
-    p_drop = np.where(np.isnan(normals[..., 0]), s.dropout_random, ramp + s.dropout_random)
-    dropped = rng.random(depth.shape) < p_drop
-    noisy = depth + rng.normal(0.0, s.noise_sigma, depth.shape).astype(np.float32)
-    return np.where(valid & ~dropped, noisy, 0.0).astype(np.float32)
+    cos_start = np.cos(np.radians(s.dropout_start_deg))
+    cos_full = np.cos(np.radians(s.dropout_full_deg))
+    ramp = np.clip((cos_start - incidence_cos(depth, camera)) / (cos_start - cos_full), 0.0, 1.0)
+    dropped = rng.random(depth.shape, dtype=np.float32) < ramp + np.float32(s.dropout_random)
+    noisy = depth + rng.standard_normal(depth.shape, dtype=np.float32) * np.float32(s.noise_sigma)
+    return np.where(valid & ~dropped, noisy, np.float32(0.0)).astype(np.float32)

@@ -1,0 +1,86 @@
+"""The scene file contract: valid files load, and each kind of invalid one is refused with a precise message."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from heapseg.errors import SceneError
+from heapseg.scene import load_scene
+
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+
+GOOD = """format: heapseg-scene/1
+name: good
+tray: {size: [0.60, 0.45]}
+objects:
+  - {kind: parcel, size: [0.10, 0.08, 0.05], position: [0.0, 0.0, 0.025], rpy: [0, 0, 15], mass: 0.3, name: box-1}
+  - {kind: flat, size: [0.2, 0.1, 0.004], position: [0.1, 0.1], yaw: 30, porous: true}
+  - {kind: tube, size: [0.25, 0.05], position: [-0.1, 0.1]}
+random: {count: 3, mix: {parcel: 1, flat: 0}, porous: 0.5, seed: 4}
+"""
+
+
+def write(tmp_path: Path, text: str) -> Path:
+    p = tmp_path / "scene.yaml"
+    p.write_text(text)
+    return p
+
+
+def test_good_file_loads_every_field(tmp_path: Path) -> None:
+    s = load_scene(write(tmp_path, GOOD))
+    assert s.name == "good" and s.tray_size == (0.60, 0.45) and s.settle
+    box, flat, tube = s.objects
+    assert box.position == (0.0, 0.0, 0.025) and box.rpy_deg == (0, 0, 15) and box.mass == 0.3
+    assert flat.dropped and flat.rpy_deg == (0, 0, 30) and flat.porous
+    assert tube.half_extents == (0.125, 0.025, 0.025)
+    assert s.random is not None and s.random.count == 3 and s.random.seed == 4
+    assert s.with_seed(9).random is not None and s.with_seed(9).random.seed == 9  # type: ignore[union-attr]
+
+
+@pytest.mark.parametrize("path", sorted(SCENES.glob("*.yaml")), ids=lambda p: p.stem)
+def test_every_shipped_scene_loads(path: Path) -> None:
+    s = load_scene(path)
+    assert s.name == path.stem
+
+
+OBJ = "format: heapseg-scene/1\nname: bad\nobjects:\n  - {kind: parcel, size: [0.1, 0.1, 0.05], position: [0, 0]}\n"
+
+
+@pytest.mark.parametrize(
+    ("text", "needles"),
+    [
+        ("format: heapseg-scene/1\nobjects: [unclosed\n", ["line", "YAML syntax"]),
+        ("format: heapseg-scene/2\n", ["format"]),
+        ("format: heapseg-scene/1\ncolour: red\n", ["field 'colour'", "unknown field"]),
+        (OBJ.replace("parcel", "crate"), ["objects[0]", "field 'kind'", "crate"]),
+        (OBJ.replace("position: [0, 0]", "position: [0, 0], colour: red"), ["objects[0]", "'colour'", "line 4"]),
+        (OBJ.replace("[0.1, 0.1, 0.05]", "[0.1, '0.1', 0.05]"), ["field 'size.1'", "number"]),
+        (OBJ.replace("[0.1, 0.1, 0.05]", "[0.1, 0.0, 0.05]"), ["field 'size'", "> 0"]),
+        (OBJ.replace("position: [0, 0]", "position: [0, 0], mass: 0.5"), ["field 'mass'", "0.45"]),
+        (OBJ.replace("position: [0, 0]", "position: [0.5, 0]"), ["field 'position'", "outside the tray"]),
+        (OBJ.replace("parcel", "flat"), ["field 'size'", "thick"]),
+        (OBJ.replace("position: [0, 0]", "position: [0, 0], flexible: true"), ["flexible", "only flats"]),
+        (OBJ.replace("position: [0, 0]", "position: [0, 0], name: a")
+         + "  - {kind: tube, size: [0.2, 0.05], position: [0.1, 0], name: a}\n",
+         ["objects[1] (a)", "duplicate name"]),
+        ("format: heapseg-scene/1\nrandom: {count: 5, seed: x}\n", ["random.seed", "integer"]),
+        ("format: heapseg-scene/1\nrandom: {count: 5, mix: {box: 1}}\n", ["random.mix.box", "unknown field"]),
+    ],
+    ids=["yaml", "format", "top-field", "kind", "object-field", "type", "size", "mass", "outside", "flat-thickness",
+         "flexible", "duplicate", "seed", "mix"],
+)
+def test_bad_file_names_file_place_and_field(tmp_path: Path, text: str, needles: list[str]) -> None:
+    path = write(tmp_path, text)
+    with pytest.raises(SceneError) as info:
+        load_scene(path)
+    message = str(info.value)
+    assert message.startswith(str(path))
+    for needle in needles:
+        assert needle in message, message
+
+
+def test_missing_file_is_a_scene_error(tmp_path: Path) -> None:
+    with pytest.raises(SceneError, match="no such file"):
+        load_scene(tmp_path / "nope.yaml")
