@@ -21,6 +21,7 @@ EXPECTED = {  # scene -> (vision state, true state)
     "unstable": ("UNSTABLE", "UNSTABLE"),
     "flat-over-box": ("DISPERSED", "OVERLAPPED"),  # vision alone is wrong: the box is hidden
     "porous": ("OVERLAPPED", "OVERLAPPED"),
+    "mesh-trough": ("OVERLAPPED", "OVERLAPPED"),
 }
 
 

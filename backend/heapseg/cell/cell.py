@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, replace
 
 import mujoco
@@ -9,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heapseg.cell.config import CellConfig
+from heapseg.cell.manipulator import Robot
 from heapseg.cell.heap import SettleReport, in_tray, place, pour, settle
 from heapseg.cell.model import ObjectEntry, build_spec
 from heapseg.cell.objects import sample_objects
@@ -48,6 +50,7 @@ class Cell:
         self.geom_to_object = self._geom_to_object()
         for b in self.body_ids:
             self.m.body_gravcomp[b] = 1.0
+        self.robot = Robot(self.m, self.d, self.config, self.objects)
         mujoco.mj_forward(self.m, self.d)
         self.settle_report = self._build_heap()
         self.sensor = RangeSensor(self.m, self.config)
@@ -69,8 +72,10 @@ class Cell:
             spread = self.scene.random.spread if self.scene.random else 0.5
             report = pour(self.m, self.d, poured, self.config.inner_half, spread, self.rng)
         if self.scene.settle and declared:
+            t0 = time.perf_counter()
             seconds, at_rest = settle(self.m, self.d, self.body_ids)
-            report = replace(report, sim_seconds=report.sim_seconds + seconds, at_rest=at_rest and report.at_rest)
+            report = replace(report, sim_seconds=report.sim_seconds + seconds, at_rest=at_rest and report.at_rest,
+                             wall_seconds=report.wall_seconds + time.perf_counter() - t0)
         mujoco.mj_forward(self.m, self.d)
         return report
 

@@ -9,6 +9,7 @@ import mujoco
 import numpy as np
 
 from heapseg.cell.config import CellConfig
+from heapseg.cell.convex import convex_parts
 from heapseg.cell.objects import colour_of, mass_of
 from heapseg.scene.spec import ObjectSpec
 
@@ -134,6 +135,12 @@ def _add_bin(spec: mujoco.MjSpec, config: CellConfig) -> None:
     world.add_site(name="bin", pos=[cx, cy, floor_z + 0.05], size=[0.02, 0, 0])
 
 
+def _hull_volume(vertices: np.ndarray, faces: np.ndarray) -> float:
+    """Volume of a closed triangle mesh (divergence theorem), for sharing an object's mass among its parts."""
+    tri = vertices[faces]
+    return float(abs(np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum()) / 6.0)
+
+
 def _add_object(spec: mujoco.MjSpec, config: CellConfig, obj: ObjectSpec, index: int) -> ObjectEntry:
     name = obj.name or f"{obj.kind}-{index}"
     body_name = f"obj:{index}:{name}"
@@ -143,7 +150,15 @@ def _add_object(spec: mujoco.MjSpec, config: CellConfig, obj: ObjectSpec, index:
     hx, hy, hz = obj.half_extents
     common = dict(rgba=list(colour_of(obj)), group=GROUP_OBJECT, friction=[config.friction, 0.005, 0.0001],
                   mass=mass, condim=4, solref=[config.contact_timeconst, 1.0])
-    if obj.kind == "tube":
+    if obj.mesh is not None:
+        parts = convex_parts(obj.mesh)
+        volumes = [max(_hull_volume(v, f), 1e-9) for v, f in parts]
+        for i, ((verts, faces), vol) in enumerate(zip(parts, volumes, strict=True)):
+            mesh_name = f"{body_name}:mesh{i}"
+            spec.add_mesh(name=mesh_name, uservert=verts.ravel().tolist(), userface=faces.ravel().tolist())
+            part = dict(common, mass=mass * vol / sum(volumes))
+            body.add_geom(name=f"{body_name}:geom{i}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh_name, **part)
+    elif obj.kind == "tube":
         # A cylinder's axis is its local z: turn it onto the body's x axis.
         body.add_geom(name=f"{body_name}:geom", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[hy, hx, 0],
                       quat=[math.sqrt(0.5), 0, math.sqrt(0.5), 0], **common)

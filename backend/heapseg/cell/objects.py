@@ -6,12 +6,12 @@ import math
 
 import numpy as np
 
-from heapseg.scene.spec import MAX_MASS, Kind, ObjectSpec, RandomSpec
+from heapseg.scene.spec import MAX_MASS, MailClass, ObjectSpec, RandomSpec
 
-DENSITY: dict[Kind, float] = {"parcel": 250.0, "flat": 650.0, "tube": 220.0}
+DENSITY: dict[MailClass, float] = {"parcel": 250.0, "flat": 650.0, "tube": 220.0}
 """kg/m^3 of the solid that stands for each kind: a packed carton, card and paper, a card tube."""
 
-COLOUR: dict[Kind, tuple[float, float, float, float]] = {
+COLOUR: dict[MailClass, tuple[float, float, float, float]] = {
     "parcel": (0.72, 0.53, 0.32, 1.0),
     "flat": (0.90, 0.90, 0.82, 1.0),
     "tube": (0.85, 0.35, 0.20, 1.0),
@@ -20,6 +20,7 @@ POROUS_TINT = (0.55, 0.75, 0.55, 1.0)
 
 
 def volume(obj: ObjectSpec) -> float:
+    """Of the bounding solid (a mesh's bounding box): only used for default masses."""
     if obj.kind == "tube":
         length, diameter = obj.size
         return math.pi * (diameter / 2) ** 2 * length
@@ -30,13 +31,13 @@ def mass_of(obj: ObjectSpec) -> float:
     """The declared mass, or the kind's density times the volume, kept under one pound."""
     if obj.mass is not None:
         return obj.mass
-    return float(min(max(DENSITY[obj.kind] * volume(obj), 0.01), MAX_MASS * 0.95))
+    return float(min(max(DENSITY[obj.mail_class] * volume(obj), 0.01), MAX_MASS * 0.95))
 
 
 def colour_of(obj: ObjectSpec) -> tuple[float, float, float, float]:
     if obj.porous:
         return POROUS_TINT
-    return COLOUR[obj.kind]
+    return COLOUR[obj.mail_class]
 
 
 def sample_objects(spec: RandomSpec, tray_size: tuple[float, float]) -> list[ObjectSpec]:
@@ -48,7 +49,7 @@ def sample_objects(spec: RandomSpec, tray_size: tuple[float, float]) -> list[Obj
     hx, hy = tray_size[0] / 2 * spec.spread, tray_size[1] / 2 * spec.spread
     out: list[ObjectSpec] = []
     for i in range(spec.count):
-        kind: Kind = kinds[int(rng.choice(len(kinds), p=weights))]
+        kind: MailClass = kinds[int(rng.choice(len(kinds), p=weights))]
         size, rpy = _random_shape(kind, rng)
         position = (float(rng.uniform(-hx, hx)), float(rng.uniform(-hy, hy)))
         porous = bool(rng.random() < spec.porous)
@@ -58,7 +59,7 @@ def sample_objects(spec: RandomSpec, tray_size: tuple[float, float]) -> list[Obj
     return out
 
 
-def _random_shape(kind: Kind, rng: np.random.Generator) -> tuple[tuple[float, ...], tuple[float, float, float]]:
+def _random_shape(kind: MailClass, rng: np.random.Generator) -> tuple[tuple[float, ...], tuple[float, float, float]]:
     yaw = float(rng.uniform(-180, 180))
     if kind == "parcel":
         dims = sorted([rng.uniform(0.06, 0.15), rng.uniform(0.05, 0.11), rng.uniform(0.03, 0.08)], reverse=True)

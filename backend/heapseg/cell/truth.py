@@ -55,7 +55,8 @@ def true_graph(cell: Cell) -> nx.DiGraph:
     g = nx.DiGraph()
     for e in cell.objects:
         if e.id in in_tray:
-            g.add_node(e.id, name=e.spec.name or e.body, kind=e.spec.kind, shape=SHAPE_OF_KIND[e.spec.kind])
+            g.add_node(e.id, name=e.spec.name or e.body, kind=e.spec.mail_class,
+                       shape=SHAPE_OF_KIND[e.spec.mail_class])
     for i in range(d.ncon):
         c = d.contact[i]
         if c.dist > 0.001:

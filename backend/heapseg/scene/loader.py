@@ -7,12 +7,26 @@ from pathlib import Path
 from typing import Any
 
 from heapseg.errors import SceneError
-from heapseg.scene.spec import FLAT_THICKNESS, KINDS, MAX_MASS, Kind, ObjectSpec, RandomSpec, SceneSpec
+from heapseg.scene.meshes import MeshFileError, mesh_extents
+from heapseg.scene.spec import (
+    CLASSES,
+    FLAT_THICKNESS,
+    KINDS,
+    MAX_MASS,
+    Kind,
+    MailClass,
+    MeshRef,
+    ObjectSpec,
+    RandomSpec,
+    SceneSpec,
+)
 from heapseg.yamlfile import PathKey, line_of, read_yaml
 
 FORMAT = "heapseg-scene/1"
 TOP_FIELDS = {"format", "name", "description", "tray", "settle", "objects", "random"}
-OBJECT_FIELDS = {"kind", "size", "position", "rpy", "yaw", "mass", "porous", "hole", "cavity", "flexible", "name"}
+OBJECT_FIELDS = {"kind", "size", "position", "rpy", "yaw", "mass", "porous", "hole", "cavity", "flexible", "name",
+                 "file", "scale", "class"}
+MESH_ONLY = {"file", "scale", "class"}
 RANDOM_FIELDS = {"count", "mix", "porous", "hole", "cavity", "seed", "spread"}
 FLAGS = ("porous", "hole", "cavity", "flexible")
 
@@ -140,9 +154,15 @@ def _object(c: _Checker, raw: Any, i: int, tray_size: tuple[float, float]) -> Ob
     kind = obj["kind"]
     if kind not in KINDS:
         raise c.fail((*key, "kind"), f"unknown kind {kind!r} (one of {', '.join(KINDS)})")
-    if "size" not in obj:
-        raise c.fail((*key, "size"), "missing")
-    size = c.vector(obj["size"], (*key, "size"), (2,) if kind == "tube" else (3,))
+    mesh: MeshRef | None = None
+    if kind == "mesh":
+        mesh, size = _mesh(c, obj, key)
+    else:
+        for name in MESH_ONLY & obj.keys():
+            raise c.fail((*key, name), f"only objects of kind mesh have a {name}")
+        if "size" not in obj:
+            raise c.fail((*key, "size"), "missing")
+        size = c.vector(obj["size"], (*key, "size"), (2,) if kind == "tube" else (3,))
     if any(s <= 0 for s in size):
         raise c.fail((*key, "size"), f"every size must be > 0, got {list(size)}")
     if kind == "flat" and not FLAT_THICKNESS[0] <= size[2] <= FLAT_THICKNESS[1]:
@@ -174,7 +194,38 @@ def _object(c: _Checker, raw: Any, i: int, tray_size: tuple[float, float]) -> Ob
         raise c.fail((*key, "flexible"), f"only flats can be flexible, this is a {kind}")
     name = c.text(obj["name"], (*key, "name")) if "name" in obj else None
     kind_typed: Kind = kind
-    return ObjectSpec(kind_typed, size, position, rpy, mass, name=name, **flags)
+    return ObjectSpec(kind_typed, size, position, rpy, mass, name=name, mesh=mesh, **flags)
+
+
+def _mesh(c: _Checker, obj: dict[str, Any], key: PathKey) -> tuple[MeshRef, tuple[float, ...]]:
+    """A mesh object: its file (relative to the scene file), scale, class and mass are required or checked."""
+    if "size" in obj:
+        raise c.fail((*key, "size"), "a mesh takes its size from the file; use scale")
+    for name in ("file", "class", "mass"):
+        if name not in obj:
+            raise c.fail((*key, name), "missing (a mesh object needs file, class and mass)")
+    file = c.text(obj["file"], (*key, "file"))
+    path = Path(file) if Path(file).is_absolute() else Path(c.path).parent / file
+    cls = obj["class"]
+    if cls not in CLASSES:
+        raise c.fail((*key, "class"), f"unknown class {cls!r} (one of {', '.join(CLASSES)})")
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    if "scale" in obj:
+        raw = obj["scale"]
+        if isinstance(raw, list):
+            sx, sy, sz = c.vector(raw, (*key, "scale"), (3,))
+            scale = (sx, sy, sz)
+        else:
+            f = c.number(raw, (*key, "scale"))
+            scale = (f, f, f)
+        if min(scale) <= 0:
+            raise c.fail((*key, "scale"), f"must be > 0, got {raw}")
+    try:
+        extents = mesh_extents(path, scale)
+    except MeshFileError as exc:
+        raise c.fail((*key, "file"), str(exc)) from None
+    cls_typed: MailClass = cls
+    return MeshRef(str(path.resolve()), scale, cls_typed), extents
 
 
 def _random(c: _Checker, raw: Any) -> RandomSpec:
@@ -187,7 +238,7 @@ def _random(c: _Checker, raw: Any) -> RandomSpec:
         raise c.fail((*key, "count"), f"must be between 0 and 60, got {count}")
     mix = RandomSpec(count).mix
     if "mix" in r:
-        m = c.mapping(r["mix"], (*key, "mix"), set(KINDS))
+        m = c.mapping(r["mix"], (*key, "mix"), set(CLASSES))
         weights = tuple((k, c.number(v, (*key, "mix", k))) for k, v in m.items())
         if any(w < 0 for _, w in weights) or sum(w for _, w in weights) <= 0:
             raise c.fail((*key, "mix"), "weights must be >= 0 and not all zero")

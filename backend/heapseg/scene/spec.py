@@ -5,13 +5,26 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
-Kind = Literal["parcel", "flat", "tube"]
-KINDS: tuple[Kind, ...] = ("parcel", "flat", "tube")
+Kind = Literal["parcel", "flat", "tube", "mesh"]
+KINDS: tuple[Kind, ...] = ("parcel", "flat", "tube", "mesh")
+MailClass = Literal["parcel", "flat", "tube"]
+CLASSES: tuple[MailClass, ...] = ("parcel", "flat", "tube")
 
 MAX_MASS = 0.45
 """Every object weighs under one pound, as in the paper's experiments."""
 FLAT_THICKNESS = (0.002, 0.006)
 """Flats are thin plates, 2 to 6 mm."""
+
+
+@dataclass(frozen=True)
+class MeshRef:
+    """A user's object from a mesh file (OBJ or STL), scaled, and the mail class it stands for."""
+
+    path: str
+    """Absolute path of the mesh file."""
+    scale: tuple[float, float, float]
+    cls: MailClass
+    """parcel, flat or tube: what the truth says the Look should see it as."""
 
 
 @dataclass(frozen=True)
@@ -30,6 +43,16 @@ class ObjectSpec:
     cavity: bool = False
     flexible: bool = False
     name: str | None = None
+    mesh: MeshRef | None = None
+    """Set for kind mesh; then `size` is the scaled mesh's bounding box (x, y, z)."""
+
+    @property
+    def mail_class(self) -> MailClass:
+        """The kind of mail this object is: a mesh stands for the class its file declares."""
+        if self.mesh is not None:
+            return self.mesh.cls
+        assert self.kind != "mesh"
+        return self.kind
 
     @property
     def dropped(self) -> bool:
@@ -49,7 +72,7 @@ class RandomSpec:
     """A random heap: `count` objects of a kind mix, poured in waves and left to settle."""
 
     count: int
-    mix: tuple[tuple[Kind, float], ...] = (("parcel", 0.4), ("flat", 0.4), ("tube", 0.2))
+    mix: tuple[tuple[MailClass, float], ...] = (("parcel", 0.4), ("flat", 0.4), ("tube", 0.2))
     porous: float = 0.0
     hole: float = 0.0
     cavity: float = 0.0
