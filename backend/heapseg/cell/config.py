@@ -35,6 +35,57 @@ class SensorConfig:
 
 
 @dataclass(frozen=True)
+class RobotConfig:
+    """The manipulator, its instrumented gripper, the tools and the cell constants of their sensors.
+
+    Scale (from the masses: objects weigh 0.02-0.44 kg, i.e. 0.2-4.3 N): a 0.44 kg object held 0.1 m off
+    its centre of gravity loads the wrist with 0.43 N m; one supporting others drags 1-2 kg. The strategy
+    thresholds live in the strategy's params (see `heapseg.actions.params`); the ratings here are fixed
+    properties of the hardware, above any threshold a strategy should use.
+    """
+
+    base: tuple[float, float] = (0.0, 0.0)
+    """Reach envelope: the wrist reaches horizontally within `reach_radius` of this point."""
+    reach_radius: float = 0.56
+    reach_z: tuple[float, float] = (-0.005, 0.60)
+    """Lowest and highest tool-tip height the arm reaches."""
+    home: tuple[float, float, float] = (-0.45, 0.0, 0.45)
+    """Wrist position of the park pose, outside the range sensor's view."""
+    travel_z: float = 0.42
+    """Wrist height of transit moves (fingertips 0.11 m lower, a tool tip 0.16 m lower)."""
+    speed: float = 1.5
+    accel: float = 6.0
+    loaded_accel: float = 3.0
+    """Acceleration with an object or tool in hand: lower, so it is not shed."""
+    slow_speed: float = 0.18
+    slow_accel: float = 1.0
+    """Guarded moves: slow and smooth, so the inertial force of the hand stays far below the contact force."""
+    max_opening: float = 0.16
+    jaw_force_limit: float = 20.0
+    """N: forcerange of each jaw's position actuator."""
+    jaw_kp: float = 1000.0
+    pad_friction: float = 1.0
+    contact_force: float = 1.5
+    """N: change of wrist force that counts as touching something (descend_until_contact)."""
+    force_rating: float = 60.0
+    """N: wrist force above which the force/torque sensor is damaged."""
+    torque_rating: float = 1.5
+    """N m: wrist torque above which the force/torque sensor is damaged."""
+    tool_hold_torque: float = 0.9
+    """N m: the tool coupling's holding limit; above it the tool slips off the wrist."""
+    tool_spares: int = 2
+    """Spare copies of each tool in the rack's magazine (a lost tool is replaced at the next get_tool)."""
+    suction_force: float = 25.0
+    """N: holding force of a sealed cup (adhesion actuator gain)."""
+    vacuum_sealed: float = 70.0
+    vacuum_cavity: float = 38.0
+    vacuum_leak: float = 6.0
+    """kPa below ambient read by the vacuum sensor: sealed, sealed over a cavity, leaking (porous or hole)."""
+    vacuum_hold: float = 20.0
+    """kPa: the least vacuum that holds an object."""
+
+
+@dataclass(frozen=True)
 class CellConfig:
     """The tray, stage, bin and rack geometry and the physics settings."""
 
@@ -60,6 +111,7 @@ class CellConfig:
     support, soft enough to stay stable at `timestep` (MuJoCo wants at least twice the timestep)."""
     sleep_tolerance: float = 0.002
     sensor: SensorConfig = field(default_factory=SensorConfig)
+    robot: RobotConfig = field(default_factory=RobotConfig)
 
     @property
     def inner_half(self) -> tuple[float, float]:

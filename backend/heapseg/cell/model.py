@@ -73,6 +73,9 @@ def build_spec(config: CellConfig, objects: list[ObjectSpec]) -> tuple[mujoco.Mj
         resolution=[sensor.width, sensor.height_px],
     )
     entries = [_add_object(spec, config, obj, i + 1) for i, obj in enumerate(objects)]
+    from heapseg.cell.robot import add_robot  # the robot module builds on this one's constants
+
+    add_robot(spec, config)
     return spec, entries
 
 

@@ -1,0 +1,55 @@
+"""What an action's states share while it runs: the cell, the thresholds, the robot's grasp state, records."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
+
+from heapseg.actions.outcome import StepRecord
+from heapseg.actions.params import ActionParams
+from heapseg.control.model import ActionRequest, frozen_map
+
+if TYPE_CHECKING:
+    from heapseg.cell.cell import Cell
+
+
+class ActionContext:
+    """Mutable scratch state of one action. Only sensor readings and the robot's own commands go in it."""
+
+    def __init__(self, cell: Cell, params: ActionParams, request: ActionRequest | None = None) -> None:
+        self.cell = cell
+        self.m, self.d = cell.m, cell.d
+        self.robot = cell.robot
+        self.rc = cell.config.robot
+        self.params = params
+        self.request = request
+        self.steps: list[StepRecord] = []
+        self.t0 = float(self.d.time)
+        self.state = ""
+        self.measured: dict[str, float] = {}
+        self.holding: str | None = None
+        """'gripper' or 'suction' while the robot believes it holds an object."""
+        self.held_weight = 0.0
+        self.tare: NDArray[np.float64] = self.robot.wrench()[0]
+        self.lost_over_tray = False
+        self.peak_force = 0.0
+        self.peak_torque = 0.0
+        self.overload_steps = 0
+        self.lost_checks = 0
+        self.plan: dict[str, float] = {}
+        """Numbers a state computes for the next ones (target heights, expected width)."""
+
+    def record(self, primitive: str, result: str) -> str:
+        """Append a step record with the current readings; return `result`."""
+        readings = self.robot.readings(self.base_force())
+        self.steps.append(StepRecord(primitive, self.state, float(self.d.time), result, frozen_map(readings)))
+        return result
+
+    def base_force(self) -> NDArray[np.float64]:
+        """The wrist force of the hand and its tool alone (the tare for weighing a held object)."""
+        base = self.robot.bare_force.copy()
+        if self.robot.tool != "gripper":
+            base[2] += self.robot.tool_weight
+        return base

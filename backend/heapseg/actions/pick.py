@@ -1,0 +1,268 @@
+"""Acquisition (pick) with the gripper or the suction tool: grasp, verify, weigh, transport, place in the bin.
+
+The grasp is verified by contact sensors: the jaw forces at the set point and the opening (the refined
+width) or the vacuum; a slow test lift measures the weight and the torque of a pick off the centre of
+gravity. Above the torque threshold the object is put back (refused); above the coupling's limit a tool
+slips off; above the sensor's rating the sensor is damaged.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from heapseg.actions import primitives as p
+from heapseg.actions import supervision as sv
+from heapseg.actions.automaton import ANY, ActionAutomaton, Final
+from heapseg.actions.context import ActionContext
+from heapseg.actions.place import place_in_bin
+from heapseg.actions.toolchange import change_tool
+from heapseg.cell.manipulator import GRAVITY
+
+TEST_LIFT = 0.02
+MIN_WEIGHT = 0.08
+"""N: less than this after the test lift means nothing was lifted (objects weigh at least 0.2 N)."""
+
+_COMMON_FINALS = {
+    "PICKED": Final("picked"),
+    "UNREACHABLE": Final("unreachable", "unable_to_reach_object"),
+    "REFUSED": Final("refused", "unable_to_pick"),
+    "SLIPPED": Final("slipped", "unable_to_pick"),
+    "NO_CONTACT": Final("no_contact", "unable_to_pick"),
+    "BLOCKED": Final("collision", "unable_to_pick"),
+    "LEAK": Final("leak", "unable_to_pick"),
+    "NO_TOOL": Final("no_tool", "unable_to_get_tool"),
+    "LOST_ABOVE": Final("dropped", "lost_object_above_workspace"),
+    "LOST_AWAY": Final("dropped", "lost_object_away_from_workspace"),
+    "TOOL_LOST": Final("tool_lost", "lost_tool"),
+    "TOOL_AND_OBJECT_LOST": Final("tool_lost", "tool_and_object_lost"),
+    "DAMAGED": Final("damaged", "sensor_damaged"),
+}
+
+_CARRY = (
+    ("TEST_LIFT", "lifted", "WEIGH"),
+    ("TEST_LIFT", "overload", "PUT_BACK"),
+    ("WEIGH", "held", "PLACE"),
+    ("WEIGH", "no_weight", "RETREAT_SLIPPED"),
+    ("PLACE", "placed", "PICKED"),
+    ("PUT_BACK", "done", "REFUSED"),
+    ("RETREAT_SLIPPED", "done", "SLIPPED"),
+    ("RETREAT_EMPTY", "done", "NO_CONTACT"),
+    ("RETREAT_BLOCKED", "done", "BLOCKED"),
+    ("RETREAT_LEAK", "done", "LEAK"),
+    (ANY, "dropped_above", "LOST_ABOVE"),
+    (ANY, "dropped_away", "LOST_AWAY"),
+    (ANY, "tool_and_object_lost", "TOOL_AND_OBJECT_LOST"),
+    (ANY, "tool_lost", "TOOL_LOST"),
+    (ANY, "unreachable", "UNREACHABLE"),
+    (ANY, "no_tool", "NO_TOOL"),
+    (ANY, "damaged", "DAMAGED"),
+    (ANY, "collision", "RETREAT_BLOCKED"),
+)
+
+PICK_GRIPPER = ActionAutomaton(
+    name="pick(gripper)",
+    initial="CHECK_REACH",
+    states={
+        "CHECK_REACH": "(reach envelope)",
+        "CHANGE_TOOL": "release_tool",
+        "OPEN": "open",
+        "ABOVE": "move_to",
+        "DESCEND": "descend_until_contact",
+        "GRASP": "close",
+        "TEST_LIFT": "lift",
+        "WEIGH": "wait",
+        "PLACE": "place",
+        "PUT_BACK": "approach+open+lift",
+        "RETREAT_EMPTY": "open+lift",
+        "RETREAT_SLIPPED": "open+lift",
+        "RETREAT_BLOCKED": "open+lift",
+        "RETREAT_LEAK": "lift",
+    },
+    transitions=(
+        ("CHECK_REACH", "ok", "CHANGE_TOOL"),
+        ("CHANGE_TOOL", "ok", "OPEN"),
+        ("OPEN", "opened", "ABOVE"),
+        ("OPEN", "too_wide", "REFUSED"),
+        ("ABOVE", "arrived", "DESCEND"),
+        ("DESCEND", "contact", "GRASP"),
+        ("DESCEND", "no_contact", "GRASP"),
+        ("DESCEND", "blocked", "RETREAT_BLOCKED"),
+        ("GRASP", "gripped", "TEST_LIFT"),
+        ("GRASP", "empty", "RETREAT_EMPTY"),
+        *_CARRY,
+    ),
+    finals=_COMMON_FINALS,
+)
+
+PICK_SUCTION = ActionAutomaton(
+    name="pick(suction)",
+    initial="CHECK_REACH",
+    states={
+        "CHECK_REACH": "(reach envelope)",
+        "CHANGE_TOOL": "get_tool",
+        "ABOVE": "move_to",
+        "DESCEND": "descend_until_contact",
+        "GRASP": "vacuum_on",
+        "TEST_LIFT": "lift",
+        "WEIGH": "wait",
+        "PLACE": "place",
+        "PUT_BACK": "approach+vacuum_off+lift",
+        "RETREAT_EMPTY": "lift",
+        "RETREAT_SLIPPED": "vacuum_off+lift",
+        "RETREAT_BLOCKED": "lift",
+        "RETREAT_LEAK": "vacuum_off+lift",
+    },
+    transitions=(
+        ("CHECK_REACH", "ok", "CHANGE_TOOL"),
+        ("CHANGE_TOOL", "ok", "ABOVE"),
+        ("ABOVE", "arrived", "DESCEND"),
+        ("DESCEND", "contact", "GRASP"),
+        ("DESCEND", "no_contact", "RETREAT_EMPTY"),
+        ("GRASP", "sealed", "TEST_LIFT"),
+        ("GRASP", "cavity", "TEST_LIFT"),
+        ("GRASP", "leak", "RETREAT_LEAK"),
+        ("GRASP", "no_seal", "RETREAT_LEAK"),
+        *_CARRY,
+    ),
+    finals=_COMMON_FINALS,
+)
+
+
+def _target(ctx: ActionContext) -> np.ndarray:
+    req = ctx.request
+    assert req is not None
+    point = req.point or req.target_centroid
+    if point is None:
+        raise ValueError("pick needs a point or a target centroid")
+    return np.array(point, dtype=float)
+
+
+def _loss(ctx: ActionContext, result: str) -> str:
+    """Classify a lost object from sensors: tool gone too, or where the wrist was when weight vanished."""
+    if result != "dropped":
+        return result
+    sv.wait(ctx, 0.04)
+    if ctx.robot.tool != "gripper" and sv.tool_lost(ctx):
+        ctx.robot.tool, ctx.robot.tool_weight = "gripper", 0.0
+        ctx.holding = None
+        return "tool_and_object_lost"
+    ctx.holding = None
+    return "dropped_above" if ctx.lost_over_tray else "dropped_away"
+
+
+def _torque_guard(ctx: ActionContext) -> str | None:
+    f, t = ctx.robot.wrench()
+    if sv.holding_lost(ctx):
+        ctx.lost_over_tray = ctx.robot.over_tray()
+        return "dropped"
+    if np.linalg.norm(t) > ctx.params.torque_limit or np.linalg.norm(f) > ctx.params.force_limit:
+        ctx.measured["torque"] = float(np.linalg.norm(t))
+        return "overload"
+    return None
+
+
+def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
+    gripper = tool == "gripper"
+
+    def check_reach(ctx: ActionContext) -> str:
+        x, y, z = _target(ctx)
+        return (
+            "ok"
+            if ctx.robot.reachable(x, y, max(z - 0.01, 0.0))
+            else ctx.record("check_reach", "unreachable")
+        )
+
+    def change(ctx: ActionContext) -> str:
+        res = change_tool(ctx, tool)
+        return res if res != "lost_tool" else "tool_lost"
+
+    def open_(ctx: ActionContext) -> str:
+        width = ctx.plan.get("width", ctx.rc.max_opening)
+        if width + 0.01 > ctx.rc.max_opening:
+            return ctx.record("open", "too_wide")
+        return p.open_jaws(ctx, min(width + 0.04, ctx.rc.max_opening))
+
+    def above(ctx: ActionContext) -> str:
+        x, y, z = _target(ctx)
+        yaw = ctx.request.yaw_deg if ctx.request and ctx.request.yaw_deg is not None else 0.0
+        return p.move_to(ctx, np.array([x, y, z + ctx.robot.tip_offset + 0.03]), yaw if gripper else 0.0)
+
+    def descend(ctx: ActionContext) -> str:
+        _x, _y, z = _target(ctx)
+        depth = float(np.clip(0.5 * ctx.plan.get("height", 0.04), 0.008, 0.03)) if gripper else 0.015
+        res = p.descend_until_contact(ctx, z - depth + ctx.robot.tip_offset)
+        tip = ctx.robot.wrist_pos()[2] - ctx.robot.tip_offset
+        if gripper and res == "contact" and tip > z - 0.004:
+            return "blocked"
+        return res
+
+    def grasp(ctx: ActionContext) -> str:
+        res = p.close(ctx) if gripper else p.vacuum_on(ctx)
+        if res in ("gripped", "sealed", "cavity"):
+            ctx.holding = tool if gripper else "suction"
+            if gripper:
+                ctx.measured["width"] = ctx.robot.opening()
+                if "width" in ctx.plan:
+                    ctx.measured["width_expected"] = ctx.plan["width"]
+            else:
+                ctx.measured["vacuum"] = ctx.robot.vacuum
+        return res
+
+    def test_lift(ctx: ActionContext) -> str:
+        return _loss(ctx, p.lift(ctx, TEST_LIFT, _torque_guard, slow=True))
+
+    def weigh(ctx: ActionContext) -> str:
+        res = p.wait(ctx, 0.05, _torque_guard)
+        if res == "dropped":
+            return _loss(ctx, res)
+        weight = float(ctx.robot.wrench()[0][2] - ctx.base_force()[2])
+        ctx.measured["weight"] = weight
+        ctx.measured["mass"] = weight / GRAVITY
+        ctx.measured["torque"] = float(np.linalg.norm(ctx.robot.wrench()[1]))
+        if weight < MIN_WEIGHT:
+            if ctx.robot.tool != "gripper" and sv.tool_lost(ctx):
+                ctx.robot.tool, ctx.robot.tool_weight, ctx.holding = "gripper", 0.0, None
+                return ctx.record("weigh", "tool_and_object_lost")
+            return ctx.record("weigh", "no_weight")
+        ctx.held_weight = weight
+        return ctx.record("weigh", "held")
+
+    def place(ctx: ActionContext) -> str:
+        return _loss(ctx, place_in_bin(ctx))
+
+    def release(ctx: ActionContext) -> None:
+        if gripper:
+            p.open_jaws(ctx, ctx.plan.get("width", ctx.rc.max_opening) + 0.04)
+        else:
+            p.vacuum_off(ctx)
+        ctx.holding = None
+
+    def put_back(ctx: ActionContext) -> str:
+        p.approach(ctx, ctx.robot.target - np.array([0.0, 0.0, TEST_LIFT]))
+        release(ctx)
+        p.lift(ctx, ctx.rc.travel_z - ctx.robot.target[2])
+        return "done"
+
+    def retreat(ctx: ActionContext) -> str:
+        release(ctx)
+        p.lift(ctx, max(0.0, ctx.rc.travel_z - ctx.robot.target[2]))
+        return "done"
+
+    return {
+        "CHECK_REACH": check_reach,
+        "CHANGE_TOOL": change,
+        "OPEN": open_,
+        "ABOVE": above,
+        "DESCEND": descend,
+        "GRASP": grasp,
+        "TEST_LIFT": test_lift,
+        "WEIGH": weigh,
+        "PLACE": place,
+        "PUT_BACK": put_back,
+        "RETREAT_EMPTY": retreat,
+        "RETREAT_SLIPPED": retreat,
+        "RETREAT_BLOCKED": retreat,
+        "RETREAT_LEAK": retreat,
+    }

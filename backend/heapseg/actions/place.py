@@ -1,0 +1,71 @@
+"""Release of a held object over the release bin (site ``bin``): a released object counts as removed."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from heapseg.actions import primitives as p
+from heapseg.actions.automaton import ANY, ActionAutomaton, Final
+from heapseg.actions.context import ActionContext
+
+RELEASE_CLEARANCE = 0.03
+"""Metres between the tip and the bin's rim level (z = 0) when letting go."""
+
+PLACE = ActionAutomaton(
+    name="place",
+    initial="CHECK",
+    states={"CHECK": "(holding?)", "TRANSPORT": "move_to", "RELEASE": "open | vacuum_off"},
+    transitions=(
+        ("CHECK", "holding", "TRANSPORT"),
+        ("CHECK", "empty", "NOTHING"),
+        ("TRANSPORT", "arrived", "RELEASE"),
+        ("RELEASE", "placed", "PLACED"),
+        (ANY, "dropped", "LOST"),
+        (ANY, "damaged", "DAMAGED"),
+        (ANY, ANY, "LOST"),
+    ),
+    finals={
+        "PLACED": Final("placed"),
+        "NOTHING": Final("nothing_held"),
+        "LOST": Final("dropped", "lost_object_away_from_workspace"),
+        "DAMAGED": Final("damaged", "sensor_damaged"),
+    },
+)
+
+
+def bin_pose(ctx: ActionContext) -> np.ndarray:
+    sid = mujoco.mj_name2id(ctx.m, mujoco.mjtObj.mjOBJ_SITE, "bin")
+    x, y, _ = ctx.d.site_xpos[sid]
+    return np.array([x, y, RELEASE_CLEARANCE + ctx.robot.tip_offset])
+
+
+def bin_yaw(ctx: ActionContext) -> float:
+    """Turn the held object's length (the hand's x) along the bin's long side (y)."""
+    return 90.0 if ((ctx.robot.yaw - 90.0 + 90.0) % 180.0) - 90.0 <= 0.0 else -90.0
+
+
+def place_in_bin(ctx: ActionContext) -> str:
+    """Carry the held object over the bin and let go: 'placed', or what interrupted the transport."""
+    res = p.move_to(ctx, bin_pose(ctx), bin_yaw(ctx))
+    if res != "arrived":
+        return res
+    res = p.vacuum_off(ctx) if ctx.holding == "suction" else p.open_jaws(ctx)
+    ctx.holding = None
+    ctx.held_weight = 0.0
+    return "damaged" if res == "damaged" else "placed"
+
+
+def handlers() -> dict:
+    def check(ctx: ActionContext) -> str:
+        return "holding" if ctx.holding is not None else "empty"
+
+    def transport(ctx: ActionContext) -> str:
+        return p.move_to(ctx, bin_pose(ctx), bin_yaw(ctx))
+
+    def release(ctx: ActionContext) -> str:
+        res = p.vacuum_off(ctx) if ctx.holding == "suction" else p.open_jaws(ctx)
+        ctx.holding = None
+        return "damaged" if res == "damaged" else "placed"
+
+    return {"CHECK": check, "TRANSPORT": transport, "RELEASE": release}

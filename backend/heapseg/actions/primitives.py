@@ -1,0 +1,158 @@
+"""The lowest level of the action hierarchy: simple supervised motions of the arm, the jaws and the cup.
+
+Every primitive runs physics steps under `supervision.tick`, appends a `StepRecord` and returns its result
+(the label of the automaton transition it selects). Positions are wrist (tool mount) positions, metres.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from heapseg.actions import supervision as sv
+from heapseg.actions.context import ActionContext
+
+Vec = NDArray[np.float64]
+PUSH_SPEED = 0.12
+"""m/s: pushing speed (an impact faster than this reads as a collision on light boxes)."""
+
+
+def _fast(ctx: ActionContext) -> tuple[float, float]:
+    loaded = ctx.holding is not None or ctx.robot.tool != "gripper"
+    return ctx.rc.speed, ctx.rc.loaded_accel if loaded else ctx.rc.accel
+
+
+def move_to(ctx: ActionContext, goal: Vec, yaw: float) -> str:
+    """Transit: up to the travel height, across (turning to `yaw`), down to `goal`. Guarded against
+    collisions and, while carrying, against losing the object."""
+    vmax, amax = _fast(ctx)
+    travel = max(ctx.rc.travel_z, float(goal[2]))
+    here = ctx.robot.target
+    legs = []
+    if here[2] < travel - 1e-3:
+        legs.append(np.array([here[0], here[1], travel]))
+    if np.linalg.norm(goal[:2] - here[:2]) > 1e-4 or abs(yaw - ctx.robot.yaw) > 0.1:
+        legs.append(np.array([goal[0], goal[1], travel]))
+    legs.append(np.asarray(goal, dtype=float))
+    result = "arrived"
+    for leg in legs:
+        ctx.tare = ctx.robot.wrench()[0]
+        result = sv.move(ctx, leg, yaw, vmax, amax, sv.transport_guard)
+        if result != "arrived":
+            break
+    return ctx.record("move_to", result)
+
+
+def approach(ctx: ActionContext, goal: Vec) -> str:
+    """A fast straight move close to a target (e.g. down to just above the surface vision reported)."""
+    vmax, amax = _fast(ctx)
+    ctx.tare = ctx.robot.wrench()[0]
+    return ctx.record(
+        "approach", sv.move(ctx, np.asarray(goal, dtype=float), ctx.robot.yaw, vmax, amax, sv.collision_guard)
+    )
+
+
+def _contact_guard(ctx: ActionContext) -> str | None:
+    if np.linalg.norm(sv.force_change(ctx)) > ctx.rc.contact_force:
+        return "contact"
+    return sv.collision_guard(ctx)
+
+
+def descend_until_contact(ctx: ActionContext, z_min: float) -> str:
+    """Slow guarded descent to wrist height `z_min`: 'contact' when the wrist force changes by more than the
+    contact force, 'no_contact' when it got there untouched."""
+    ctx.tare = ctx.robot.wrench()[0]
+    goal = ctx.robot.target
+    goal[2] = z_min
+    result = sv.move(ctx, goal, ctx.robot.yaw, ctx.rc.slow_speed, ctx.rc.slow_accel, _contact_guard)
+    if result == "collision":
+        result = "contact"
+    return ctx.record("descend_until_contact", "no_contact" if result == "arrived" else result)
+
+
+def close(ctx: ActionContext, speed: float = 0.4) -> str:
+    """Force-servoed grasp: close until both jaw forces reach the set point; 'gripped', or 'empty' when the
+    jaws closed on nothing."""
+    robot, grip = ctx.robot, ctx.params.grip_force
+    dt = ctx.m.opt.timestep
+    command = robot.opening()
+    for _ in range(round(0.4 / dt)):
+        left, right = robot.jaw_forces()
+        if min(left, right) >= grip:
+            break
+        if robot.opening() < 0.004 and command <= 0.0:
+            return ctx.record("close", "empty")
+        rate = speed if max(left, right) < 0.5 * grip else 0.1 * speed
+        command = max(0.0, command - 2 * rate * dt)
+        robot.set_jaws(command)
+        if sv.step(ctx, 1) == "damaged":
+            return ctx.record("close", "damaged")
+    else:
+        if min(robot.jaw_forces()) < 0.6 * grip:
+            return ctx.record("close", "empty")
+    robot.set_jaws(max(0.0, robot.opening() - 2 * grip / ctx.rc.jaw_kp))
+    if sv.wait(ctx, 0.03) == "damaged":
+        return ctx.record("close", "damaged")
+    return ctx.record("close", "gripped")
+
+
+def open_jaws(ctx: ActionContext, width: float | None = None) -> str:
+    """Open to `width` (default: fully)."""
+    robot = ctx.robot
+    width = ctx.rc.max_opening if width is None else width
+    robot.set_jaws(width)
+    for _ in range(40):
+        if abs(robot.opening() - min(width, ctx.rc.max_opening)) < 0.003:
+            break
+        if sv.step(ctx, 2) == "damaged":
+            return ctx.record("open", "damaged")
+    return ctx.record("open", "opened")
+
+
+def lift(ctx: ActionContext, dz: float, guard: sv.Guard | None = None, slow: bool = False) -> str:
+    """Raise the wrist by `dz`; slow lifts are for weighing and torque checks."""
+    ctx.tare = ctx.robot.wrench()[0]
+    goal = ctx.robot.target
+    goal[2] += dz
+    vmax, amax = (ctx.rc.slow_speed, ctx.rc.slow_accel) if slow else _fast(ctx)
+    result = sv.move(ctx, goal, ctx.robot.yaw, vmax, amax, guard)
+    return ctx.record("lift", "lifted" if result == "arrived" else result)
+
+
+def vacuum_on(ctx: ActionContext) -> str:
+    """Open the vacuum; the reading tells the seal: 'sealed', 'cavity', 'leak' or 'no_seal'."""
+    tools, rc = ctx.robot.tools, ctx.rc
+    tools.set_vacuum(True)
+    if sv.wait(ctx, 0.04) == "damaged":
+        return ctx.record("vacuum_on", "damaged")
+    v = ctx.robot.vacuum
+    if v >= rc.vacuum_sealed - 1e-6:
+        result = "sealed"
+    elif v >= rc.vacuum_hold:
+        result = "cavity"
+    elif v > 0.0:
+        result = "leak"
+    else:
+        result = "no_seal"
+    return ctx.record("vacuum_on", result)
+
+
+def vacuum_off(ctx: ActionContext) -> str:
+    ctx.robot.tools.set_vacuum(False)
+    ctx.robot.vacuum = 0.0
+    if sv.wait(ctx, 0.05) == "damaged":
+        return ctx.record("vacuum_off", "damaged")
+    return ctx.record("vacuum_off", "released")
+
+
+def translate(ctx: ActionContext, delta: Vec, guard: sv.Guard) -> str:
+    """A slow guarded straight move by `delta` (pushing)."""
+    ctx.tare = ctx.robot.wrench()[0]
+    goal = ctx.robot.target + np.asarray(delta, dtype=float)
+    result = sv.move(ctx, goal, ctx.robot.yaw, PUSH_SPEED, ctx.rc.slow_accel, guard)
+    return ctx.record("translate", "moved" if result == "arrived" else result)
+
+
+def wait(ctx: ActionContext, seconds: float, guard: sv.Guard | None = None) -> str:
+    result = sv.wait(ctx, seconds, guard)
+    return ctx.record("wait", result or "waited")

@@ -1,0 +1,182 @@
+"""Local displacement (push) with the gripper, the push tool (spatula) or the suction tool.
+
+Boxes and tubes are pushed at an edge (rule 10): the tip goes down beside the object, behind the contact
+point, and translates along the push direction under force guard. Flats are pushed by suction at the
+visible centroid (rule 9): the cup seals on the flat and drags it along.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from heapseg.actions import primitives as p
+from heapseg.actions import supervision as sv
+from heapseg.actions.automaton import ANY, ActionAutomaton, Final
+from heapseg.actions.context import ActionContext
+from heapseg.actions.toolchange import change_tool
+
+CLEARANCE = 0.03
+"""Metres behind the contact point where an edge push starts."""
+SUSTAINED = 3
+"""Guard checks in a row over a threshold that stop a push (an impact's spike alone does not)."""
+
+PUSH = ActionAutomaton(
+    name="push",
+    initial="CHECK_REACH",
+    states={
+        "CHECK_REACH": "(reach envelope)",
+        "CHANGE_TOOL": "get_tool | release_tool",
+        "ABOVE": "move_to",
+        "DESCEND": "descend_until_contact",
+        "ATTACH": "vacuum_on (suction only)",
+        "PUSH": "translate",
+        "RETREAT": "vacuum_off+lift",
+        "RETREAT_FAILED": "vacuum_off+lift",
+    },
+    transitions=(
+        ("CHECK_REACH", "ok", "CHANGE_TOOL"),
+        ("CHECK_REACH", "unreachable", "UNREACHABLE"),
+        ("CHANGE_TOOL", "ok", "ABOVE"),
+        ("CHANGE_TOOL", "no_tool", "NO_TOOL"),
+        ("ABOVE", "arrived", "DESCEND"),
+        ("ABOVE", "collision", "RETREAT_FAILED"),
+        ("DESCEND", "ready", "ATTACH"),
+        ("DESCEND", "blocked", "RETREAT_FAILED"),
+        ("ATTACH", "sealed", "PUSH"),
+        ("ATTACH", "not_needed", "PUSH"),
+        ("ATTACH", ANY, "RETREAT_FAILED"),
+        ("PUSH", "moved", "RETREAT"),
+        ("PUSH", "no_contact", "RETREAT_FAILED"),
+        ("PUSH", "blocked", "RETREAT_FAILED"),
+        ("PUSH", "short", "RETREAT"),
+        ("RETREAT", "done", "PUSHED"),
+        ("RETREAT_FAILED", "done", "NOT_PUSHED"),
+        (ANY, "tool_lost", "TOOL_LOST"),
+        (ANY, "damaged", "DAMAGED"),
+    ),
+    finals={
+        "PUSHED": Final("pushed"),
+        "NOT_PUSHED": Final("blocked", "unable_to_push"),
+        "UNREACHABLE": Final("unreachable", "unable_to_reach_object"),
+        "NO_TOOL": Final("no_tool", "unable_to_get_tool"),
+        "TOOL_LOST": Final("tool_lost", "lost_tool"),
+        "DAMAGED": Final("damaged", "sensor_damaged"),
+    },
+)
+
+
+def _geometry(ctx: ActionContext) -> tuple[np.ndarray, np.ndarray, float]:
+    req = ctx.request
+    assert req is not None
+    point = req.point or req.target_centroid
+    if point is None:
+        raise ValueError("push needs a point or a target centroid")
+    u = np.array(req.direction or (1.0, 0.0), dtype=float)
+    u /= max(float(np.linalg.norm(u)), 1e-9)
+    distance = req.distance if req.distance is not None else ctx.params.push_distance
+    return np.array(point, dtype=float), u, float(distance)
+
+
+def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
+    by_suction = tool == "suction"
+
+    def start(ctx: ActionContext) -> np.ndarray:
+        point, u, _ = _geometry(ctx)
+        if by_suction:
+            return point
+        tip_z = max(0.008, point[2] - 0.012)
+        back = CLEARANCE + (0.012 if tool == "gripper" else 0.006)
+        return np.array([point[0] - back * u[0], point[1] - back * u[1], tip_z])
+
+    def check_reach(ctx: ActionContext) -> str:
+        _, u, dist = _geometry(ctx)
+        s = start(ctx)
+        end = s[:2] + u * (dist + CLEARANCE)
+        ok = all(ctx.robot.reachable(float(x), float(y), float(s[2])) for x, y in (s[:2], end))
+        return ctx.record("check_reach", "ok" if ok else "unreachable")
+
+    def change(ctx: ActionContext) -> str:
+        res = change_tool(ctx, tool)
+        if res == "ok" and tool == "gripper":
+            p.open_jaws(ctx, 0.01)
+        return res
+
+    def above(ctx: ActionContext) -> str:
+        _, u, _ = _geometry(ctx)
+        s = start(ctx)
+        yaw = math.degrees(math.atan2(u[1], u[0]))
+        return p.move_to(ctx, np.array([s[0], s[1], s[2] + ctx.robot.tip_offset + 0.04]), yaw)
+
+    def descend(ctx: ActionContext) -> str:
+        s = start(ctx)
+        goal = s[2] + ctx.robot.tip_offset - (0.015 if by_suction else 0.0)
+        res = p.descend_until_contact(ctx, goal)
+        if res == "damaged":
+            return res
+        tip = ctx.robot.wrist_pos()[2] - ctx.robot.tip_offset
+        if by_suction:
+            return "ready" if res == "contact" else "blocked"
+        return "blocked" if res == "contact" and tip > s[2] + 0.012 else "ready"
+
+    def attach(ctx: ActionContext) -> str:
+        if not by_suction:
+            return "not_needed"
+        res = p.vacuum_on(ctx)
+        if res in ("sealed", "cavity"):
+            ctx.holding = "suction"
+            return "sealed"
+        return res
+
+    def push(ctx: ActionContext) -> str:
+        _, u, dist = _geometry(ctx)
+        travel = dist + (0.0 if by_suction else CLEARANCE)
+        ctx.plan["touched"] = 0.0
+        origin = ctx.robot.wrist_pos()
+
+        def guard(c: ActionContext) -> str | None:
+            df = sv.force_change(c)
+            horizontal = float(np.linalg.norm(df[:2]))
+            if horizontal > c.rc.contact_force:
+                c.plan["touched"] = 1.0
+            _, t = c.robot.wrench()
+            if by_suction and sv.holding_lost(c):
+                return "dropped"
+            over = horizontal > c.params.collision_threshold or np.linalg.norm(t) > c.params.torque_limit
+            c.plan["over"] = c.plan.get("over", 0.0) + 1.0 if over else 0.0
+            return "blocked" if c.plan["over"] >= SUSTAINED else None
+
+        res = p.translate(ctx, np.array([u[0], u[1], 0.0]) * travel, guard)
+        moved = float(np.dot(ctx.robot.wrist_pos()[:2] - origin[:2], u))
+        ctx.measured["pushed"] = max(0.0, moved - (0.0 if by_suction else CLEARANCE))
+        ctx.measured["peak_force"] = ctx.peak_force
+        if res == "damaged":
+            return res
+        if ctx.robot.tool != "gripper" and sv.tool_lost(ctx):
+            ctx.robot.tool, ctx.robot.tool_weight = "gripper", 0.0
+            return "tool_lost"
+        if not by_suction and not ctx.plan["touched"]:
+            return "no_contact"
+        if res == "moved":
+            return "moved"
+        return "short" if ctx.measured["pushed"] > 0.3 * dist else "blocked"
+
+    def retreat(ctx: ActionContext) -> str:
+        if by_suction:
+            p.vacuum_off(ctx)
+            ctx.holding = None
+        p.lift(ctx, max(0.0, ctx.rc.travel_z - ctx.robot.target[2]))
+        return "done"
+
+    return {
+        "CHECK_REACH": check_reach,
+        "CHANGE_TOOL": change,
+        "ABOVE": above,
+        "DESCEND": descend,
+        "ATTACH": attach,
+        "PUSH": push,
+        "RETREAT": retreat,
+        "RETREAT_FAILED": retreat,
+    }

@@ -1,0 +1,102 @@
+"""Each pathological state brought about on purpose, detected from sensors, and its recovery."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from heapseg.actions import STRATEGY_1, ActionRunner
+from heapseg.cell.config import RobotConfig
+from heapseg.control.model import ActionRequest
+
+from ._cells import ObjectSpec, cell, in_bin, pick, settle, top
+
+HEAVY_TUBE = ObjectSpec("tube", (0.30, 0.05), (0.0, 0.0), mass=0.44)
+
+
+def off_centre(c, dx: float):  # type: ignore[no-untyped-def]
+    p = top(c)
+    p[0] += dx
+    return p
+
+
+def test_out_of_reach_then_pick_another() -> None:
+    c = cell(
+        ObjectSpec("parcel", (0.10, 0.06, 0.05), (0.22, 0.15), mass=0.2),
+        ObjectSpec("parcel", (0.10, 0.06, 0.05), (-0.05, 0.0), mass=0.2),
+        robot=RobotConfig(reach_radius=0.22),
+    )
+    runner = ActionRunner(c, {})
+    out = pick(runner, c, 0)
+    assert (out.event, out.pathological) == ("unreachable", "unable_to_reach_object")
+    assert out.sim_seconds < 0.01
+    assert pick(runner, c, 1).event == "picked"
+
+
+def test_off_centre_pick_over_the_torque_threshold_is_refused_and_put_back() -> None:
+    c = cell(HEAVY_TUBE)
+    out = pick(ActionRunner(c, {}), c, point=off_centre(c, 0.11), shape="tube")
+    assert (out.event, out.pathological) == ("refused", "unable_to_pick")
+    assert out.measured["torque"] > 0.4
+    settle(c)
+    assert c.objects_in_tray()
+
+
+def test_raised_thresholds_accept_the_same_pick() -> None:
+    c = cell(HEAVY_TUBE)
+    out = pick(ActionRunner(c, STRATEGY_1), c, point=off_centre(c, 0.11), shape="tube")
+    assert out.event == "picked", out.final_state
+    settle(c)
+    assert in_bin(c)
+
+
+def test_over_the_rating_the_sensor_is_damaged_and_stays_so() -> None:
+    c = cell(HEAVY_TUBE, robot=RobotConfig(torque_rating=0.3))
+    runner = ActionRunner(c, STRATEGY_1)
+    out = pick(runner, c, point=off_centre(c, 0.11), shape="tube")
+    assert (out.event, out.pathological) == ("damaged", "sensor_damaged")
+    assert runner.execute(ActionRequest("look")).pathological == "sensor_damaged"
+
+
+def test_suction_tool_slips_off_with_its_object() -> None:
+    c = cell(
+        ObjectSpec("parcel", (0.15, 0.08, 0.05), (0.0, 0.0), mass=0.44),
+        robot=RobotConfig(tool_hold_torque=0.12),
+    )
+    runner = ActionRunner(c, STRATEGY_1)
+    out = pick(runner, c, tool="suction", point=off_centre(c, 0.06))
+    assert out.pathological == "tool_and_object_lost", out.final_state
+    assert out.tool == "gripper"
+    again = runner.execute(ActionRequest("get_tool", tool="suction"))
+    assert again.event == "got_tool" and again.tool == "suction"
+
+
+def test_push_tool_slips_off_then_get_tool_recovers() -> None:
+    c = cell(
+        ObjectSpec("parcel", (0.10, 0.06, 0.04), (0.0, 0.0), mass=0.44),
+        robot=RobotConfig(tool_hold_torque=0.15),
+    )
+    runner = ActionRunner(c, STRATEGY_1)
+    out = runner.execute(
+        ActionRequest("push", tool="push_tool", point=(0.0, -0.03, 0.04), direction=(0.0, 1.0), distance=0.05)
+    )
+    assert (out.event, out.pathological) == ("tool_lost", "lost_tool"), out.final_state
+    again = runner.execute(ActionRequest("get_tool", tool="push_tool"))
+    assert again.event == "got_tool"
+    assert c.robot.tools.state["push_tool"].spares == c.config.robot.tool_spares - 1
+
+
+def test_no_spare_left_is_unable_to_get_tool() -> None:
+    c = cell(ObjectSpec("parcel", (0.10, 0.06, 0.04), (0.0, 0.0)), robot=RobotConfig(tool_spares=0))
+    c.robot.tools.unlock("suction")  # the rack's tool fell out and there is no spare
+    settle(c, 0.3)
+    out = ActionRunner(c, {}).execute(ActionRequest("get_tool", tool="suction"))
+    assert (out.event, out.pathological) == ("no_tool", "unable_to_get_tool")
+
+
+def test_object_dropped_over_the_tray() -> None:
+    c = cell(ObjectSpec("parcel", (0.10, 0.06, 0.05), (0.0, 0.0), mass=0.4))
+    runner = ActionRunner(c, replace(STRATEGY_1, grip_force=2.0))
+    out = pick(runner, c)
+    assert (out.event, out.pathological) == ("dropped", "lost_object_above_workspace"), out.final_state
+    settle(c)
+    assert c.objects_in_tray()

@@ -1,0 +1,63 @@
+"""Picks: a box by the gripper into the bin, weighed; a flat by suction; a porous flat leaks."""
+
+from __future__ import annotations
+
+import pytest
+
+from heapseg.actions import ActionRunner
+
+from ._cells import ObjectSpec, cell, in_bin, pick, settle
+
+
+def test_gripper_pick_box_weighs_it_and_drops_it_in_the_bin() -> None:
+    c = cell(ObjectSpec("parcel", (0.10, 0.06, 0.05), (0.05, 0.02), mass=0.3))
+    runner = ActionRunner(c, {})
+    out = pick(runner, c)
+    assert out.event == "picked" and out.pathological is None
+    assert out.measured["mass"] == pytest.approx(0.3, abs=0.03)
+    assert out.measured["width"] == pytest.approx(0.06, abs=0.005)
+    assert [s.primitive for s in out.steps][:3] == ["open", "move_to", "descend_until_contact"]
+    settle(c)
+    assert in_bin(c)
+
+
+def test_suction_picks_a_flat() -> None:
+    c = cell(ObjectSpec("flat", (0.20, 0.14, 0.004), (0.0, 0.05)))
+    runner = ActionRunner(c, {})
+    out = pick(runner, c, tool="suction", shape="flat")
+    assert out.event == "picked", out.final_state
+    assert out.measured["vacuum"] == c.config.robot.vacuum_sealed
+    assert out.measured["mass"] == pytest.approx(c.objects[0].mass, rel=0.15)
+    assert out.tool == "suction"
+    settle(c)
+    x, _y, _ = c.d.xpos[c.body_ids[0]]
+    assert abs(x - c.config.bin_centre[0]) < 0.13 and not c.objects_in_tray()
+
+
+def test_suction_on_a_porous_flat_leaks() -> None:
+    c = cell(ObjectSpec("flat", (0.20, 0.14, 0.004), (0.0, 0.05), porous=True))
+    out = pick(ActionRunner(c, {}), c, tool="suction", shape="flat")
+    assert (out.event, out.pathological) == ("leak", "unable_to_pick")
+    assert 0 < out.steps[-3].readings["vacuum"] < c.config.robot.vacuum_hold
+    assert c.objects_in_tray()
+
+
+def test_cavity_reads_an_intermediate_vacuum_and_holds() -> None:
+    c = cell(ObjectSpec("parcel", (0.12, 0.08, 0.05), (0.0, 0.0), cavity=True, mass=0.2))
+    out = pick(ActionRunner(c, {}), c, tool="suction")
+    assert out.event == "picked"
+    assert out.measured["vacuum"] == c.config.robot.vacuum_cavity
+
+
+def test_tool_change_back_to_the_gripper() -> None:
+    c = cell(
+        ObjectSpec("flat", (0.20, 0.14, 0.004), (-0.1, 0.05)),
+        ObjectSpec("parcel", (0.10, 0.06, 0.05), (0.12, -0.05), mass=0.2),
+    )
+    runner = ActionRunner(c, {})
+    assert pick(runner, c, 0, "suction", shape="flat").event == "picked"
+    out = pick(runner, c, 1, "gripper")
+    assert out.event == "picked" and out.tool == "gripper"
+    assert "release_tool" not in [s.primitive for s in out.steps]  # steps are primitives
+    settle(c)
+    assert not c.objects_in_tray()

@@ -1,0 +1,58 @@
+"""Push separates two touching boxes; shake moves a tube; look parks the arm out of view."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from heapseg.actions import ActionRunner
+from heapseg.control.model import ActionRequest
+
+from ._cells import ObjectSpec, cell
+
+
+@pytest.mark.parametrize("tool", ["gripper", "push_tool"])
+def test_push_separates_two_touching_boxes(tool: str) -> None:
+    c = cell(
+        ObjectSpec("parcel", (0.10, 0.06, 0.04), (-0.05, 0.0, 0.02), mass=0.15),
+        ObjectSpec("parcel", (0.10, 0.06, 0.04), (0.05, 0.0, 0.02), mass=0.15),
+    )
+    a0, b0 = c.d.xpos[c.body_ids[0]].copy(), c.d.xpos[c.body_ids[1]].copy()
+    req = ActionRequest("push", tool=tool, point=(0.08, -0.03, 0.04), direction=(0.0, 1.0), distance=0.06)
+    out = ActionRunner(c, {}).execute(req)
+    assert out.event == "pushed", (out.final_state, out.steps[-2:])
+    a1, b1 = c.d.xpos[c.body_ids[0]], c.d.xpos[c.body_ids[1]]
+    assert b1[1] - b0[1] > 0.035
+    assert np.linalg.norm(a1[:2] - a0[:2]) < 0.02
+    assert out.measured["pushed"] > 0.035
+    assert out.tool == tool if tool != "gripper" else out.tool == "gripper"
+
+
+def test_push_a_flat_by_suction_at_its_centroid() -> None:
+    c = cell(ObjectSpec("flat", (0.20, 0.14, 0.004), (0.0, 0.0)))
+    x0 = c.d.xpos[c.body_ids[0]].copy()
+    req = ActionRequest("push", tool="suction", point=(0.0, 0.0, 0.004), direction=(-1.0, 0.0), distance=0.05)
+    out = ActionRunner(c, {}).execute(req)
+    assert out.event == "pushed", out.final_state
+    assert x0[0] - c.d.xpos[c.body_ids[0]][0] > 0.035
+
+
+def test_shake_moves_a_tube() -> None:
+    c = cell(ObjectSpec("tube", (0.2, 0.05), (0.0, 0.0)))
+    p0 = c.d.xpos[c.body_ids[0]].copy()
+    out = ActionRunner(c, {}).execute(ActionRequest("shake", amplitude=0.015, frequency=4.0, duration=1.0))
+    assert out.event == "shaken"
+    assert np.linalg.norm(c.d.xpos[c.body_ids[0]][:2] - p0[:2]) > 0.005
+
+
+def test_look_parks_the_arm_out_of_view() -> None:
+    c = cell(ObjectSpec("parcel", (0.10, 0.06, 0.05), (0.0, 0.0)))
+    runner = ActionRunner(c, {})
+    runner.execute(ActionRequest("push", tool="gripper", point=(0.05, 0.0, 0.05), direction=(1.0, 0.0)))
+    out = runner.execute(ActionRequest("look"))
+    assert out.event == "parked"
+    from heapseg.actions.context import ActionContext
+    from heapseg.actions.params import ActionParams
+    from heapseg.actions.scene import in_view
+
+    assert not in_view(ActionContext(c, ActionParams()))

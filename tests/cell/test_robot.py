@@ -1,0 +1,43 @@
+"""The robot in the cell: parked out of the way, invisible to the range sensor, sensors reading at rest."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from heapseg.cell.cell import Cell
+from heapseg.cell.config import CellConfig, SensorConfig
+from heapseg.cell.robot import FINGER_TIP
+from heapseg.cell.tools import TOOLS, rack_pose
+from heapseg.scene.spec import ObjectSpec, RandomSpec, SceneSpec
+
+RAYCAST = CellConfig(sensor=SensorConfig(backend="raycast"))
+
+
+def test_parked_robot_reads_its_own_weight_and_is_open() -> None:
+    c = Cell(SceneSpec("t", objects=(ObjectSpec("parcel", (0.1, 0.06, 0.05), (0.0, 0.0)),)), RAYCAST)
+    r = c.robot.readings()
+    assert r["wrist_force"] == pytest.approx(c.robot.bare_force[2], rel=0.01)
+    assert r["opening"] == pytest.approx(c.config.robot.max_opening, abs=1e-3)
+    assert np.allclose(c.robot.wrist_pos(), c.config.robot.home, atol=2e-3)
+    for tool in TOOLS:
+        assert np.allclose(c.d.xpos[c.robot.tools.body[tool]], rack_pose(c.config, tool), atol=2e-3)
+
+
+def test_range_sensor_does_not_see_the_robot_over_the_tray() -> None:
+    c = Cell(SceneSpec("t"), RAYCAST)
+    before = c.sensor.clean(c.d)
+    c.robot.set_target(np.array([0.0, 0.0, FINGER_TIP + 0.05]), 0.0)
+    for _ in range(300):
+        import mujoco
+
+        mujoco.mj_step(c.m, c.d)
+    assert abs(c.robot.wrist_pos()[2] - (FINGER_TIP + 0.05)) < 0.01
+    assert np.allclose(c.sensor.clean(c.d), before, atol=1e-4)
+
+
+def test_random_heap_settles_with_the_robot_parked() -> None:
+    c = Cell(SceneSpec("t", random=RandomSpec(count=8, seed=3)), RAYCAST)
+    assert c.settle_report.at_rest
+    assert len(c.objects_in_tray()) == 8
+    assert np.allclose(c.robot.wrist_pos(), c.config.robot.home, atol=2e-3)
