@@ -1,0 +1,7 @@
+"""Episodes: a cell and an automaton, stepped transition by transition until the goal, a fatal state or
+the action budget; every step is recorded and can be explained."""
+
+from heapseg.episode.record import StepRecord
+from heapseg.episode.runner import Episode
+
+__all__ = ["Episode", "StepRecord"]

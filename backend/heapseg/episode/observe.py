@@ -1,0 +1,38 @@
+"""From a Look to the automaton's Observation: regions with the attributes the guards and rules read."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from heapseg.control.model import Observation, RegionInfo
+from heapseg.perception.graphops import top_most
+from heapseg.perception.look import LookResult
+
+MAX_JAW_OPENING = 0.12
+"""m: a box or tube narrower than this across fits between the open jaws; flats are taken by suction."""
+
+
+def region_infos(look: LookResult) -> tuple[RegionInfo, ...]:
+    top = set(top_most(look.graph))
+    out = []
+    for r in look.regions:
+        shape = str(r.shape)
+        covered = look.graph.in_degree(r.id) > 0
+        graspable = shape == "flat" or min(r.size[0], r.size[1]) <= MAX_JAW_OPENING
+        out.append(RegionInfo(
+            id=r.id, shape=shape, centroid=tuple(r.centroid), size=tuple(r.size), yaw_deg=r.yaw_deg,
+            normal=tuple(r.normal), topmost=r.id in top, partially_visible=covered, graspable=graspable,
+        ))
+    return tuple(out)
+
+
+def observation(look: LookResult, outcome: str = "none", sensors: Mapping[str, float] | None = None,
+                tool: str = "none") -> Observation:
+    return Observation(
+        scene=look.state.value,
+        regions=region_infos(look),
+        edges=tuple((int(u), int(v)) for u, v in look.graph.edges),
+        outcome=outcome,
+        sensors=dict(sensors or {}),
+        tool=tool,
+    )

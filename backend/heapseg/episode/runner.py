@@ -1,0 +1,290 @@
+"""The episode runner: look, decide, act, look again, until the goal, a fatal state or the budget.
+
+A step is one automaton transition. Its next state is the scene state of the Look after the action, or the
+pathological state the action's sensors reported (never simulation truth). The run is deterministic for a
+given scene, strategy and seed.
+"""
+
+from __future__ import annotations
+
+import copy
+import time
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from heapseg.actions.outcome import ActionOutcome
+from heapseg.cell.cell import Cell
+from heapseg.cell.config import CellConfig
+from heapseg.cell.physics import wake_all
+from heapseg.control.engine import Engine
+from heapseg.control.model import ActionRequest, Decision, Observation, Strategy
+from heapseg.episode.execute import Executor
+from heapseg.episode.observe import observation
+from heapseg.episode.record import StepRecord
+from heapseg.perception.image import RangeImage
+from heapseg.perception.look import LookResult, perceive
+from heapseg.scene.spec import SceneSpec
+
+TOOL_CHANGES = ("get_tool", "release_tool")
+
+
+@dataclass
+class Tally:
+    """Running counts for the summary."""
+
+    actions: Counter[str] = field(default_factory=Counter)
+    pathological: Counter[str] = field(default_factory=Counter)
+    states: Counter[str] = field(default_factory=Counter)
+    scene_states: Counter[str] = field(default_factory=Counter)
+    removed: int = 0
+    lost: int = 0
+    tool_losses: int = 0
+    pick_attempts: int = 0
+    picks_ok: int = 0
+    failed_streak: int = 0
+    max_failed_streak: int = 0
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """Everything needed to return to a step and go on from there (a fork)."""
+
+    step: int
+    physics: np.ndarray
+    engine: dict[str, Any]
+    executor: dict[str, Any]
+    rng: dict[str, Any]
+    look: LookResult | None
+    image: RangeImage | None
+    obs: Observation
+    tally: Tally
+    done: bool
+    end_reason: str
+    sim_time: float
+
+
+class Episode:
+    """One cell, one automaton. `step()` fires one transition; `run()` goes to the end."""
+
+    def __init__(self, scene: SceneSpec, strategy: Strategy, seed: int = 0, config: CellConfig | None = None,
+                 max_actions: int | None = None) -> None:
+        self.scene = scene
+        self.strategy = strategy
+        self.seed = seed
+        self.cell = Cell(scene, config=config, seed=seed)
+        self.engine = Engine(strategy, seed=seed)
+        self.executor = Executor(self.cell, strategy.params)
+        self.max_actions = max_actions
+        self.look: LookResult | None = None
+        self.image: RangeImage | None = None
+        self.obs = Observation.initial()
+        self.history: list[StepRecord] = []
+        self.tally = Tally()
+        self.done = False
+        self.end_reason = ""
+        self._pending_strategy: Strategy | None = None
+        self._wall = 0.0
+        self._sim_start = self.cell.d.time
+        self.tally.states[self.engine.state] += 1
+
+    def close(self) -> None:
+        self.cell.close()
+
+    def __enter__(self) -> Episode:
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        self.close()
+
+    # ------------------------------------------------------------------ stepping
+
+    def take_look(self) -> LookResult:
+        """Park the arm out of view, take a range image and perceive it."""
+        self.executor.park()
+        self.image = self.cell.sense()
+        self.look = perceive(self.image)
+        return self.look
+
+    def step(self) -> StepRecord:
+        """Fire one transition of the automaton."""
+        if self.done:
+            raise RuntimeError(f"the episode is over: {self.end_reason}")
+        t0 = time.perf_counter()
+        state_before = self.engine.state
+        decision = self.engine.decide(self.obs)
+        record = self._execute(decision, state_before)
+        self._wall += time.perf_counter() - t0
+        return record
+
+    def manual(self, request: ActionRequest) -> StepRecord:
+        """An intervention while paused: the user's action, executed and looked at, outside the automaton."""
+        t0 = time.perf_counter()
+        decision = Decision(self.engine.step, self.engine.state, None, request, {}, (), "manual",
+                            "manual action by the user")
+        outcome = self.executor.execute(request, self.look)
+        look = self.take_look()
+        self.obs = observation(look, outcome.event, outcome.readings, outcome.tool)
+        self._count(request, outcome)
+        record = StepRecord(len(self.history), self.engine.state, decision, request, outcome, look,
+                            self.engine.state, outcome.pathological, True, dict(outcome.readings),
+                            self.cell.d.time - self._sim_start, (time.perf_counter() - t0) * 1e3)
+        self.history.append(record)
+        return record
+
+    def _execute(self, decision: Decision, state_before: str) -> StepRecord:
+        req = decision.request
+        t0 = time.perf_counter()
+        outcome: ActionOutcome | None = None
+        pathological: str | None = None
+        if req.kind == "stop":
+            next_state = self._stopped_state()
+            look = self.look
+        else:
+            if req.kind != "look":
+                outcome = self.executor.execute(req, self.look)
+                self._count(req, outcome)
+                pathological = outcome.pathological
+            self.tally.actions["look"] += 1
+            look = self.take_look()
+            next_state = look.state.value
+            if pathological is not None:
+                next_state = pathological if pathological in self.strategy.states else next_state
+            if outcome is not None:
+                self.obs = observation(look, outcome.event, outcome.readings, outcome.tool)
+            else:
+                self.obs = observation(look, "looked", self.executor.readings(), self.executor.tool)
+            self.tally.scene_states[look.state.value] += 1
+        expected = self.engine.advance(decision, next_state, self.obs)
+        self.tally.states[next_state] += 1
+        if pathological:
+            self.tally.pathological[pathological] += 1
+        sensors = dict(outcome.readings) if outcome else self.executor.readings()
+        record = StepRecord(len(self.history), state_before, decision, req, outcome, look, next_state,
+                            pathological, expected, sensors, self.cell.d.time - self._sim_start,
+                            (time.perf_counter() - t0) * 1e3)
+        self.history.append(record)
+        self._check_end(decision)
+        if self._pending_strategy is not None and req.kind != "stop":
+            self._swap_strategy()
+        return record
+
+    def _count(self, req: ActionRequest, outcome: ActionOutcome) -> None:
+        t = self.tally
+        kind = "tool_change" if req.kind in TOOL_CHANGES else req.kind
+        t.actions[kind] += 1
+        t.actions["tool_change"] += outcome.measured.get("tool_changes", 0) if outcome.measured else 0
+        if req.kind == "pick":
+            t.pick_attempts += 1
+            if outcome.event == "picked":
+                t.picks_ok += 1
+        if outcome.event == "picked":
+            t.removed += 1
+        if outcome.pathological in ("lost_object_away_from_workspace", "tool_and_object_lost"):
+            t.lost += 1
+        if outcome.pathological in ("lost_tool", "tool_and_object_lost"):
+            t.tool_losses += 1
+        t.failed_streak = t.failed_streak + 1 if outcome.pathological else 0
+        t.max_failed_streak = max(t.max_failed_streak, t.failed_streak)
+
+    def _stopped_state(self) -> str:
+        for name, s in self.strategy.states.items():
+            if s.kind == "stopped":
+                return name
+        return "STOPPED"
+
+    def _check_end(self, decision: Decision) -> None:
+        s = self.strategy
+        if decision.request.kind == "stop" or s.is_terminal(self.engine.state):
+            self.done = True
+            if decision.state == s.goal:
+                self.end_reason = f"goal {s.goal} reached"
+            elif decision.transition is None:
+                self.end_reason = f"stuck in {decision.state}: {decision.reason}"
+            else:
+                note = decision.transition.note or decision.transition.label
+                self.end_reason = f"stopped in {decision.state} by transition {decision.transition.index} ({note})"
+        elif self.max_actions is not None and self.engine.counters["actions"] >= self.max_actions:
+            self.done = True
+            self.end_reason = f"action budget of {self.max_actions} spent in {self.engine.state}"
+
+    # ------------------------------------------------------------------ runs
+
+    def run(self, max_steps: int = 10_000) -> dict[str, Any]:
+        while not self.done and len(self.history) < max_steps:
+            self.step()
+        return self.summary()
+
+    @property
+    def converged(self) -> bool:
+        return self.done and self.end_reason.startswith("goal")
+
+    def summary(self) -> dict[str, Any]:
+        t = self.tally
+        truth_removed = sum(1 for s in self.executor.binned_objects())
+        return {
+            "scene": self.scene.name,
+            "strategy": self.strategy.name,
+            "seed": self.seed,
+            "converged": self.converged,
+            "final_state": self.engine.state,
+            "last_scene_state": self.look.state.value if self.look else None,
+            "why": self.end_reason or "still running",
+            "actions": {k: int(t.actions.get(k, 0)) for k in ("look", "pick", "push", "shake", "tool_change")},
+            "objects": len(self.cell.objects),
+            "objects_removed": t.removed,
+            "objects_lost": t.lost,
+            "tool_losses": t.tool_losses,
+            "pathological": dict(sorted(t.pathological.items())),
+            "states_visited": dict(sorted(t.states.items())),
+            "scene_states_seen": dict(sorted(t.scene_states.items())),
+            "pick_attempts": t.pick_attempts,
+            "picks_succeeded": t.picks_ok,
+            "max_consecutive_failures": t.max_failed_streak,
+            "steps": len(self.history),
+            "sim_seconds": round(self.cell.d.time - self._sim_start, 3),
+            "wall_seconds": round(self._wall, 3),
+            "truth": {"objects_in_bin": truth_removed, "objects_in_tray": len(self.cell.objects_in_tray())},
+        }
+
+    # ------------------------------------------------------------------ timeline
+
+    def snapshot(self) -> Snapshot:
+        m, d = self.cell.m, self.cell.d
+        spec = int(mujoco.mjtState.mjSTATE_INTEGRATION)
+        physics = np.empty(mujoco.mj_stateSize(m, spec))
+        mujoco.mj_getState(m, d, physics, spec)
+        return Snapshot(len(self.history), physics, self.engine.snapshot(), self.executor.snapshot(),
+                        copy.deepcopy(self.cell.rng.bit_generator.state), self.look, self.image, self.obs,
+                        copy.deepcopy(self.tally), self.done, self.end_reason, d.time)
+
+    def restore(self, snap: Snapshot) -> None:
+        """Return to `snap`; the steps after it are dropped, so the run goes on from there (a fork)."""
+        m, d = self.cell.m, self.cell.d
+        mujoco.mj_setState(m, d, snap.physics, int(mujoco.mjtState.mjSTATE_INTEGRATION))
+        mujoco.mj_forward(m, d)
+        wake_all(m, d)
+        self.engine.restore(snap.engine)
+        self.executor.restore(snap.executor)
+        self.cell.rng.bit_generator.state = copy.deepcopy(snap.rng)
+        self.look, self.image, self.obs = snap.look, snap.image, snap.obs
+        self.tally = copy.deepcopy(snap.tally)
+        self.done, self.end_reason = snap.done, snap.end_reason
+        del self.history[snap.step:]
+
+    def set_strategy(self, strategy: Strategy) -> None:
+        """Swap the strategy in at the next Look (the automaton restarts from its initial state)."""
+        self._pending_strategy = strategy
+        if self.engine.state == self.strategy.initial and not self.history:
+            self._swap_strategy()
+
+    def _swap_strategy(self) -> None:
+        assert self._pending_strategy is not None
+        new = self._pending_strategy
+        self._pending_strategy = None
+        self.strategy = new
+        self.engine = Engine(new, seed=self.seed)
+        self.executor.set_params(new.params)
