@@ -56,3 +56,14 @@ def test_vertices_carry_the_region_fields() -> None:
     (rid,) = res.graph.nodes
     data = res.graph.nodes[rid]
     assert data["shape"] is Shape.BOX and data["region"] == res.regions[0] and data["pixels"] > 100
+
+
+def test_boxes_side_by_side_with_a_visible_gap_are_not_on_top_of_each_other() -> None:
+    """The tray shows between them (near the nadir, where the taller one hides no gap): a wall goes down."""
+    for gap in (0.002, 0.004):
+        objs = [
+            Box.resting(-0.04 - gap / 2, 0, (0.08, 0.06, 0.06)),
+            Box.resting(0.04 + gap / 2, 0, (0.08, 0.06, 0.03)),
+        ]
+        res = perceive(render(objs, noise=NOISE))
+        assert len(res.regions) == 2 and res.state is SceneState.DISPERSED

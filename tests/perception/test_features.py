@@ -132,3 +132,55 @@ def test_classify_thresholds() -> None:
     assert classify(50.0, 0.01, 0.03, p) is Shape.BOX  # too narrow for curvature to mean anything
     assert classify(0.0, 0.1, 0.004, p) is Shape.FLAT
     assert classify(0.0, 0.1, 0.04, p) is Shape.BOX
+
+
+def test_classify_curvature_threshold_grows_as_the_region_narrows() -> None:
+    p = LookParams()
+    assert classify(30.0, 0.017, 0.03, p) is Shape.TUBE  # needs 12 * (24 / 17)^2 = 24 1/m
+    assert classify(20.0, 0.017, 0.03, p) is Shape.BOX
+    assert classify(100.0, 0.011, 0.03, p) is Shape.BOX  # under six pixels: never a tube
+
+
+def test_classify_a_surface_larger_than_any_parcel_face_is_flat_only_in_a_heap() -> None:
+    p = LookParams()
+    assert classify(0.0, 0.13, 0.05, p, 0.2, in_heap=True) is Shape.FLAT
+    assert classify(0.0, 0.13, 0.05, p, 0.2, in_heap=False) is Shape.BOX  # the paper's flat over a box
+    assert classify(0.0, 0.1, 0.05, p, 0.14, in_heap=True) is Shape.BOX
+
+
+def test_a_plate_too_large_for_a_parcel_standing_high_on_the_heap_is_flat() -> None:
+    """It stands 2.4 cm above the box peeking out from under it, but no parcel face is 22 x 15 cm."""
+    objs = [
+        Box.resting(0, 0, (0.1, 0.08, 0.05)),
+        Box.resting(0.1, 0.0, (0.08, 0.06, 0.03)),
+        plate(0.0, 0, (0.22, 0.15, 0.004), 0, 0.05),
+    ]
+    res = perceive(render(objs, noise=NOISE))
+    big = max(res.regions, key=lambda r: r.pixels)
+    assert big.size[2] > 0.02 and big.shape is Shape.FLAT
+    assert sorted(r.shape.value for r in res.regions) == ["box", "flat"]
+
+
+def test_fragments_of_a_plate_cut_by_a_box_across_it_share_the_plate_shape() -> None:
+    """Each half of the plate alone would pass for a box top 5 cm up; together they are too large for one."""
+    objs = [
+        Box.resting(-0.05, 0, (0.06, 0.06, 0.05)),
+        Box.resting(0.05, 0.0, (0.06, 0.06, 0.05)),
+        plate(0, 0, (0.2, 0.1, 0.004), 0, 0.05),
+        Box.resting(0, 0, (0.04, 0.14, 0.04), 0, 0.054),
+    ]
+    res = perceive(render(objs, noise=NOISE))
+    halves = [r for r in res.regions if abs(r.top_z - 0.054) < 0.002]
+    assert len(halves) == 2
+    assert all(r.size[0] < 0.12 and r.size[2] > 0.04 and r.shape is Shape.FLAT for r in halves)
+    top = next(r for r in res.regions if r.top_z > 0.09)
+    assert top.shape is Shape.BOX
+
+
+def test_a_tube_lying_against_a_box_does_not_make_it_thin() -> None:
+    """The box top is a few mm above the tube's silhouette beside it: not a plate's thickness."""
+    res = perceive(
+        render([Box.resting(0, 0, (0.1, 0.08, 0.04)), Cylinder.lying(0, 0.062, 0.022, 0.2)], noise=NOISE)
+    )
+    box = next(r for r in res.regions if r.curvature < 5.0)
+    assert box.shape is Shape.BOX and abs(box.size[2] - 0.04) < 0.003

@@ -6,7 +6,10 @@ pixels wide. At each pair of border pixels the two surfaces are compared pointwi
 plane is followed (a short way) to the other side's seed, and the step is the smaller vertical gap between
 the two planes at the two ends, or zero where the planes cross in between. So a crease or a tilted plane
 shows no step, while an occluding surface, which hovers over the one below all along the gap, shows its
-height.
+height. Where the gap between two surfaces dips below both (the tray, or the bottom of a crevice, shows
+between them), the higher one's wall goes down past the lower surface: they stand side by side, and
+neither is on top (`BorderEvidence.above`). Touching flush, or with the gap hidden behind the taller one's
+top edge (off-nadir), side by side looks like an overhang to a range image, and stays an edge.
 """
 
 from __future__ import annotations
@@ -59,17 +62,24 @@ class BorderEvidence:
     down_median: F64
     up_mean: F64
     down_mean: F64
+    trough: I64
+    """Border points where the gap between the two surfaces dips below both (see `border_evidence`)."""
     tray: int
 
     def __len__(self) -> int:
         return len(self.a)
 
-    def above(self, min_points: int, min_fraction: float) -> Steps:
-        """The relations "upper is higher than lower" with enough support; both ways where both hold."""
-        frac_up = self.up / np.maximum(self.count, 1)
-        frac_down = self.down / np.maximum(self.count, 1)
-        fw = (self.up >= min_points) & (frac_up >= min_fraction)
-        bw = (self.down >= min_points) & (frac_down >= min_fraction)
+    def above(self, min_points: int, min_fraction: float, side_fraction: float = 1.0) -> Steps:
+        """The relations "upper is higher than lower" with enough support; both ways where both hold.
+
+        Pairs whose border dips below both sides over at least `side_fraction` of its points stand side by
+        side (the higher one's wall goes down past the lower surface) and are not related.
+        """
+        n = np.maximum(self.count, 1)
+        frac_up, frac_down = self.up / n, self.down / n
+        apart = (self.trough / n >= side_fraction) & (self.a != self.tray) & (self.b != self.tray)
+        fw = (self.up >= min_points) & (frac_up >= min_fraction) & ~apart
+        bw = (self.down >= min_points) & (frac_down >= min_fraction) & ~apart
         return Steps(
             np.r_[self.a[fw], self.b[bw]],
             np.r_[self.b[fw], self.a[bw]],
@@ -151,18 +161,24 @@ def border_evidence(surface: Surface, vor: Voronoi, params: LookParams) -> Borde
     swap = lp > lq
     a, b = np.where(swap, lq, lp), np.where(swap, lp, lq)
     step = np.where(swap, -step, step)
-    return _aggregate(a, b, step, params.on_top_step_m, vor.tray)
+    # Side by side: the gap between the two surfaces (the two border pixels, half-way between the seeds)
+    # dips below both by more than `side_gap_m`. Where one surface lies over the other, the gap shows one of
+    # the two (the upper's edge, or the lower going on under it), never something deeper than both.
+    zs, valid = surface.z.ravel(), surface.valid.ravel()
+    floor = np.minimum(zs[sp], zs[sq]) - params.side_gap_m
+    trough = (valid[p] & (zs[p] < floor)) | (valid[q] & (zs[q] < floor))
+    return _aggregate(a, b, step, trough, params.on_top_step_m, vor.tray)
 
 
-def _aggregate(a: I64, b: I64, step: F64, t: float, tray: int) -> BorderEvidence:
+def _aggregate(a: I64, b: I64, step: F64, trough: NDArray[np.bool_], t: float, tray: int) -> BorderEvidence:
     """Per (a, b) group: counts, medians and means of the steps beyond +-t, by one sort and no loop."""
     if len(a) == 0:
         e = np.zeros(0, np.int64)
         z = np.zeros(0)
-        return BorderEvidence(e, e, e, e, e, z, z, z, z, tray)
+        return BorderEvidence(e, e, e, e, e, z, z, z, z, e, tray)
     key = a * (tray + 2) + b
     order = np.lexsort((step, key))
-    key, step = key[order], step[order]
+    key, step, trough = key[order], step[order], trough[order]
     starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
     ends = np.r_[starts[1:], len(key)]
     group = np.repeat(np.arange(len(starts)), ends - starts)
@@ -176,7 +192,10 @@ def _aggregate(a: I64, b: I64, step: F64, t: float, tray: int) -> BorderEvidence
     )
     gk = key[starts]
     a_g, b_g = gk // (tray + 2), gk % (tray + 2)
-    return BorderEvidence(a_g, b_g, ends - starts, up, down, up_med, down_med, up_mean, down_mean, tray)
+    troughs = np.bincount(group, trough, minlength=len(starts)).astype(np.int64)
+    return BorderEvidence(
+        a_g, b_g, ends - starts, up, down, up_med, down_med, up_mean, down_mean, troughs, tray
+    )
 
 
 def reclaim(surface: Surface, seg: Segmentation, vor: Voronoi, params: LookParams) -> Labels:

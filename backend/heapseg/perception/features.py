@@ -1,8 +1,11 @@
 """Per-region measurements (the paper's X Y Z, O A T, L W H, C) and the generic shape class.
 
 A region is a visible surface, not an object: its size is the smallest box bounding what is seen, and its
-height H is how far it stands above what it borders below. A plate that hides a smaller box with only the
-tray around it therefore measures as a tall box, the deliberate failure of vision the paper names.
+height H is how far it stands above what it borders below (a thin step counting only where the region could
+lie on that surface). A plate that hides a smaller box with only the tray around it therefore measures as
+a tall box, the deliberate failure of vision the paper names. Within a heap, a region too large in plan
+for any parcel face is a flat however high it stands, and coplanar fragments of one plate cut apart by an
+object across it share the plate's extent and thinnest step.
 """
 
 from __future__ import annotations
@@ -155,13 +158,79 @@ def _yaw(angle_deg: float, w: float, h: float) -> float:
     return 90.0 if yaw == -90.0 else yaw
 
 
-def classify(curvature: float, width: float, height: float, params: LookParams) -> Shape:
-    """Tube when strongly curved (and wide enough to measure curvature), flat when thin, else box."""
-    if curvature >= params.tube_min_curvature and width >= params.tube_min_width_m:
-        return Shape.TUBE
+def classify(
+    curvature: float,
+    width: float,
+    height: float,
+    params: LookParams,
+    length: float = 0.0,
+    in_heap: bool = False,
+) -> Shape:
+    """The paper's generic shape from C, L, W and H.
+
+    Tube when strongly curved for its width (see `LookParams.tube_min_width_m`: the noise of a fitted
+    curvature grows as 1 / W^2); otherwise flat when thin (H under `flat_max_height_m`); else box, unless
+    the region is larger in plan than any parcel face and is `in_heap`, on top of or under some other
+    visible region: a plate lying high on the heap measures a tall H (the step down to whatever is beside
+    or under it), but no box top is that big. A region with only the tray around it is the top of one
+    object standing on the tray, as far as vision can tell, and that object is a box as big as the region:
+    the paper's flat totally hiding a smaller box, which vision alone gets wrong (and must, for the contact
+    sensors to have something to correct). `length` and `width` may be those of the whole surface a region
+    is a fragment of.
+    """
+    if width >= params.tube_min_fit_width_m:
+        needed = params.tube_min_curvature * max(1.0, (params.tube_min_width_m / width) ** 2)
+        if curvature >= needed:
+            return Shape.TUBE
     if height < params.flat_max_height_m:
         return Shape.FLAT
+    if in_heap and (length > params.box_max_length_m or width > params.box_max_width_m):
+        return Shape.FLAT
     return Shape.BOX
+
+
+def surface_groups(
+    ids: list[int],
+    centroid: NDArray[np.float64],
+    normal: NDArray[np.float64],
+    steps: Steps,
+    params: LookParams,
+) -> NDArray[np.intp]:
+    """Group index per region (in `ids` order): fragments of one planar surface split by an occluder.
+
+    An object lying across a plate cuts the plate's visible surface into several regions. Two regions are
+    taken as one surface when some region lies on top of both (it is the occluder) and they are coplanar:
+    normals within `coplanar_deg` and each centroid within `coplanar_m` of the other's plane. Side-by-side
+    boxes of equal height under one plate would pass too; their union is still measured, so that is a
+    (rare) way to call two box tops a flat.
+    """
+    n = len(ids)
+    parent = np.arange(n)
+    index = {rid: k for k, rid in enumerate(ids)}
+
+    def find(k: int) -> int:
+        while parent[k] != k:
+            parent[k] = parent[parent[k]]
+            k = int(parent[k])
+        return k
+
+    under: dict[int, list[int]] = {}
+    for up, low in zip(steps.upper.tolist(), steps.lower.tolist(), strict=True):
+        if up in index and low in index:
+            under.setdefault(up, []).append(index[low])
+    cos_max = np.cos(np.radians(params.coplanar_deg))
+    for lows in under.values():
+        for i, a in enumerate(lows):
+            for b in lows[i + 1 :]:
+                if find(a) == find(b) or float(normal[a] @ normal[b]) < cos_max:
+                    continue
+                d = centroid[b] - centroid[a]
+                if (
+                    abs(float(normal[a] @ d)) <= params.coplanar_m
+                    and abs(float(normal[b] @ d)) <= params.coplanar_m
+                ):
+                    parent[find(a)] = find(b)
+    return np.array([find(k) for k in range(n)], dtype=np.intp)
 
 
 _CENTROID_POINTS = 400
@@ -203,6 +272,37 @@ def _group(labels: Labels, mask: NDArray[np.bool_]) -> tuple[NDArray[np.intp], N
     lab = flat[idx]
     key = lab.astype(np.uint8 if labels.max() < 256 else np.uint16)
     return idx[np.argsort(key, kind="stable")], np.bincount(lab, minlength=int(labels.max()) + 1)
+
+
+def _support_heights(
+    ids: NDArray[np.intp], fits: _Fits, steps: Steps, params: LookParams
+) -> dict[int, float]:
+    """H per region: the smallest median step down to a neighbour it may stand on.
+
+    A step of a plate's thickness (under `flat_max_height_m`) is evidence of a plate only where the plate
+    could rest on the lower surface: that surface goes on under it, so it is nearly parallel (within
+    `rest_max_deg`) and not strongly curved. Otherwise the thin step is something leaning against the
+    region's wall or meeting it at a crease (a tube beside a box, a box's own side face, a plate propped on
+    its top edge) and says nothing about the region's thickness. A thin step down to the tray always counts:
+    nothing leans on the tray from beside a region, so it is a plate's edge lying on it, even a propped one.
+    """
+    index = {rid: k for k, rid in enumerate(ids.tolist())}
+    cos_rest = np.cos(np.radians(params.rest_max_deg))
+    support: dict[int, float] = {}
+    for up, low, med in zip(
+        steps.upper.tolist(), steps.lower.tolist(), steps.median_step.tolist(), strict=True
+    ):
+        if up not in index:
+            continue
+        if med < params.flat_max_height_m and low in index:
+            k, j = index[up], index[low]
+            if (
+                abs(float(fits.normal[k] @ fits.normal[j])) < cos_rest
+                or fits.curvature[j] >= params.tube_min_curvature
+            ):
+                continue
+        support[up] = min(support.get(up, np.inf), med)
+    return support
 
 
 def measure_regions(
@@ -253,20 +353,49 @@ def measure_regions(
     z_sorted = pts[np.lexsort((pts[:, 2], group)), 2]
     top = z_sorted[sub_starts[:-1] + (0.95 * (sub_counts - 1)).astype(np.intp)]
     bxy = np.stack([bx, by], axis=1)
-    support: dict[int, float] = {}
-    for up, med in zip(steps.upper.tolist(), steps.median_step.tolist(), strict=True):
-        support[up] = min(support.get(up, np.inf), med)
+    support = _support_heights(ids, fits, steps, params)
     rects = [cv2.minAreaRect(bxy[bstarts[rid] : bstarts[rid + 1]]) for rid in ids.tolist()]
+    heights = [min(support.get(rid, np.inf), float(top[k]) - surface_z) for k, rid in enumerate(ids.tolist())]
+    # Shape evidence of the whole surface each region is a fragment of: its extent and its thinnest step.
+    group = surface_groups(ids.tolist(), centroid, fits.normal, steps, params)
+    index = set(ids.tolist())
+    # Regions with an On-Top-Of relation to another region, either way: part of a heap.
+    in_heap = {
+        r
+        for up, low in zip(steps.upper.tolist(), steps.lower.tolist(), strict=True)
+        if up in index and low in index
+        for r in (up, low)
+    }
+    extent: dict[int, tuple[float, float, float, bool]] = {}
+    for gk in np.unique(group).tolist():
+        members = np.flatnonzero(group == gk)
+        if len(members) == 1:
+            (_, (rw, rh), _), k = rects[members[0]], int(members[0])
+            extent[gk] = (max(rw, rh) + pix[k], min(rw, rh) + pix[k], heights[k], ids[k] in in_heap)
+            continue
+        pts_g = np.concatenate([bxy[bstarts[ids[k]] : bstarts[ids[k] + 1]] for k in members.tolist()])
+        _, (rw, rh), _ = cv2.minAreaRect(pts_g)
+        p = float(pix[members].mean())
+        extent[gk] = (
+            max(rw, rh) + p,
+            min(rw, rh) + p,
+            min(heights[k] for k in members.tolist()),
+            any(ids[k] in in_heap for k in members.tolist()),
+        )
     out = []
     for k, (rid, (_, (rw, rh), ang)) in enumerate(zip(ids.tolist(), rects, strict=True)):
         length, width = max(rw, rh) + pix[k], min(rw, rh) + pix[k]
-        height = min(support.get(rid, np.inf), float(top[k]) - surface_z)
+        height = heights[k]
         curv = float(fits.curvature[k])
         cen, nor = centroid[k].tolist(), fits.normal[k].tolist()
+        g_len, g_wid, g_h, g_heap = extent[int(group[k])]
+        shape = classify(curv, width, height, params)
+        if shape is not Shape.TUBE:
+            shape = classify(0.0, g_wid, g_h, params, g_len, g_heap)
         out.append(
             Region(
                 id=rid,
-                shape=classify(curv, width, height, params),
+                shape=shape,
                 centroid=(cen[0], cen[1], cen[2]),
                 normal=(nor[0], nor[1], nor[2]),
                 size=(float(length), float(width), float(height)),

@@ -67,7 +67,9 @@ def perceive(image: RangeImage, params: LookParams = DEFAULT_PARAMS) -> LookResu
     seg = segment(surface, params)
     vor = voronoi(surface, seg)
     s = surface.scale
-    steps = border_evidence(surface, vor, params).above(params.on_top_min_px * s, params.on_top_min_fraction)
+    steps = border_evidence(surface, vor, params).above(
+        params.on_top_min_px * s, params.on_top_min_fraction, params.side_min_fraction
+    )
     labels = reclaim(surface, seg, vor, params)
     regions = measure_regions(surface, labels, seg.count, steps, image.workspace.surface_z, params)
     graph = on_top_of(regions, steps, surface.gsd)

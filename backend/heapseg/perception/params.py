@@ -44,6 +44,11 @@ class LookParams:
     """... over at least this share of the shared border's points."""
     on_top_min_px: int = 4
     """... and over at least this many border points (at 320x240; scaled with width)."""
+    side_gap_m: float = 0.006
+    """Between two surfaces side by side the gap shows something lower than both (the tray, or the bottom of a
+    crevice) by more than this: the higher one's wall goes down past the lower surface."""
+    side_min_fraction: float = 0.3
+    """... over at least this share of their border points, and then neither is on top of the other."""
     normal_fit_points: int = 80
     """About this many (lattice) points nearest the centroid make the plane fit of the normal."""
     max_fit_points: int = 150
@@ -51,9 +56,24 @@ class LookParams:
     tube_min_curvature: float = 12.0
     """Maximum curvature (1/m) above which a region is a tube: a radius under about 8 cm."""
     tube_min_width_m: float = 0.024
-    """... and at least this wide, since the curvature of a narrow region is mostly noise."""
+    """... when at least this wide. The curvature of a quadric fitted across a width W has a noise of about
+    sigma / W^2, so a narrower region must be more strongly curved: at W the threshold is
+    tube_min_curvature * (tube_min_width_m / W)^2."""
+    tube_min_fit_width_m: float = 0.012
+    """Below this width (about six pixels) curvature is never trusted."""
     flat_max_height_m: float = 0.009
     """A region standing less than this above its support is a flat."""
+    rest_max_deg: float = 20.0
+    """A thin step counts as a plate's thickness only over a surface within this angle of parallel to it
+    (a plate lying on something follows it)."""
+    box_max_length_m: float = 0.165
+    box_max_width_m: float = 0.12
+    """No face of a parcel is longer or wider than these (the mail stream's parcels are at most 15 x 11 cm
+    in plan, plus a pixel of measurement): a planar surface seen larger is a flat, however high it stands."""
+    coplanar_deg: float = 4.0
+    coplanar_m: float = 0.003
+    """Two regions under one occluder are fragments of one surface when their normals agree within
+    `coplanar_deg` and each centroid lies within `coplanar_m` of the other's plane."""
 
     def scale(self, width: int) -> int:
         """The integer pixel scale of an image `width` wide relative to the reference sensor."""
