@@ -48,8 +48,6 @@ class Cell:
         self.d = mujoco.MjData(self.m)
         self.body_ids = [mujoco.mj_name2id(self.m, mujoco.mjtObj.mjOBJ_BODY, e.body) for e in self.objects]
         self.geom_to_object = self._geom_to_object()
-        for b in self.body_ids:
-            self.m.body_gravcomp[b] = 1.0
         self.robot = Robot(self.m, self.d, self.config, self.objects)
         mujoco.mj_forward(self.m, self.d)
         self.settle_report = self._build_heap()

@@ -10,7 +10,7 @@ import numpy as np
 
 from heapseg.cell.model import GROUP_OBJECT, GROUP_TRAY, ObjectEntry, rpy_to_quat
 from heapseg.errors import HeapsegError
-from heapseg.cell.physics import is_asleep, max_speed, set_free_pose, wake_all
+from heapseg.cell.physics import free_qpos_adr, is_asleep, max_speed, set_free_pose, wake_all
 
 class SimulationError(HeapsegError):
     """MuJoCo diverged (and reset its state): the heap is no longer what it was."""
@@ -71,10 +71,34 @@ def place(m: mujoco.MjModel, d: mujoco.MjData, entry: ObjectEntry) -> None:
     spec = entry.spec
     if spec.dropped:
         pos, quat = drop_pose(m, d, entry, spec.position[0], spec.position[1], spec.rpy_deg)
+        set_free_pose(m, d, body, pos, quat)
+        lift_clear(m, d, body)
     else:
         pos, quat = np.array(spec.position, dtype=float), rpy_to_quat(spec.rpy_deg)
-    set_free_pose(m, d, body, pos, quat)
+        set_free_pose(m, d, body, pos, quat)
     m.body_gravcomp[body] = 0.0
+
+
+def deepest_penetration(m: mujoco.MjModel, d: mujoco.MjData, body: int) -> float:
+    """The largest penetration (m, >= 0) of `body` into anything, from a fresh collision pass."""
+    mujoco.mj_forward(m, d)
+    deepest = 0.0
+    for i in range(d.ncon):
+        c = d.contact[i]
+        if body in (m.geom_bodyid[c.geom1], m.geom_bodyid[c.geom2]):
+            deepest = max(deepest, -float(c.dist))
+    return deepest
+
+
+def lift_clear(m: mujoco.MjModel, d: mujoco.MjData, body: int, clearance: float = 0.003) -> None:
+    """Raise a dropped object until it penetrates nothing: the rays that chose its height can miss a thin
+    flat between them, and a deep start makes the solver explode."""
+    adr = free_qpos_adr(m, body)
+    for _ in range(40):
+        depth = deepest_penetration(m, d, body)
+        if depth <= 0.0005:
+            return
+        d.qpos[adr + 2] += depth + clearance
 
 
 def in_tray(pos: np.ndarray, inner_half: tuple[float, float], margin: float = 0.0) -> bool:
@@ -134,5 +158,6 @@ def pour(m: mujoco.MjModel, d: mujoco.MjData, entries: list[ObjectEntry], inner_
                     x, y = 0.0, 0.0
                 pos, quat = drop_pose(m, d, e, float(x), float(y), e.spec.rpy_deg)
                 set_free_pose(m, d, ids[e.id], pos, quat)
+                lift_clear(m, d, ids[e.id])
     mujoco.mj_forward(m, d)
     return SettleReport(sim, time.perf_counter() - wall, waves, redropped, at_rest)

@@ -117,6 +117,10 @@ def _add_stage_and_tray(spec: mujoco.MjSpec, config: CellConfig) -> None:
         act.ctrllimited = True
 
 
+BIN_FLOOR_HALF = 0.03
+"""Half thickness of the release bin's floor, metres."""
+
+
 def _add_bin(spec: mujoco.MjSpec, config: CellConfig) -> None:
     """The release bin beside the tray: a picked object dropped in it counts as removed."""
     cx, cy = config.bin_centre
@@ -124,8 +128,10 @@ def _add_bin(spec: mujoco.MjSpec, config: CellConfig) -> None:
     floor_z = -0.15
     world = spec.worldbody
     colour = [0.35, 0.45, 0.35, 1]
-    world.add_geom(name="bin_floor", type=mujoco.mjtGeom.mjGEOM_BOX, size=[sx, sy, 0.005],
-                   pos=[cx, cy, floor_z - 0.005], rgba=colour, group=GROUP_FIXTURE)
+    # A thick floor: a 3 mm flat dropped from the rim arrives at ~2 m/s, several millimetres per step, and
+    # passes through a thin box (its contact normal flips once it is past the middle).
+    world.add_geom(name="bin_floor", type=mujoco.mjtGeom.mjGEOM_BOX, size=[sx, sy, BIN_FLOOR_HALF],
+                   pos=[cx, cy, floor_z - BIN_FLOOR_HALF], rgba=colour, group=GROUP_FIXTURE)
     t = 0.005
     for name, pos, size in (
         ("bin_px", [cx + sx, cy, floor_z + sz], [t, sy, sz]),
@@ -147,7 +153,9 @@ def _hull_volume(vertices: np.ndarray, faces: np.ndarray) -> float:
 def _add_object(spec: mujoco.MjSpec, config: CellConfig, obj: ObjectSpec, index: int) -> ObjectEntry:
     name = obj.name or f"{obj.kind}-{index}"
     body_name = f"obj:{index}:{name}"
-    body = spec.worldbody.add_body(name=body_name, pos=[0.0, 0.0, PARK_Z + 0.5 * index])
+    # Parked objects float, gravity-compensated, until poured. Set in the spec, not only at run time: MuJoCo
+    # skips gravity compensation entirely unless some body had it when the model was compiled.
+    body = spec.worldbody.add_body(name=body_name, pos=[0.0, 0.0, PARK_Z + 0.5 * index], gravcomp=1.0)
     body.add_freejoint(name=f"{body_name}:free")
     mass = mass_of(obj)
     hx, hy, hz = obj.half_extents

@@ -30,6 +30,14 @@ from heapseg.perception.look import LookResult, perceive
 from heapseg.scene.spec import SceneSpec
 
 TOOL_CHANGES = ("get_tool", "release_tool")
+BARE = "gripper"
+
+
+def tool_changes(before: str, after: str) -> int:
+    """Tool changes a pick or push made on the way: a release, an acquisition, or both."""
+    if before == after:
+        return 0
+    return 1 if BARE in (before, after) else 2
 
 
 @dataclass
@@ -125,10 +133,11 @@ class Episode:
         t0 = time.perf_counter()
         decision = Decision(self.engine.step, self.engine.state, None, request, {}, (), "manual",
                             "manual action by the user")
+        tool_before = self.executor.tool
         outcome = self.executor.execute(request, self.look)
         look = self.take_look()
         self.obs = observation(look, outcome.event, outcome.readings, outcome.tool)
-        self._count(request, outcome)
+        self._count(request, outcome, tool_before)
         record = StepRecord(len(self.history), self.engine.state, decision, request, outcome, look,
                             self.engine.state, outcome.pathological, True, dict(outcome.readings),
                             self.cell.d.time - self._sim_start, (time.perf_counter() - t0) * 1e3)
@@ -145,8 +154,9 @@ class Episode:
             look = self.look
         else:
             if req.kind != "look":
+                tool_before = self.executor.tool
                 outcome = self.executor.execute(req, self.look)
-                self._count(req, outcome)
+                self._count(req, outcome, tool_before)
                 pathological = outcome.pathological
             self.tally.actions["look"] += 1
             look = self.take_look()
@@ -172,11 +182,13 @@ class Episode:
             self._swap_strategy()
         return record
 
-    def _count(self, req: ActionRequest, outcome: ActionOutcome) -> None:
+    def _count(self, req: ActionRequest, outcome: ActionOutcome, tool_before: str) -> None:
         t = self.tally
-        kind = "tool_change" if req.kind in TOOL_CHANGES else req.kind
-        t.actions[kind] += 1
-        t.actions["tool_change"] += outcome.measured.get("tool_changes", 0) if outcome.measured else 0
+        if req.kind in TOOL_CHANGES:
+            t.actions["tool_change"] += 1
+        else:
+            t.actions[req.kind] += 1
+            t.actions["tool_change"] += tool_changes(tool_before, outcome.tool)
         if req.kind == "pick":
             t.pick_attempts += 1
             if outcome.event == "picked":
