@@ -4,7 +4,13 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.setup-stamp
 
-.PHONY: setup run test lint fmt bench clean
+FRONTEND := frontend
+DIST := $(FRONTEND)/dist/index.html
+FRONTEND_SRC := $(shell find $(FRONTEND)/src -type f 2>/dev/null) $(FRONTEND)/index.html \
+	$(FRONTEND)/package.json $(FRONTEND)/package-lock.json $(FRONTEND)/tsconfig.json $(FRONTEND)/vite.config.ts
+CHROMIUM ?= /usr/bin/chromium
+
+.PHONY: setup run test lint fmt bench clean frontend chromium e2e messages
 
 setup: $(STAMP)
 
@@ -14,24 +20,44 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
 	@touch $(STAMP)
 
-run: setup
-	$(BIN)/heapseg look scenes/paper-heap.yaml
+frontend: $(DIST)
 
-test: setup
+$(FRONTEND)/node_modules/.package-lock.json: $(FRONTEND)/package-lock.json
+	cd $(FRONTEND) && npm ci --no-audit --no-fund
+
+$(DIST): $(FRONTEND_SRC) $(FRONTEND)/node_modules/.package-lock.json
+	cd $(FRONTEND) && npm run build
+
+messages: setup  # regenerate frontend/src/generated/messages.ts from backend/heapseg/server/messages.py
+	$(BIN)/python -m heapseg.server.tsgen
+
+chromium:
+	@test -x $(CHROMIUM) || (apt-get update && apt-get install -y chromium)
+
+run: setup frontend
+	$(BIN)/heapseg serve --scene scenes/paper-heap.yaml --strategy strategies/strategy-1.yaml
+
+test: setup frontend chromium
 	$(BIN)/python -m pytest
+	cd $(FRONTEND) && CHROMIUM=$(CHROMIUM) node --test --test-concurrency=1 e2e/
+
+e2e: setup frontend chromium
+	cd $(FRONTEND) && CHROMIUM=$(CHROMIUM) node --test --test-concurrency=1 e2e/
 
 lint: setup
 	$(BIN)/ruff check backend tests bench
 	$(BIN)/ruff format --check backend tests bench
 	$(BIN)/mypy
+	cd $(FRONTEND) && npx tsc --noEmit
 
 fmt: setup
 	$(BIN)/ruff format backend tests bench
 	$(BIN)/ruff check --fix backend tests bench
 
-bench: setup
+bench: setup frontend chromium
 	$(BIN)/python bench/look_speed.py
 	$(BIN)/python bench/look_accuracy.py
+	$(BIN)/python bench/ui_rates.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache

@@ -1,0 +1,268 @@
+"""Every websocket message, defined once. `heapseg.server.tsgen` writes the TypeScript side from these.
+
+Text frames carry JSON objects; frames marked binary carry one msgpack map (numpy arrays as raw bytes).
+Each message has a literal `type`. Messages that supersede each other (frames, range images, selection)
+are coalesced per client: a slow client gets the newest, not a backlog.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any, Literal
+
+PROTOCOL_VERSION = 1
+"""Bumped whenever a message changes; the client sends its version in `client_hello`."""
+
+
+@dataclass(frozen=True)
+class RegionView:
+    id: int
+    shape: str
+    topmost: bool
+    pixels: int
+    centroid: list[float]
+    image_centroid: list[float]
+    object_id: int
+    """The simulated object most of the region's pixels show (0: none); for linked selection only."""
+
+
+@dataclass(frozen=True)
+class AlternativeView:
+    transition: int
+    label: str
+    enabled: bool
+    reason: str
+
+
+@dataclass(frozen=True)
+class ObjectView:
+    id: int
+    name: str
+    kind: str
+    in_tray: bool
+
+
+@dataclass(frozen=True)
+class Hello:
+    """Server -> client on connect."""
+
+    client_id: str
+    protocol: int
+    version: str
+    controller: str | None
+    token_required: bool
+    viser_path: str
+    type: Literal["hello"] = "hello"
+
+
+@dataclass(frozen=True)
+class Frame:
+    """Server -> client: the session at one step (the latest, or the one the timeline shows)."""
+
+    step: int
+    history: int
+    """Number of recorded steps (the timeline's length)."""
+    running: bool
+    done: bool
+    end_reason: str
+    scene: str
+    seed: int
+    strategy: str
+    strategy_path: str
+    automaton_state: str
+    scene_state: str
+    fired_transition: int
+    """Index of the transition just fired (-1: none)."""
+    state_before: str
+    guard_values: dict[str, str]
+    why: str
+    alternatives: list[AlternativeView]
+    request: dict[str, Any]
+    pathological: str | None
+    regions: list[RegionView]
+    edges: list[list[int]]
+    cycles: list[list[int]]
+    objects: list[ObjectView]
+    sensors: dict[str, float]
+    sim_time: float
+    speed: float
+    server_time: float
+    """time.time() on the server when the frame was made (for latency measurements)."""
+    breakpoints: dict[str, list[str]]
+    type: Literal["frame"] = "frame"
+
+
+@dataclass(frozen=True)
+class DiagramMsg:
+    """Server -> client: the automaton (states with kinds, transitions) of the session's strategy."""
+
+    diagram: dict[str, Any]
+    type: Literal["diagram"] = "diagram"
+
+
+@dataclass(frozen=True)
+class LogEntry:
+    """Server -> client: one event of the run; `step` links it to the timeline."""
+
+    step: int
+    kind: Literal["transition", "pathological", "manual", "breakpoint", "info", "fork"]
+    text: str
+    state_before: str
+    state_after: str
+    type: Literal["log"] = "log"
+
+
+@dataclass(frozen=True)
+class LogReset:
+    """Server -> client: forget the log (a reset or a fork); `entries` is the log to keep."""
+
+    entries: list[LogEntry]
+    type: Literal["log_reset"] = "log_reset"
+
+
+@dataclass(frozen=True)
+class Lease:
+    """Server -> clients: who controls the session (None: nobody)."""
+
+    controller: str | None
+    type: Literal["lease"] = "lease"
+
+
+@dataclass(frozen=True)
+class Selection:
+    """Both ways: the selected object (and the region showing it), shared by every panel."""
+
+    object_id: int
+    """0: nothing selected."""
+    region_id: int
+    source: str
+    type: Literal["selection"] = "selection"
+
+
+@dataclass(frozen=True)
+class ErrorMsg:
+    """Server -> client: a malformed message or a refused request; nothing was changed."""
+
+    message: str
+    type: Literal["error"] = "error"
+
+
+@dataclass(frozen=True)
+class RangeImageMsg:
+    """Server -> client, binary (msgpack): the range image, depth in 0.1 mm (uint16, 0 = no return) and
+    the region label image (uint16), row-major, little-endian. `live` images come mid-action and carry the
+    labels of the last Look."""
+
+    step: int
+    width: int
+    height: int
+    depth: bytes
+    labels: bytes
+    live: bool
+    server_time: float
+    type: Literal["range_image"] = "range_image"
+
+
+@dataclass(frozen=True)
+class ClientHello:
+    """Client -> server, first message."""
+
+    protocol: int
+    type: Literal["client_hello"] = "client_hello"
+
+
+@dataclass(frozen=True)
+class Ping:
+    """Client -> server: answered by a `pong` with the same `t`."""
+
+    t: float
+    type: Literal["ping"] = "ping"
+
+
+@dataclass(frozen=True)
+class Pong:
+    t: float
+    type: Literal["pong"] = "pong"
+
+
+SERVER_MESSAGES: tuple[type, ...] = (
+    Hello,
+    Frame,
+    DiagramMsg,
+    LogEntry,
+    LogReset,
+    Lease,
+    Selection,
+    ErrorMsg,
+    RangeImageMsg,
+    Pong,
+)
+CLIENT_MESSAGES: tuple[type, ...] = (ClientHello, Selection, Ping)
+PARTS: tuple[type, ...] = (RegionView, AlternativeView, ObjectView)
+BINARY: tuple[type, ...] = (RangeImageMsg,)
+
+
+def message_type(cls: Any) -> str:
+    """The literal `type` of a message class."""
+    return str(cls.__dataclass_fields__["type"].default)
+
+
+def to_dict(msg: Any) -> dict[str, Any]:
+    return dataclasses.asdict(msg)
+
+
+class MessageError(ValueError):
+    """A client message that is not one of `CLIENT_MESSAGES`, or has wrong fields."""
+
+
+def parse_client(data: Any) -> Any:
+    """A client message from decoded JSON, checked field by field (no coercion)."""
+    if not isinstance(data, dict) or not isinstance(data.get("type"), str):
+        raise MessageError("a message is a JSON object with a string 'type'")
+    by_type = {message_type(c): c for c in CLIENT_MESSAGES}
+    cls = by_type.get(data["type"])
+    if cls is None:
+        raise MessageError(f"unknown message type {data['type']!r}")
+    kwargs: dict[str, Any] = {}
+    for f in dataclasses.fields(cls):
+        if f.name == "type":
+            continue
+        if f.name not in data:
+            raise MessageError(f"{data['type']}: missing field {f.name!r}")
+        value = data[f.name]
+        want: Any = {"int": int, "float": (int, float), "str": str}.get(str(f.type))
+        if want is not None and (not isinstance(value, want) or isinstance(value, bool)):
+            raise MessageError(f"{data['type']}.{f.name}: expected {f.type}")
+        kwargs[f.name] = value
+    extra = set(data) - {f.name for f in dataclasses.fields(cls)}
+    if extra:
+        raise MessageError(f"{data['type']}: unknown fields {sorted(extra)}")
+    return cls(**kwargs)
+
+
+__all__ = [
+    "BINARY",
+    "CLIENT_MESSAGES",
+    "PROTOCOL_VERSION",
+    "SERVER_MESSAGES",
+    "AlternativeView",
+    "ClientHello",
+    "DiagramMsg",
+    "ErrorMsg",
+    "Frame",
+    "Hello",
+    "Lease",
+    "LogEntry",
+    "LogReset",
+    "MessageError",
+    "ObjectView",
+    "Ping",
+    "Pong",
+    "RangeImageMsg",
+    "RegionView",
+    "Selection",
+    "message_type",
+    "parse_client",
+    "to_dict",
+]

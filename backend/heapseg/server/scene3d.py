@@ -1,0 +1,157 @@
+"""The 3D view: the cell in viser, one batched mesh per geom shape (box, cylinder, sphere), instances posed
+from the simulation each update. Clicking an object instance selects it."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import mujoco
+import numpy as np
+import trimesh
+from numpy.typing import NDArray
+
+from heapseg.cell.model import GROUP_FIXTURE
+
+SELECTED = np.array([255, 214, 0], np.uint8)
+_SHAPES = {
+    int(mujoco.mjtGeom.mjGEOM_BOX): "box",
+    int(mujoco.mjtGeom.mjGEOM_PLANE): "box",
+    int(mujoco.mjtGeom.mjGEOM_CYLINDER): "cylinder",
+    int(mujoco.mjtGeom.mjGEOM_SPHERE): "sphere",
+    int(mujoco.mjtGeom.mjGEOM_CAPSULE): "cylinder",
+}
+
+
+def _unit_mesh(shape: str) -> trimesh.Trimesh:
+    """Unit meshes, scaled per instance: box and cylinder span [-0.5, 0.5] on each axis."""
+    if shape == "box":
+        return trimesh.creation.box(extents=(1.0, 1.0, 1.0))
+    if shape == "cylinder":
+        return trimesh.creation.cylinder(radius=0.5, height=1.0, sections=24)
+    return trimesh.creation.icosphere(subdivisions=2, radius=0.5)
+
+
+def mat_to_quat(mats: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(N, 9) row-major rotation matrices -> (N, 4) quaternions (w, x, y, z)."""
+    out = np.empty((len(mats), 4))
+    for i, m9 in enumerate(mats):
+        mujoco.mju_mat2Quat(out[i], m9)
+    return out
+
+
+@dataclass
+class _Batch:
+    shape: str
+    geoms: NDArray[np.int64]
+    colours: NDArray[np.uint8]
+    handle: Any
+
+
+class Scene3D:
+    """Draws the cell of the current episode in a `viser.ViserServer`."""
+
+    def __init__(self, server: Any, on_select: Callable[[int], None]) -> None:
+        self.server = server
+        self.on_select = on_select
+        self.batches: list[_Batch] = []
+        self.geom_object: NDArray[np.int32] = np.zeros(0, np.int32)
+        self.selected = 0
+        self.updates = 0
+        server.scene.set_up_direction("+z")
+
+    def build(self, m: mujoco.MjModel, d: mujoco.MjData, geom_object: NDArray[np.int32]) -> None:
+        """(Re)create the batched meshes for model `m`."""
+        for b in self.batches:
+            b.handle.remove()
+        self.batches = []
+        self.geom_object = geom_object
+        keep = (m.geom_group <= GROUP_FIXTURE) & (m.geom_rgba[:, 3] > 0)
+        for shape in ("box", "cylinder", "sphere"):
+            types = [t for t, s in _SHAPES.items() if s == shape]
+            geoms = np.flatnonzero(keep & np.isin(m.geom_type, types))
+            if len(geoms) == 0:
+                continue
+            mesh = _unit_mesh(shape)
+            colours = (np.clip(m.geom_rgba[geoms, :3], 0, 1) * 255).astype(np.uint8)
+            pos, quat = self._poses(d, geoms)
+            handle = self.server.scene.add_batched_meshes_simple(
+                f"/cell/{shape}",
+                np.asarray(mesh.vertices, np.float32),
+                np.asarray(mesh.faces, np.uint32),
+                batched_wxyzs=quat,
+                batched_positions=pos,
+                batched_scales=self._scales(m, geoms),
+                batched_colors=colours,
+                lod="off",
+                cast_shadow=False,
+                receive_shadow=False,
+            )
+            batch = _Batch(shape, geoms, colours, handle)
+            handle.on_click(self._clicked(batch))
+            self.batches.append(batch)
+        self._paint()
+
+    @staticmethod
+    def _scales(m: mujoco.MjModel, geoms: NDArray[np.int64]) -> NDArray[np.float32]:
+        out = np.empty((len(geoms), 3), np.float32)
+        for i, g in enumerate(geoms):
+            s, t = m.geom_size[g], int(m.geom_type[g])
+            if t == mujoco.mjtGeom.mjGEOM_BOX:
+                out[i] = 2 * s
+            elif t == mujoco.mjtGeom.mjGEOM_PLANE:
+                out[i] = (2 * s[0], 2 * s[1], 0.002)
+            elif t == mujoco.mjtGeom.mjGEOM_SPHERE:
+                out[i] = 2 * s[0]
+            elif t == mujoco.mjtGeom.mjGEOM_CAPSULE:
+                out[i] = (2 * s[0], 2 * s[0], 2 * s[1] + 2 * s[0])
+            else:
+                out[i] = (2 * s[0], 2 * s[0], 2 * s[1])
+        return out
+
+    @staticmethod
+    def _poses(d: mujoco.MjData, geoms: NDArray[np.int64]) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+        pos = np.asarray(d.geom_xpos[geoms], np.float32)
+        quat = mat_to_quat(np.asarray(d.geom_xmat[geoms], np.float64)).astype(np.float32)
+        return pos, quat
+
+    def _clicked(self, batch: _Batch) -> Callable[[Any], None]:
+        def cb(event: Any) -> None:
+            idx = getattr(event, "instance_index", None)
+            if idx is None:
+                return
+            obj = int(self.geom_object[batch.geoms[idx]]) if len(self.geom_object) else 0
+            self.on_select(obj)
+
+        return cb
+
+    def update(self, d: mujoco.MjData) -> None:
+        """Send every instance's pose (one message per batch)."""
+        with self.server.atomic():
+            for b in self.batches:
+                pos, quat = self._poses(d, b.geoms)
+                b.handle.batched_positions = pos
+                b.handle.batched_wxyzs = quat
+        self.updates += 1
+
+    def select(self, object_id: int) -> None:
+        if object_id == self.selected:
+            return
+        self.selected = object_id
+        self._paint()
+
+    def _paint(self) -> None:
+        for b in self.batches:
+            colours = b.colours.copy()
+            if self.selected:
+                colours[self.geom_object[b.geoms] == self.selected] = SELECTED
+            b.handle.batched_colors = colours
+
+    def selected_instances(self) -> list[dict[str, Any]]:
+        """Which instances are painted as selected (for tests)."""
+        out = []
+        for b in self.batches:
+            for i in np.flatnonzero(self.geom_object[b.geoms] == self.selected) if self.selected else []:
+                out.append({"shape": b.shape, "instance": int(i), "geom": int(b.geoms[i])})
+        return out

@@ -1,0 +1,602 @@
+"""A session: one Episode, its history of snapshots (the timeline), the run loop, the control lease.
+
+Everything that touches the simulation runs on the session's worker thread (MuJoCo's renderer is bound
+to the thread that made it); requests queue commands and wait for their result. A second thread pumps
+poses to the 3D view and live range images while an action runs.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import queue
+import threading
+import time
+import traceback
+from collections.abc import Callable
+from concurrent.futures import Future
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from heapseg import __version__
+from heapseg.control import Strategy, load_strategy
+from heapseg.control.model import ActionRequest
+from heapseg.errors import HeapsegError
+from heapseg.scene import load_scene
+from heapseg.scene.spec import SceneSpec
+from heapseg.server import messages as M
+from heapseg.server import views
+from heapseg.server.hub import Hub
+from heapseg.server.settings import Settings
+
+
+class SessionError(HeapsegError):
+    """A request the session refuses (nothing was changed)."""
+
+
+@dataclass
+class Point:
+    """One point of the timeline: the state after `step` steps."""
+
+    step: int
+    snapshot: Any
+    frame: M.Frame
+    image: bytes
+    log: list[M.LogEntry]
+    state_after: str
+    scene_state: str
+    transition: int
+
+
+@dataclass
+class Breakpoints:
+    states: set[str] = field(default_factory=set)
+    transitions: set[int] = field(default_factory=set)
+    scene_change: bool = False
+
+    def as_dict(self) -> dict[str, list[str]]:
+        return {
+            "states": sorted(self.states),
+            "transitions": [str(t) for t in sorted(self.transitions)],
+            "scene_change": ["on"] if self.scene_change else [],
+        }
+
+
+class Session:
+    def __init__(self, settings: Settings, hub: Hub, viewer: Any = None) -> None:
+        self.settings = settings
+        self.hub = hub
+        self.viewer = viewer
+        self.scene_path = settings.scene
+        self.strategy_path = settings.strategy
+        self.seed = settings.seed
+        self.scene: SceneSpec = load_scene(str(settings.scene))
+        self.strategy: Strategy = load_strategy(str(settings.strategy))
+        self.speed = settings.speed
+        self.breakpoints = Breakpoints()
+        self.controller: str | None = None
+        self.selection = M.Selection(0, 0, "server")
+        self.running = False
+        self.history: list[Point] = []
+        self.cursor = 0
+        self.ep: Any = None
+        self.steps_done = 0
+        self.last_step_time = 0.0
+        self._owners: dict[int, int] = {}
+        self._commands: queue.Queue[tuple[Callable[[], Any], Future[Any]]] = queue.Queue()
+        self._stop = threading.Event()
+        self._busy = threading.Event()
+        self._worker = threading.Thread(target=self._work, name="heapseg-session", daemon=True)
+        self._pump = threading.Thread(target=self._pump_loop, name="heapseg-live", daemon=True)
+        self._pump_sensor: Any = None
+        self._pump_cell: Any = None
+        self._rng = np.random.default_rng(12345)
+        self._worker.start()
+        self.call(self._new_episode)
+        self._pump.start()
+
+    # ------------------------------------------------------------ the worker
+
+    def call(self, fn: Callable[[], Any], timeout: float = 120.0) -> Any:
+        """Run `fn` on the worker thread, return its result (or raise its exception)."""
+        fut: Future[Any] = Future()
+        self._commands.put((fn, fut))
+        return fut.result(timeout)
+
+    def _work(self) -> None:
+        while not self._stop.is_set():
+            try:
+                fn, fut = self._commands.get(timeout=0.02)
+            except queue.Empty:
+                if self.running:
+                    self._run_once()
+                continue
+            try:
+                fut.set_result(fn())
+            except BaseException as exc:  # handed to the caller
+                fut.set_exception(exc)
+
+    def _run_once(self) -> None:
+        ep = self.ep
+        if ep is None or ep.done:
+            self.running = False
+            self._publish_frame()
+            return
+        try:
+            point = self._step()
+        except Exception as exc:
+            self.running = False
+            traceback.print_exc()
+            self._log(M.LogEntry(self.cursor, "info", f"run stopped: {exc}", "", ""))
+            self._publish_frame()
+            return
+        if self._hits_breakpoint(point):
+            self.running = False
+            self._log(
+                M.LogEntry(
+                    point.step,
+                    "breakpoint",
+                    f"breakpoint at step {point.step}: {point.state_after}",
+                    "",
+                    point.state_after,
+                )
+            )
+            self._publish_frame()
+            return
+        delay = 0.25 / max(self.speed, 1e-3) if self.speed < 100 else 0.0
+        deadline = time.monotonic() + delay
+        while self.running and time.monotonic() < deadline and self._commands.empty():
+            time.sleep(min(0.01, delay))
+
+    def close(self) -> None:
+        self.running = False
+        if self.ep is not None:
+            with contextlib.suppress(Exception):
+                self.call(self.ep.close, timeout=10)
+        self._stop.set()
+        self._worker.join(5)
+        self._pump.join(5)
+
+    # ------------------------------------------------------------ episode
+
+    def _new_episode(self) -> None:
+        from heapseg.episode import Episode
+
+        self.running = False
+        if self.ep is not None:
+            self.ep.close()
+        self.ep = Episode(self.scene, self.strategy, seed=self.seed)
+        self.history = []
+        self.cursor = 0
+        self._record(None)
+        if self.viewer is not None:
+            self.viewer.build(self.ep.cell.m, self.ep.cell.d, self.ep.cell.geom_to_object)
+        self.hub.publish("diagram", views.encode(self.diagram_msg()))
+        self.hub.publish("log", views.encode(M.LogReset(self._log_entries())))
+        self._publish_point(self.history[-1])
+
+    def diagram_msg(self) -> M.DiagramMsg:
+        return M.DiagramMsg(self.ep.engine.diagram().to_dict())
+
+    def _step(self, manual: ActionRequest | None = None) -> Point:
+        ep = self.ep
+        if self.cursor < len(self.history) - 1:
+            self._fork()
+        self._busy.set()
+        t0 = time.perf_counter()
+        try:
+            before = ep.engine.strategy
+            rec = ep.manual(manual) if manual is not None else ep.step()
+        finally:
+            self._busy.clear()
+        self.last_step_time = time.perf_counter() - t0
+        self.steps_done += 1
+        point = self._record(rec)
+        if ep.engine.strategy is not before:
+            self.strategy = ep.engine.strategy
+            self.hub.publish("diagram", views.encode(self.diagram_msg()))
+        self._publish_point(point, log=True)
+        return point
+
+    def _fork(self) -> None:
+        keep = self.history[: self.cursor + 1]
+        self.history = keep
+        self.hub.publish("log", views.encode(M.LogReset(self._log_entries())))
+        self._log(M.LogEntry(self.cursor, "fork", f"forked the run at step {self.cursor}", "", ""))
+
+    def _log_entries(self) -> list[M.LogEntry]:
+        return [e for p in self.history for e in p.log]
+
+    def _log(self, entry: M.LogEntry) -> None:
+        if self.history:
+            self.history[min(self.cursor, len(self.history) - 1)].log.append(entry)
+        self.hub.publish("log", views.encode(entry))
+
+    def _record(self, rec: Any) -> Point:
+        ep = self.ep
+        look = ep.look
+        truth = ep.cell.label_image() if look is not None else None
+        self._owners = views.region_objects(look, truth) if look is not None else {}
+        step = len(self.history)
+        frame = self._frame(rec, step)
+        image = views.encode_binary(views.range_image(step, ep.image, look, live=False))
+        log = [views.log_entry(rec)] if rec is not None else []
+        point = Point(
+            step,
+            ep.snapshot(),
+            frame,
+            image,
+            log,
+            frame.automaton_state,
+            frame.scene_state,
+            frame.fired_transition,
+        )
+        self.history.append(point)
+        self.cursor = step
+        return point
+
+    def _frame(self, rec: Any, step: int) -> M.Frame:
+        ep = self.ep
+        look = ep.look
+        edges, cyc = views.digraph(look)
+        d = rec.decision if rec is not None else None
+        alternatives = [
+            M.AlternativeView(a.transition, a.label, a.enabled, a.reason)
+            for a in (d.alternatives if d is not None else ())
+        ]
+        objects = [M.ObjectView(o.id, o.name, o.kind, o.in_tray) for o in ep.cell.object_states()]
+        return M.Frame(
+            step=step,
+            history=step + 1,
+            running=self.running,
+            done=bool(ep.done),
+            end_reason=str(getattr(ep, "end_reason", "")),
+            scene=self.scene.name,
+            seed=self.seed,
+            strategy=ep.engine.strategy.name,
+            strategy_path=str(self.strategy_path),
+            automaton_state=ep.engine.state,
+            scene_state=look.state.value if look is not None else "none",
+            fired_transition=d.transition.index if d is not None and d.transition is not None else -1,
+            state_before=rec.state_before if rec is not None else "",
+            guard_values={k: views.plain(v) for k, v in (d.guard_values.items() if d is not None else ())},
+            why=d.reason if d is not None else "",
+            alternatives=alternatives,
+            request=rec.request.to_dict() if rec is not None else {},
+            pathological=rec.pathological if rec is not None else None,
+            regions=views.region_views(look, self._owners),
+            edges=edges,
+            cycles=cyc,
+            objects=objects,
+            sensors=views.finite(dict(rec.sensors)) if rec is not None else {},
+            sim_time=float(rec.sim_time) if rec is not None else 0.0,
+            speed=self.speed,
+            server_time=time.time(),
+            breakpoints=self.breakpoints.as_dict(),
+        )
+
+    def current_frame(self) -> M.Frame:
+        p = self.history[self.cursor]
+        return replace(
+            p.frame,
+            running=self.running,
+            history=len(self.history),
+            speed=self.speed,
+            server_time=time.time(),
+            breakpoints=self.breakpoints.as_dict(),
+        )
+
+    def _publish_frame(self) -> None:
+        self.hub.publish("frame", views.encode(self.current_frame()))
+
+    def _publish_point(self, point: Point, log: bool = False) -> None:
+        if log:
+            for e in point.log:
+                self.hub.publish("log", views.encode(e))
+        self._publish_frame()
+        self.hub.publish("range_image", point.image)
+        if self.viewer is not None:
+            self.viewer.update(self.ep.cell.d)
+
+    def _hits_breakpoint(self, p: Point) -> bool:
+        bp = self.breakpoints
+        if p.state_after in bp.states or p.transition in bp.transitions:
+            return True
+        prev = self.history[p.step - 1] if p.step >= 1 else None
+        return bp.scene_change and prev is not None and prev.scene_state != p.scene_state
+
+    # ------------------------------------------------------------ the live pump
+
+    def _pump_loop(self) -> None:
+        period = 1.0 / 40.0
+        image_period = 1.0 / max(self.settings.live_hz, 1e-3)
+        next_image = 0.0
+        while not self._stop.is_set():
+            t = time.monotonic()
+            ep = self.ep
+            if ep is not None and self.running and self.viewer is not None:
+                with contextlib.suppress(Exception):
+                    self.viewer.update(ep.cell.d)
+            if ep is not None and self._busy.is_set() and t >= next_image:
+                next_image = t + image_period
+                self._live_image(ep)
+            time.sleep(max(0.0, period - (time.monotonic() - t)))
+        if self._pump_sensor is not None:
+            self._pump_sensor.close()
+
+    def _live_image(self, ep: Any) -> None:
+        """A range image mid-action, from the pump's own sensor (own GL context, own noise generator)."""
+        from heapseg.cell.sensor import RangeSensor
+
+        try:
+            if self._pump_cell is not ep.cell:
+                if self._pump_sensor is not None:
+                    self._pump_sensor.close()
+                self._pump_sensor = RangeSensor(ep.cell.m, ep.cell.config)
+                self._pump_cell = ep.cell
+            image = self._pump_sensor.capture(ep.cell.d, self._rng)
+            msg = views.range_image(len(self.history) - 1, image, ep.look, live=True)
+            self.hub.publish("range_image", views.encode_binary(msg))
+        except Exception:
+            traceback.print_exc()
+
+    # ------------------------------------------------------------ lease
+
+    def acquire(self, client: str, force: bool = False) -> None:
+        if self.controller not in (None, client) and not force:
+            raise SessionError(f"client {self.controller} controls the session (take control to override)")
+        self.controller = client
+        self.hub.publish("lease", views.encode(M.Lease(self.controller)))
+
+    def release(self, client: str) -> None:
+        if self.controller == client:
+            self.controller = None
+            self.hub.publish("lease", views.encode(M.Lease(None)))
+
+    def check_control(self, client: str | None) -> None:
+        if self.controller is None and client:
+            self.acquire(client)
+        elif self.controller is not None and client != self.controller:
+            raise SessionError(f"client {client} does not hold the control lease ({self.controller} does)")
+
+    # ------------------------------------------------------------ controls (from requests)
+
+    def run(self) -> None:
+        def go() -> None:
+            if self.ep.done and self.cursor == len(self.history) - 1:
+                raise SessionError("the run is over: reset, or scrub back and resume from an earlier step")
+            self._restore_cursor()
+            self.running = True
+            self._publish_frame()
+
+        self.call(go)
+
+    def pause(self) -> None:
+        def stop() -> None:
+            self.running = False
+            self._publish_frame()
+
+        self.call(stop)
+
+    def step(self) -> M.Frame:
+        def one() -> M.Frame:
+            self.running = False
+            self._restore_cursor()
+            if self.ep.done:
+                raise SessionError("the run is over: reset, or scrub back to an earlier step")
+            self._step()
+            return self.current_frame()
+
+        result: M.Frame = self.call(one)
+        return result
+
+    def _restore_cursor(self) -> None:
+        """Make the episode's state the one the timeline shows (a fork happens at the next step)."""
+        if self.cursor < len(self.history) - 1 or self._restored != self.cursor:
+            self.ep.restore(self.history[self.cursor].snapshot)
+            self._restored = self.cursor
+
+    _restored = -1
+
+    def seek(self, step: int) -> M.Frame:
+        def go() -> M.Frame:
+            if not 0 <= step < len(self.history):
+                raise SessionError(f"step {step} is not on the timeline (0..{len(self.history) - 1})")
+            self.running = False
+            self.cursor = step
+            self.ep.restore(self.history[step].snapshot)
+            self._restored = step
+            self._publish_point(self.history[step])
+            return self.current_frame()
+
+        result: M.Frame = self.call(go)
+        return result
+
+    def set_speed(self, speed: float) -> None:
+        if not (math.isfinite(speed) and 0.05 <= speed <= 1000):
+            raise SessionError("speed must be between 0.05 and 1000")
+        self.speed = speed
+        self.call(self._publish_frame)
+
+    def reset(self, seed: int | None = None, scene: str | None = None) -> M.Frame:
+        new_scene = self.scene
+        new_path = self.scene_path
+        if scene is not None:
+            new_path = self.resolve(scene, self.settings.scenes_dir)
+            new_scene = load_scene(str(new_path))
+
+        def go() -> M.Frame:
+            self.scene, self.scene_path = new_scene, new_path
+            if seed is not None:
+                self.seed = seed
+            self._restored = -1
+            self._new_episode()
+            self._restored = 0
+            return self.current_frame()
+
+        result: M.Frame = self.call(go)
+        return result
+
+    def apply_strategy(self, strategy: Strategy, path: Path | None) -> None:
+        def go() -> None:
+            self._restore_cursor()
+            self.ep.set_strategy(strategy)
+            if path is not None:
+                self.strategy_path = path
+            self._log(
+                M.LogEntry(self.cursor, "info", f"strategy {strategy.name} applied at the next Look", "", "")
+            )
+
+        self.call(go)
+
+    def manual(self, kind: str, region: int) -> M.Frame:
+        def go() -> M.Frame:
+            if self.running:
+                raise SessionError("pause the run before a manual action")
+            self._restore_cursor()
+            look = self.ep.look
+            if look is None:
+                raise SessionError("no Look yet: step once first")
+            request = manual_request(kind, region, look, self.ep.engine.strategy)
+            self._step(manual=request)
+            return self.current_frame()
+
+        result: M.Frame = self.call(go)
+        return result
+
+    def set_breakpoints(self, states: list[str], transitions: list[int], scene_change: bool) -> None:
+        unknown = [s for s in states if s not in self.ep.engine.strategy.states]
+        if unknown:
+            raise SessionError(f"unknown states {unknown}")
+        self.breakpoints = Breakpoints(set(states), set(transitions), scene_change)
+        self.call(self._publish_frame)
+
+    def select(self, sel: M.Selection) -> None:
+        self.selection = sel
+        if self.viewer is not None:
+            self.viewer.select(sel.object_id)
+        self.hub.publish("selection", views.encode(sel))
+
+    def scene_yaml(self, name: str) -> str:
+        return self.call(lambda: scene_document(self.ep.cell, name))
+
+    def summary(self) -> dict[str, Any]:
+        return self.call(lambda: self.ep.summary())
+
+    @staticmethod
+    def resolve(name: str, folder: Path) -> Path:
+        """A file named by the client: a bare name or a path inside `folder`, never outside it."""
+        p = Path(name)
+        if not p.suffix:
+            p = p.with_suffix(".yaml")
+        full = (folder / p.name) if len(p.parts) == 1 else p
+        full = full.resolve()
+        if full.parent != folder.resolve():
+            raise SessionError(f"{name}: only files in {folder.name}/ can be used")
+        if not full.is_file():
+            raise SessionError(f"{name}: no such file in {folder.name}/")
+        return full
+
+    def status(self) -> dict[str, Any]:
+        return {
+            "version": __version__,
+            "scene": self.scene.name,
+            "scene_path": str(self.scene_path),
+            "strategy": self.strategy.name,
+            "strategy_path": str(self.strategy_path),
+            "seed": self.seed,
+            "running": self.running,
+            "step": self.cursor,
+            "history": len(self.history),
+            "controller": self.controller,
+            "speed": self.speed,
+            "clients": len(self.hub.clients),
+            "breakpoints": self.breakpoints.as_dict(),
+            "selection": M.to_dict(self.selection),
+        }
+
+
+def manual_request(kind: str, region: int, look: Any, strategy: Strategy) -> ActionRequest:
+    """The request for a user's pick, push or shake of `region` (shake: the whole tray)."""
+    params: dict[str, Any] = dict(strategy.params)
+    if kind == "shake":
+        return ActionRequest(
+            "shake",
+            amplitude=float(params.get("shake_amplitude", 0.01)),
+            frequency=float(params.get("shake_frequency", 6.0)),
+            duration=float(params.get("shake_duration", 1.5)),
+            notes=("manual",),
+        )
+    try:
+        r = look.region(region)
+    except StopIteration:
+        raise SessionError(f"no region {region} in the current Look") from None
+    c = (float(r.centroid[0]), float(r.centroid[1]), float(r.centroid[2]))
+    if kind == "pick":
+        tool = "suction" if r.shape.value == "flat" else "gripper"
+        return ActionRequest(
+            "pick",
+            tool=tool,
+            target_region=r.id,
+            target_centroid=c,
+            point=c,
+            yaw_deg=float(r.yaw_deg),
+            notes=("manual",),
+        )
+    if kind == "push":
+        norm = math.hypot(c[0], c[1]) or 1.0
+        direction = (c[0] / norm, c[1] / norm) if norm > 1e-6 else (1.0, 0.0)
+        return ActionRequest(
+            "push",
+            tool="push_tool",
+            target_region=r.id,
+            target_centroid=c,
+            point=c,
+            direction=direction,
+            distance=0.06,
+            notes=("manual",),
+        )
+    raise SessionError(f"unknown manual action {kind!r} (pick, push or shake)")
+
+
+def scene_document(cell: Any, name: str) -> str:
+    """The heap as it is now, as a heapseg-scene/1 file with explicit poses (position + rpy), not settled."""
+    import mujoco
+    import yaml
+
+    tray = cell.d.xpos[mujoco.mj_name2id(cell.m, mujoco.mjtObj.mjOBJ_BODY, "tray")]
+    objects = []
+    for entry, state, body in zip(cell.objects, cell.object_states(), cell.body_ids, strict=True):
+        if not state.in_tray:
+            continue
+        r = cell.d.xmat[body].reshape(3, 3)
+        roll = math.degrees(math.atan2(r[2, 1], r[2, 2]))
+        pitch = math.degrees(-math.asin(max(-1.0, min(1.0, r[2, 0]))))
+        yaw = math.degrees(math.atan2(r[1, 0], r[0, 0]))
+        spec = entry.spec
+        pos = [round(float(a - b), 5) for a, b in zip(state.position, tray, strict=True)]
+        obj: dict[str, Any] = {
+            "kind": spec.kind,
+            "size": [round(float(s), 5) for s in spec.size],
+            "position": pos,
+            "rpy": [round(roll, 3), round(pitch, 3), round(yaw, 3)],
+            "name": spec.name or state.name,
+        }
+        if spec.mass is not None:
+            obj["mass"] = spec.mass
+        for flag in ("porous", "hole", "cavity", "flexible"):
+            if getattr(spec, flag):
+                obj[flag] = True
+        objects.append(obj)
+    doc = {
+        "format": "heapseg-scene/1",
+        "name": name,
+        "description": f"saved from the workbench ({cell.scene.name}, seed {cell.seed})",
+        "tray": {"size": [float(v) for v in cell.config.tray_size]},
+        "settle": False,
+        "objects": objects,
+    }
+    return yaml.safe_dump(doc, sort_keys=False)

@@ -1,0 +1,143 @@
+// End-to-end: the real page in Chromium against a real `heapseg serve` on scenes/overlapped.yaml.
+import assert from "node:assert/strict";
+import { after, before, test } from "node:test";
+import { launch, shot, startServer, waitFor } from "./harness.mjs";
+
+const PORT = Number(process.env.E2E_PORT ?? 8791);
+let server, browser, page;
+
+const body = (key) => page.evaluate((k) => document.body.dataset[k], key);
+const api = (path, init = {}) => fetch(server.base + path, init).then((r) => r.json());
+const post = (path, data = {}) => page.evaluate(async ([p, d]) => {
+  const r = await fetch(p, { method: "POST", headers: { "Content-Type": "application/json",
+    "X-Client-Id": window.heapseg.clientId ?? "" }, body: JSON.stringify(d) });
+  return r.json();
+}, [path, data]);
+
+before(async () => {
+  server = await startServer(PORT);
+  browser = await launch();
+  page = await browser.newPage({ viewport: { width: 1600, height: 950 } });
+  page.on("pageerror", (e) => console.log("pageerror:", e.message));
+  await page.goto(server.base + "/");
+  await page.waitForSelector("#conn.ok");
+});
+
+after(async () => {
+  await browser?.close();
+  server?.proc.kill();
+});
+
+async function reset() {
+  await page.click("#btn-reset");
+  await waitFor(async () => (await body("step")) === "0", 20000, "reset");
+}
+
+test("the page loads with every panel", async () => {
+  await reset();
+  await page.click("#btn-step");
+  await waitFor(async () => (await body("step")) === "1", 20000, "first step");
+  for (const id of ["#viser", "#range", "#digraph canvas", "#automaton canvas", "#log", "#timeline", "#bar"]) {
+    assert.ok(await page.$(id), `${id} present`);
+  }
+  const counts = await page.evaluate(() => ({
+    regions: window.heapseg.digraph.cy.nodes().length,
+    states: window.heapseg.automaton.cy.nodes().length,
+    images: window.heapseg.range.frames,
+  }));
+  assert.ok(counts.regions >= 3, `digraph vertices: ${counts.regions}`);
+  assert.ok(counts.states >= 5, `automaton states: ${counts.states}`);
+  assert.ok(counts.images >= 1);
+  assert.match(await page.textContent("#scene-state"), /OVERLAPPED|DISPERSED|AMBIGUOUS|UNSTABLE/);
+  const frame = page.frameLocator("#viser");
+  await frame.locator("canvas").first().waitFor({ timeout: 20000 });
+  await page.waitForTimeout(800);
+  await shot(page, "e2e-1-loaded");
+});
+
+test("running overlapped with strategy 1 reaches EMPTY while the automaton highlight moves", async () => {
+  await reset();
+  await post("/api/session/speed", { speed: 20 });
+  const seen = [];
+  const watch = setInterval(async () => {
+    try {
+      const a = await page.evaluate(() => window.heapseg.automaton.active);
+      if (seen[seen.length - 1] !== a) seen.push(a);
+    } catch { /* page busy */ }
+  }, 30);
+  await page.click("#btn-run");
+  await waitFor(async () => (await page.evaluate(() => window.heapseg.state.frame?.done)) === true, 90000, "the run to end");
+  clearInterval(watch);
+  const f = await page.evaluate(() => window.heapseg.state.frame);
+  assert.equal(f.scene_state, "EMPTY");
+  assert.ok(["EMPTY", "STOPPED"].includes(f.automaton_state), f.automaton_state);
+  assert.ok(seen.includes("OVERLAPPED") && seen.some((s) => s === "EMPTY" || s === "STOPPED"), seen.join(" > "));
+  assert.ok(new Set(seen).size >= 3, `highlight moved through ${seen.join(" > ")}`);
+  const fired = await page.evaluate(() => window.heapseg.automaton.cy.edges(".fired").length);
+  assert.ok(fired >= 1, "the transition just fired is lit");
+  await shot(page, "e2e-2-empty");
+});
+
+test("pause, scrub back, resume (a fork)", async () => {
+  await reset();
+  await post("/api/session/speed", { speed: 1 });
+  await page.click("#btn-run");
+  await waitFor(async () => Number(await body("step")) >= 2, 30000, "two steps");
+  await page.click("#btn-pause");
+  await waitFor(async () => (await body("running")) === "false", 20000, "pause");
+  const history = await page.evaluate(() => window.heapseg.state.frame.history);
+  await page.$eval("#timeline", (el) => { el.value = "1"; el.dispatchEvent(new Event("change")); });
+  await waitFor(async () => (await body("step")) === "1", 20000, "scrub to step 1");
+  const scrubbed = await page.evaluate(() => window.heapseg.state.frame);
+  assert.equal(scrubbed.history, history, "scrubbing keeps the timeline");
+  await page.click("#btn-step");
+  await waitFor(async () => (await body("step")) === "2", 20000, "resume one step");
+  assert.equal(await page.evaluate(() => window.heapseg.state.frame.history), 3, "forked at step 1");
+  assert.ok(await page.$("#log li.fork"), "the fork is in the event log");
+  await post("/api/session/speed", { speed: 20 });
+  await page.click("#btn-run");
+  await waitFor(async () => (await page.evaluate(() => window.heapseg.state.frame?.done)) === true, 90000, "resumed run to end");
+  await shot(page, "e2e-3-forked");
+});
+
+test("a strategy edit with a mistake shows an inline error; the fixed edit applies", async () => {
+  await page.click('.tabs button[data-tab="editor"]');
+  await waitFor(() => page.evaluate(() => window.heapseg.editor.text.includes("heapseg-strategy/1")), 10000, "editor text");
+  const good = await page.evaluate(() => window.heapseg.editor.text);
+  const bad = good.replace("action: shake", "action: shaek");
+  assert.notEqual(bad, good);
+  await page.evaluate((t) => window.heapseg.editor.setText(t), bad);
+  await page.click("#btn-validate");
+  await page.waitForSelector(".cm-lint-marker-error", { timeout: 10000 });
+  const status = await page.textContent("#editor-status");
+  assert.match(status, /line \d+/);
+  assert.match(status, /shaek/);
+  await shot(page, "e2e-4-strategy-error");
+  await page.evaluate((t) => window.heapseg.editor.setText(t), good.replace("max_failures: 4", "max_failures: 5"));
+  await page.click("#btn-apply");
+  await waitFor(async () => /applied/.test(await page.textContent("#editor-status")), 10000, "applied");
+  assert.equal(await page.$(".cm-lint-marker-error"), null);
+  await shot(page, "e2e-4-strategy-applied");
+});
+
+test("clicking a digraph vertex highlights the object in 3D", async () => {
+  await page.click('.tabs button[data-tab="log"]');
+  await reset();
+  await page.click("#btn-step");
+  await waitFor(async () => (await body("step")) === "1", 20000, "a Look");
+  const target = await page.evaluate(() => {
+    const cy = window.heapseg.digraph.cy;
+    const n = cy.nodes().filter((x) => x.data("object") > 0)[0];
+    const p = n.renderedPosition();
+    const box = cy.container().getBoundingClientRect();
+    return { x: box.left + p.x, y: box.top + p.y, region: n.data("region"), object: n.data("object") };
+  });
+  await page.mouse.click(target.x, target.y);
+  await waitFor(async () => (await api("/api/debug/viewer")).selected === target.object, 10000, "3D selection");
+  const viewer = await api("/api/debug/viewer");
+  assert.ok(viewer.instances.length >= 1, "an instance is painted as selected");
+  assert.equal(await page.evaluate(() => window.heapseg.range.selected), target.region);
+  assert.equal(await page.evaluate((r) => window.heapseg.digraph.cy.getElementById(`r${r}`).hasClass("selected"), target.region), true);
+  await page.waitForTimeout(1000);
+  await shot(page, "e2e-5-selected");
+});

@@ -1,0 +1,46 @@
+// Sensor readings as small live charts (one canvas per sensor, the last 120 values).
+export class Charts {
+  private series = new Map<string, number[]>();
+  private canvases = new Map<string, HTMLCanvasElement>();
+
+  constructor(private host: HTMLElement) {}
+
+  push(values: Record<string, number>): void {
+    for (const [k, v] of Object.entries(values)) {
+      const s = this.series.get(k) ?? [];
+      s.push(v);
+      if (s.length > 120) s.shift();
+      this.series.set(k, s);
+      this.draw(k, s);
+    }
+  }
+
+  private draw(name: string, s: number[]): void {
+    let c = this.canvases.get(name);
+    if (!c) {
+      const box = document.createElement("div");
+      box.className = "chart";
+      box.innerHTML = `<span class="name"></span>`;
+      c = document.createElement("canvas");
+      c.width = 300;
+      c.height = 44;
+      box.appendChild(c);
+      this.host.appendChild(box);
+      this.canvases.set(name, c);
+    }
+    const label = c.parentElement!.querySelector(".name")!;
+    label.textContent = `${name}: ${s[s.length - 1]!.toPrecision(4)}`;
+    const g = c.getContext("2d")!;
+    g.clearRect(0, 0, c.width, c.height);
+    const lo = Math.min(...s), hi = Math.max(...s), span = hi - lo || 1;
+    g.strokeStyle = "#3b6fd6";
+    g.lineWidth = 1.5;
+    g.beginPath();
+    s.forEach((v, i) => {
+      const x = (i / Math.max(1, s.length - 1)) * c!.width;
+      const y = c!.height - 3 - ((v - lo) / span) * (c!.height - 6);
+      if (i === 0) g.moveTo(x, y); else g.lineTo(x, y);
+    });
+    g.stroke();
+  }
+}

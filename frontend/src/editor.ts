@@ -1,0 +1,125 @@
+// The strategy editor: CodeMirror (YAML), a form for the parameters, Validate / Apply / Save / Revert.
+import { basicSetup, EditorView } from "codemirror";
+import { yaml } from "@codemirror/lang-yaml";
+import { lintGutter, setDiagnostics, type Diagnostic } from "@codemirror/lint";
+import { api, ApiError } from "./api";
+
+interface ErrorItem { line: number | null; where: string; message: string }
+interface Report { ok: boolean; loaded: boolean; errors: ErrorItem[]; checks: { name: string; ok: boolean; warning: boolean; summary: string }[]; params?: Record<string, unknown> }
+
+export class StrategyEditor {
+  view: EditorView;
+  name = "strategy-1";
+
+  constructor(host: HTMLElement, private status: HTMLElement, private form: HTMLFormElement,
+              private select: HTMLSelectElement) {
+    this.view = new EditorView({ parent: host, extensions: [basicSetup, yaml(), lintGutter()] });
+    select.addEventListener("change", () => void this.open(select.value));
+  }
+
+  get text(): string { return this.view.state.doc.toString(); }
+
+  setText(text: string): void {
+    this.view.dispatch({ changes: { from: 0, to: this.view.state.doc.length, insert: text } });
+    this.view.dispatch(setDiagnostics(this.view.state, []));
+  }
+
+  async list(current: string): Promise<void> {
+    const items = await api<{ name: string; shipped: boolean }[]>("GET", "/api/strategies");
+    this.select.innerHTML = items.map((i) => `<option value="${i.name}">${i.name}${i.shipped ? "" : " (yours)"}</option>`).join("");
+    this.select.value = current;
+  }
+
+  async open(name: string): Promise<void> {
+    const r = await api<{ text: string }>("GET", `/api/strategies/${encodeURIComponent(name)}`);
+    this.name = name;
+    this.select.value = name;
+    this.setText(r.text);
+    this.say(`opened strategies/${name}.yaml`, "");
+    await this.validate(false);
+  }
+
+  private say(text: string, cls: "" | "ok" | "error"): void {
+    this.status.textContent = text;
+    this.status.className = `status ${cls}`;
+  }
+
+  private show(report: Report): void {
+    const doc = this.view.state.doc;
+    const diags: Diagnostic[] = report.errors.map((e) => {
+      const line = doc.line(Math.min(Math.max(e.line ?? 1, 1), doc.lines));
+      return { from: line.from, to: line.to, severity: "error", message: `${e.where}: ${e.message}` };
+    });
+    this.view.dispatch(setDiagnostics(this.view.state, diags));
+    if (report.ok) {
+      const warn = report.checks.filter((c) => c.warning && !c.ok).length;
+      this.say(`valid: ${report.checks.length} checks hold${warn ? `, ${warn} warnings` : ""}`, "ok");
+    } else {
+      this.say(report.errors.map((e) => (e.line ? `line ${e.line}: ` : "") + `${e.where} — ${e.message}`).join("\n"), "error");
+    }
+    if (report.params) this.fillForm(report.params);
+  }
+
+  async validate(verbose = true): Promise<Report> {
+    const report = await api<Report>("POST", "/api/strategies/validate", { text: this.text, name: this.name });
+    if (verbose || !report.ok) this.show(report);
+    else if (report.params) this.fillForm(report.params);
+    return report;
+  }
+
+  async apply(): Promise<void> {
+    try {
+      await api("POST", "/api/strategies/apply", { text: this.text, name: this.name });
+      this.view.dispatch(setDiagnostics(this.view.state, []));
+      this.say("applied: the session switches to it at the next Look", "ok");
+    } catch (e) {
+      if (e instanceof ApiError && e.status === 422) this.show(e.detail as Report);
+      else this.say(String((e as Error).message), "error");
+    }
+  }
+
+  async save(): Promise<void> {
+    const name = window.prompt("Save as strategies/NAME.yaml — name:", `${this.name}-edited`);
+    if (!name) return;
+    try {
+      await api("POST", "/api/strategies/save", { name, text: this.text });
+    } catch (e) {
+      if (e instanceof ApiError && e.status === 409 && window.confirm(`${e.message}. Overwrite?`)) {
+        await api("POST", "/api/strategies/save", { name, text: this.text, overwrite: true });
+      } else if (e instanceof ApiError && e.status === 422) { this.show(e.detail as Report); return; }
+      else if (e instanceof ApiError && e.status === 409) return;
+      else throw e;
+    }
+    this.name = name;
+    await this.list(name);
+    this.say(`saved strategies/${name}.yaml`, "ok");
+  }
+
+  private fillForm(params: Record<string, unknown>): void {
+    const rows = Object.entries(params).filter(([, v]) => typeof v === "number");
+    this.form.innerHTML = rows.map(([k, v]) => `<label for="p-${k}">${k}</label><input id="p-${k}" name="${k}" type="number" step="any" value="${v}" />`).join("");
+    this.form.querySelectorAll("input").forEach((input) => {
+      input.addEventListener("change", () => this.setParam(input.name, input.value));
+    });
+  }
+
+  /** Rewrite `  name: value` inside the `params:` block, keeping the comment after it. */
+  setParam(name: string, value: string): void {
+    const lines = this.text.split("\n");
+    let inParams = false;
+    for (let i = 0; i < lines.length; i++) {
+      const l = lines[i]!;
+      if (/^params:\s*$/.test(l)) { inParams = true; continue; }
+      if (inParams && /^\S/.test(l)) break;
+      const m = inParams ? l.match(new RegExp(`^(\\s+${name}:\\s*)([^#\\s]+)(.*)$`)) : null;
+      if (m) {
+        lines[i] = `${m[1]}${value}${m[3]}`;
+        const doc = this.view.state.doc;
+        const line = doc.line(i + 1);
+        this.view.dispatch({ changes: { from: line.from, to: line.to, insert: lines[i]! } });
+        this.say(`params.${name} = ${value} (not applied yet)`, "");
+        return;
+      }
+    }
+  }
+}

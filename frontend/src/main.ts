@@ -1,0 +1,245 @@
+// The workbench page: one websocket for live state, REST for controls, panels linked by one selection.
+import "./style.css";
+import { decode } from "@msgpack/msgpack";
+import { api, ApiError, clientId, setClientId } from "./api";
+import { AutomatonView, esc, type Diagram } from "./automaton";
+import { Charts } from "./charts";
+import { DigraphView } from "./digraph";
+import { StrategyEditor } from "./editor";
+import { RangeView } from "./rangeimage";
+import { PROTOCOL_VERSION, type Frame, type LogEntry, type RangeImageMsg, type ServerMessage } from "./generated/messages";
+
+const $ = <T extends HTMLElement = HTMLElement>(id: string): T => {
+  const el = document.getElementById(id);
+  if (!el) throw new Error(`#${id} missing`);
+  return el as T;
+};
+
+interface Stats { frames: number; images: number; lastFrameAt: number; latencies: number[] }
+
+const state = {
+  frame: null as Frame | null,
+  controller: null as string | null,
+  selectedObject: 0,
+  selectedRegion: 0,
+  log: [] as LogEntry[],
+  stats: { frames: 0, images: 0, lastFrameAt: 0, latencies: [] } as Stats,
+};
+
+const range = new RangeView($<HTMLCanvasElement>("range"), $("range-tip"), $("range-info"), (region) => {
+  const r = state.frame?.regions.find((x) => x.id === region);
+  select(r?.object_id ?? 0, region);
+});
+const digraph = new DigraphView($("digraph"), (region, object) => select(object, region));
+const automaton = new AutomatonView($("automaton"), $("decision"));
+const charts = new Charts($("charts"));
+const editor = new StrategyEditor($("editor"), $("editor-status"), $<HTMLFormElement>("params-form"),
+  $<HTMLSelectElement>("strategy-select"));
+let ws: WebSocket | null = null;
+
+// Exposed for the end-to-end tests and the benchmark.
+const exposed = { state, digraph, automaton, range, editor, clientId: "" };
+(window as unknown as Record<string, unknown>).heapseg = exposed;
+
+function say(text: string, error = false): void {
+  const el = $("message");
+  el.textContent = text;
+  el.className = `status ${error ? "error" : ""}`;
+}
+
+function select(objectId: number, regionId: number, send = true): void {
+  state.selectedObject = objectId;
+  state.selectedRegion = regionId || (state.frame?.regions.find((r) => r.object_id === objectId && objectId)?.id ?? 0);
+  range.select(state.selectedRegion);
+  digraph.select(state.selectedRegion);
+  if (send && ws?.readyState === WebSocket.OPEN) {
+    ws.send(JSON.stringify({ type: "selection", object_id: objectId, region_id: state.selectedRegion, source: clientId }));
+  }
+}
+
+function onFrame(f: Frame): void {
+  const first = state.frame === null;
+  state.frame = f;
+  state.stats.frames += 1;
+  state.stats.lastFrameAt = performance.now();
+  state.stats.latencies.push(Date.now() / 1000 - f.server_time);
+  if (state.stats.latencies.length > 200) state.stats.latencies.shift();
+  $("scene-label").textContent = `${f.scene} · seed ${f.seed} · ${f.strategy}`;
+  const ss = $("scene-state");
+  ss.textContent = f.scene_state === "none" ? "–" : f.scene_state;
+  ss.className = `big-state ${f.scene_state}`;
+  $("automaton-state").textContent = `${f.automaton_state}${f.done ? ` — ${f.end_reason}` : ""}`;
+  digraph.update(f, state.selectedRegion);
+  automaton.update(f);
+  if (Object.keys(f.sensors).length) charts.push(f.sensors);
+  const tl = $<HTMLInputElement>("timeline");
+  tl.max = String(f.history - 1);
+  if (document.activeElement !== tl) tl.value = String(f.step);
+  $("timeline-label").textContent = `step ${f.step} / ${f.history - 1}${f.running ? " · running" : ""}`;
+  $<HTMLButtonElement>("btn-run").disabled = f.running;
+  $<HTMLButtonElement>("btn-pause").disabled = !f.running;
+  document.body.dataset.running = String(f.running);
+  document.body.dataset.automatonState = f.automaton_state;
+  document.body.dataset.step = String(f.step);
+  $("speed-label").textContent = `${f.speed.toPrecision(2)}×`;
+  markCurrentLog();
+  if (first) {
+    const stem = f.strategy_path.split("/").pop()!.replace(/\.yaml$/, "");
+    void editor.list(stem).then(() => editor.open(stem)).catch(() => undefined);
+    $<HTMLInputElement>("seed").value = String(f.seed);
+  }
+}
+
+function renderLog(): void {
+  const ol = $("log");
+  ol.innerHTML = state.log.map((e) => `<li class="${e.kind}" data-step="${e.step}"><a href="#step-${e.step}" data-step="${e.step}">` +
+    `<span class="muted">#${e.step}</span> ${esc(e.text)}</a></li>`).join("");
+  ol.scrollTop = ol.scrollHeight;
+  markCurrentLog();
+}
+
+function markCurrentLog(): void {
+  const step = state.frame?.step ?? -1;
+  document.querySelectorAll("#log li").forEach((li) => {
+    li.classList.toggle("current", Number((li as HTMLElement).dataset.step) === step);
+  });
+}
+
+function dispatch(m: ServerMessage): void {
+  switch (m.type) {
+    case "hello":
+      setClientId(m.client_id);
+      exposed.clientId = m.client_id;
+      state.controller = m.controller;
+      ws?.send(JSON.stringify({ type: "client_hello", protocol: PROTOCOL_VERSION }));
+      renderLease();
+      break;
+    case "frame": onFrame(m); break;
+    case "diagram": automaton.load(m.diagram as unknown as Diagram); if (state.frame) automaton.update(state.frame); break;
+    case "log": state.log.push(m); renderLog(); break;
+    case "log_reset": state.log = m.entries; renderLog(); break;
+    case "lease": state.controller = m.controller; renderLease(); break;
+    case "selection": if (m.source !== clientId) select(m.object_id, m.region_id, false); break;
+    case "error": say(m.message, true); break;
+    case "range_image": range.show(m); state.stats.images += 1; break;
+    case "pong": break;
+  }
+}
+
+function renderLease(): void {
+  const mine = state.controller === clientId;
+  $("lease").textContent = state.controller === null ? "nobody controls" : mine ? "you control this session" : `tab ${state.controller} controls`;
+  $("btn-take").hidden = mine || state.controller === null;
+}
+
+function connect(): void {
+  const proto = location.protocol === "https:" ? "wss" : "ws";
+  ws = new WebSocket(`${proto}://${location.host}/ws`);
+  ws.binaryType = "arraybuffer";
+  ws.onopen = () => { $("conn").textContent = "live"; $("conn").className = "pill ok"; };
+  ws.onclose = () => { $("conn").textContent = "disconnected"; $("conn").className = "pill"; setTimeout(connect, 1000); };
+  ws.onmessage = (ev) => {
+    if (typeof ev.data === "string") dispatch(JSON.parse(ev.data) as ServerMessage);
+    else dispatch(decode(new Uint8Array(ev.data as ArrayBuffer)) as RangeImageMsg);
+  };
+}
+
+async function control(path: string, body: unknown = {}): Promise<void> {
+  try {
+    await api("POST", `/api/session/${path}`, body);
+    say("");
+  } catch (e) {
+    if (e instanceof ApiError && e.status === 409) say(`${e.message} — use “Take control”`, true);
+    else say((e as Error).message, true);
+  }
+}
+
+function wire(): void {
+  $("btn-run").onclick = () => void control("run");
+  $("btn-pause").onclick = () => void control("pause");
+  $("btn-step").onclick = () => void control("step");
+  $("btn-take").onclick = () => void api("POST", "/api/session/lease", { client_id: clientId, force: true });
+  const speed = $<HTMLInputElement>("speed");
+  speed.onchange = () => void control("speed", { speed: Math.round(10 ** Number(speed.value) * 100) / 100 });
+  $("btn-reset").onclick = () => void control("reset", { seed: Number($<HTMLInputElement>("seed").value) || 0,
+    scene: $<HTMLSelectElement>("scene-select").value || null });
+  $("btn-save-scene").onclick = async () => {
+    const name = window.prompt("Save the heap as scenes/NAME.yaml — name:", `${state.frame?.scene ?? "heap"}-step${state.frame?.step ?? 0}`);
+    if (!name) return;
+    try {
+      await api("POST", "/api/scenes/save", { name });
+    } catch (e) {
+      if (!(e instanceof ApiError && e.status === 409 && window.confirm(`${e.message}. Overwrite?`))) { say((e as Error).message, true); return; }
+      await api("POST", "/api/scenes/save", { name, overwrite: true });
+    }
+    say(`saved scenes/${name}.yaml`);
+    await listScenes();
+  };
+  const tl = $<HTMLInputElement>("timeline");
+  tl.onchange = () => void control("seek", { step: Number(tl.value) });
+  $("log").addEventListener("click", (e) => {
+    const a = (e.target as HTMLElement).closest("a");
+    if (!a) return;
+    e.preventDefault();
+    void control("seek", { step: Number(a.dataset.step) });
+  });
+  document.querySelectorAll<HTMLButtonElement>(".tabs button").forEach((b) => {
+    b.onclick = () => {
+      document.querySelectorAll(".tabs button").forEach((x) => x.classList.toggle("active", x === b));
+      document.querySelectorAll<HTMLElement>(".tab").forEach((t) => { t.hidden = t.id !== `tab-${b.dataset.tab}`; });
+      if (b.dataset.tab === "editor") editor.view.requestMeasure();
+    };
+  });
+  $("btn-validate").onclick = () => void editor.validate();
+  $("btn-apply").onclick = () => void editor.apply();
+  $("btn-save-strategy").onclick = () => void editor.save().catch((e: Error) => say(e.message, true));
+  $("btn-revert").onclick = () => void editor.open(editor.name);
+  $("btn-breakpoints").onclick = () => {
+    const list = (id: string): string[] => $<HTMLInputElement>(id).value.split(",").map((s) => s.trim()).filter(Boolean);
+    void control("breakpoints", { states: list("bp-states"), transitions: list("bp-transitions").map(Number),
+      scene_change: $<HTMLInputElement>("bp-scene").checked });
+  };
+  document.querySelectorAll<HTMLButtonElement>("[data-manual]").forEach((b) => {
+    b.onclick = async () => {
+      const kind = b.dataset.manual!;
+      if (kind !== "shake" && !state.selectedRegion) { $("manual-status").textContent = "select a region first"; return; }
+      await control("manual", { kind, region: state.selectedRegion });
+    };
+  });
+}
+
+async function listScenes(): Promise<void> {
+  const items = await api<{ name: string; shipped: boolean }[]>("GET", "/api/scenes");
+  const sel = $<HTMLSelectElement>("scene-select");
+  sel.innerHTML = items.map((i) => `<option value="${i.name}">${i.name}${i.shipped ? "" : " (saved)"}</option>`).join("");
+  if (state.frame) sel.value = state.frame.scene;
+}
+
+async function authorize(): Promise<void> {
+  const cfg = await api<{ token_required: boolean; authorized: boolean }>("GET", "/api/config");
+  if (!cfg.token_required || cfg.authorized) return;
+  const dialog = $<HTMLDialogElement>("token-dialog");
+  dialog.showModal();
+  await new Promise<void>((resolve) => {
+    $<HTMLFormElement>("token-form").onsubmit = async (e) => {
+      e.preventDefault();
+      try {
+        await api("POST", "/api/auth", { token: $<HTMLInputElement>("token-input").value });
+        dialog.close();
+        resolve();
+      } catch {
+        $("token-error").textContent = "wrong token";
+      }
+    };
+  });
+}
+
+async function start(): Promise<void> {
+  await authorize();
+  wire();
+  connect();
+  $<HTMLIFrameElement>("viser").src = "/viser/";
+  await listScenes();
+}
+
+void start();

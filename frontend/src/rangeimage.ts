@@ -1,0 +1,101 @@
+// The range image on a canvas: depth in Turbo (near = red), region outlines, the selected region filled.
+import type { RangeImageMsg } from "./generated/messages";
+import { turbo } from "./colormap";
+
+export class RangeView {
+  private ctx: CanvasRenderingContext2D;
+  private depth = new Uint16Array(0);
+  private labels = new Uint16Array(0);
+  private w = 0;
+  private h = 0;
+  selected = 0;
+  frames = 0;
+  lastLive = false;
+
+  constructor(private canvas: HTMLCanvasElement, private tip: HTMLElement, private info: HTMLElement,
+              private onPick: (region: number) => void) {
+    const ctx = canvas.getContext("2d");
+    if (!ctx) throw new Error("no 2d context");
+    this.ctx = ctx;
+    canvas.addEventListener("mousemove", (e) => this.hover(e));
+    canvas.addEventListener("mouseleave", () => { this.tip.hidden = true; });
+    canvas.addEventListener("click", (e) => {
+      const p = this.pixel(e);
+      if (p) this.onPick(this.labels[p.v * this.w + p.u] ?? 0);
+    });
+  }
+
+  show(msg: RangeImageMsg): void {
+    this.frames += 1;
+    this.lastLive = msg.live;
+    if (msg.width === 0) return;
+    this.w = msg.width;
+    this.h = msg.height;
+    this.depth = new Uint16Array(msg.depth.slice().buffer);
+    this.labels = new Uint16Array(msg.labels.slice().buffer);
+    this.info.textContent = `${msg.width}×${msg.height}${msg.live ? " · live (outlines of the last Look)" : ` · Look of step ${msg.step}`}`;
+    this.draw();
+  }
+
+  select(region: number): void {
+    this.selected = region;
+    this.draw();
+  }
+
+  private draw(): void {
+    const { w, h, depth, labels } = this;
+    if (w === 0) return;
+    if (this.canvas.width !== w || this.canvas.height !== h) {
+      this.canvas.width = w;
+      this.canvas.height = h;
+    }
+    // Colour the range from the nearest region pixel to the farthest return (the tray walls are ignored).
+    let lo = 65535, hi = 0, loAny = 65535;
+    for (let i = 0; i < depth.length; i++) {
+      const d = depth[i]!;
+      if (d > 0) { if (d > hi) hi = d; if (d < loAny) loAny = d; if (labels[i]! > 0 && d < lo) lo = d; }
+    }
+    if (lo === 65535) lo = Math.max(loAny, hi - 1500);
+    const span = Math.max(1, hi - lo);
+    const img = this.ctx.createImageData(w, h);
+    const px = img.data;
+    for (let v = 0; v < h; v++) {
+      for (let u = 0; u < w; u++) {
+        const i = v * w + u;
+        const d = depth[i]!;
+        const o = i * 4;
+        px[o + 3] = 255;
+        if (d === 0) { px[o] = px[o + 1] = px[o + 2] = 0; continue; }
+        const l = labels[i]!;
+        const edge = (u + 1 < w && labels[i + 1] !== l) || (v + 1 < h && labels[i + w] !== l);
+        if (edge) { px[o] = px[o + 1] = px[o + 2] = 0; continue; }
+        let [r, g, b] = turbo((hi - d) / span);
+        if (this.selected && l === this.selected) { r = (r + 255 * 2) / 3; g = (g + 214 * 2) / 3; b = b / 3; }
+        px[o] = r; px[o + 1] = g; px[o + 2] = b;
+      }
+    }
+    this.ctx.putImageData(img, 0, 0);
+  }
+
+  private pixel(e: MouseEvent): { u: number; v: number } | null {
+    if (this.w === 0) return null;
+    const rect = this.canvas.getBoundingClientRect();
+    const scale = Math.min(rect.width / this.w, rect.height / this.h);
+    const ox = (rect.width - this.w * scale) / 2, oy = (rect.height - this.h * scale) / 2;
+    const u = Math.floor((e.clientX - rect.left - ox) / scale), v = Math.floor((e.clientY - rect.top - oy) / scale);
+    return u >= 0 && v >= 0 && u < this.w && v < this.h ? { u, v } : null;
+  }
+
+  private hover(e: MouseEvent): void {
+    const p = this.pixel(e);
+    if (!p) { this.tip.hidden = true; return; }
+    const i = p.v * this.w + p.u;
+    const d = this.depth[i]!;
+    const r = this.labels[i]!;
+    this.tip.hidden = false;
+    this.tip.textContent = `(${p.u}, ${p.v}) depth ${d ? (d / 10).toFixed(1) + " mm" : "no return"} · region ${r || "–"}`;
+    const host = this.canvas.parentElement!.getBoundingClientRect();
+    this.tip.style.left = `${e.clientX - host.left + 12}px`;
+    this.tip.style.top = `${e.clientY - host.top + 12}px`;
+  }
+}

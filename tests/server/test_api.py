@@ -1,0 +1,111 @@
+"""The REST API and the websocket against a real session on scenes/overlapped.yaml (no viser)."""
+
+from __future__ import annotations
+
+import json
+
+import msgpack
+import numpy as np
+from fastapi.testclient import TestClient
+
+H = {"X-Client-Id": "tester"}
+
+
+def test_status_and_docs(client: TestClient) -> None:
+    s = client.get("/api/session").json()
+    assert s["scene"] == "overlapped" and s["strategy"] == "strategy-1"
+    assert client.get("/openapi.json").json()["paths"]["/api/session/step"]
+    assert client.get("/docs").status_code == 200
+
+
+def test_run_to_empty_then_scrub_back_and_fork(client: TestClient) -> None:
+    client.post("/api/session/reset", json={}, headers=H)
+    states = []
+    for _ in range(10):
+        f = client.post("/api/session/step", headers=H).json()
+        states.append(f["automaton_state"])
+        if f["done"]:
+            break
+    assert "EMPTY" in states and f["done"]
+    assert client.post("/api/session/step", headers=H).status_code == 400
+    back = client.post("/api/session/seek", json={"step": 1}, headers=H).json()
+    assert back["step"] == 1 and back["history"] == f["history"] and not back["done"]
+    again = client.post("/api/session/step", headers=H).json()
+    assert again["step"] == 2 and again["history"] == 3  # forked: the old future is gone
+
+
+def test_control_lease(client: TestClient) -> None:
+    client.post("/api/session/lease", json={"client_id": "tester", "force": True})
+    r = client.post("/api/session/step", headers={"X-Client-Id": "other"})
+    assert r.status_code == 409
+    assert client.post("/api/session/lease", json={"client_id": "other"}).status_code == 409
+    assert client.post("/api/session/lease", json={"client_id": "other", "force": True}).status_code == 200
+    client.post("/api/session/lease", json={"client_id": "tester", "force": True})
+
+
+def test_malformed_requests_change_nothing(client: TestClient) -> None:
+    before = client.get("/api/session").json()
+    assert client.post("/api/session/speed", json={"speed": "fast"}, headers=H).status_code == 422
+    assert client.post("/api/session/seek", json={"step": 999}, headers=H).status_code == 400
+    assert client.post("/api/session/reset", json={"scene": "../pyproject"}, headers=H).status_code == 400
+    assert client.post("/api/session/manual", json={"kind": "fly"}, headers=H).status_code == 422
+    after = client.get("/api/session").json()
+    assert {k: before[k] for k in ("step", "history", "seed", "scene")} == {
+        k: after[k] for k in ("step", "history", "seed", "scene")
+    }
+
+
+def test_websocket_hello_frame_image_and_errors(client: TestClient) -> None:
+    with client.websocket_connect("/ws") as ws:
+        hello = json.loads(ws.receive_text())
+        assert hello["type"] == "hello" and hello["protocol"] == 1
+        seen: dict[str, object] = {}
+        while "range_image" not in seen or "frame" not in seen:
+            m = ws.receive()
+            if m.get("bytes") is not None:
+                img = msgpack.unpackb(m["bytes"])
+                seen[img["type"]] = img
+            else:
+                j = json.loads(m["text"])
+                seen[j["type"]] = j
+        img = seen["range_image"]
+        assert isinstance(img, dict)
+        depth = np.frombuffer(img["depth"], "<u2").reshape(img["height"], img["width"])
+        assert depth.max() > 0
+        ws.send_text("{not json")
+        while True:
+            j = json.loads(ws.receive_text())
+            if j["type"] == "error":
+                break
+        assert "malformed" in j["message"]
+        ws.send_text(json.dumps({"type": "ping", "t": 1.5}))
+        while True:
+            j = json.loads(ws.receive_text())
+            if j["type"] == "pong":
+                break
+        assert j["t"] == 1.5
+
+
+def test_strategy_validate_apply_save(client: TestClient, folders) -> None:  # type: ignore[no-untyped-def]
+    text = client.get("/api/strategies/strategy-1").json()["text"]
+    ok = client.post("/api/strategies/validate", json={"text": text}).json()
+    assert ok["ok"] and ok["checks"]
+    bad = text.replace("action: shake", "action: shakee", 1)
+    r = client.post("/api/strategies/validate", json={"text": bad}).json()
+    assert not r["ok"] and r["errors"][0]["line"] is not None
+    assert client.post("/api/strategies/apply", json={"text": bad}, headers=H).status_code == 422
+    assert client.post("/api/strategies/apply", json={"text": text}, headers=H).status_code == 200
+    assert client.post("/api/strategies/save", json={"name": "strategy-1", "text": text}).status_code == 409
+    saved = client.post("/api/strategies/save", json={"name": "mine", "text": text}).json()
+    assert saved["file"] == "mine.yaml" and (folders[1] / "mine.yaml").read_text() == text
+    assert client.post("/api/strategies/save", json={"name": "../x", "text": text}).status_code == 409
+
+
+def test_save_scene_replays(client: TestClient, folders) -> None:  # type: ignore[no-untyped-def]
+    from heapseg.scene import load_scene
+
+    client.post("/api/session/reset", json={}, headers=H)
+    r = client.post("/api/scenes/save", json={"name": "saved-heap"}).json()
+    scene = load_scene(str(folders[0] / "saved-heap.yaml"))
+    assert len(scene.objects) == 4 and all(len(o.position) == 3 for o in scene.objects)
+    assert not scene.settle and "rpy" in r["text"]
