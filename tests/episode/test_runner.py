@@ -24,6 +24,7 @@ def episode(scene: str, strategy: str = "strategy-1", seed: int = 0, **kw: Any) 
 def comparable(record: dict[str, Any]) -> dict[str, Any]:
     out = dict(record)
     out.pop("wall_ms")
+    out.pop("look_ms")
     return out
 
 

@@ -29,6 +29,8 @@ class StepRecord:
     sensors: dict[str, float]
     sim_time: float
     wall_ms: float
+    look_ms: float = 0.0
+    """Wall time of the Look after the action (park, sense, perceive), included in `wall_ms`."""
 
     def to_json(self) -> dict[str, Any]:
         d = self.decision
@@ -56,6 +58,7 @@ class StepRecord:
             },
             "sim_time": round(self.sim_time, 4),
             "wall_ms": round(self.wall_ms, 2),
+            "look_ms": round(self.look_ms, 2),
         }
 
 

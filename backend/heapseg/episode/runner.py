@@ -95,6 +95,7 @@ class Episode:
         self.done = False
         self.end_reason = ""
         self._pending_strategy: Strategy | None = None
+        self.last_look_ms = 0.0
         self._wall = 0.0
         self._sim_start = self.cell.d.time
         self.tally.states[self.engine.state] += 1
@@ -112,9 +113,11 @@ class Episode:
 
     def take_look(self) -> LookResult:
         """Park the arm out of view, take a range image and perceive it."""
+        t0 = time.perf_counter()
         self.executor.park()
         self.image = self.cell.sense()
         self.look = perceive(self.image)
+        self.last_look_ms = (time.perf_counter() - t0) * 1e3
         return self.look
 
     def step(self) -> StepRecord:
@@ -175,7 +178,7 @@ class Episode:
         sensors = dict(outcome.readings) if outcome else self.executor.readings()
         record = StepRecord(len(self.history), state_before, decision, req, outcome, look, next_state,
                             pathological, expected, sensors, self.cell.d.time - self._sim_start,
-                            (time.perf_counter() - t0) * 1e3)
+                            (time.perf_counter() - t0) * 1e3, 0.0 if req.kind == "stop" else self.last_look_ms)
         self.history.append(record)
         self._check_end(decision)
         if self._pending_strategy is not None and req.kind != "stop":
