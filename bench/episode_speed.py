@@ -24,16 +24,22 @@ KINDS = ("look", "pick", "push", "shake", "get_tool", "release_tool", "stop")
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scene", default="scenes/paper-heap.yaml")
-    ap.add_argument("--strategies", nargs="*", default=sorted(str(p) for p in Path("strategies").glob("*.yaml")))
+    ap.add_argument(
+        "--strategies", nargs="*", default=sorted(str(p) for p in Path("strategies").glob("*.yaml"))
+    )
     ap.add_argument("--seeds", default="0-2")
     ap.add_argument("--max-actions", type=int, default=150)
     a = ap.parse_args()
     lo, hi = (int(x) for x in a.seeds.split("-"))
     scene = load_scene(a.scene)
     print(f"episode speed: {scene.name}, seeds {lo}-{hi}, budget {a.max_actions} actions")
-    header = " ".join(f"{k:>7}" for k in ("look", "pick", "push", "shake")) + "  (mean wall s per action kind)"
-    print(f"{'strategy':<12} {'seed':>4} {'conv':>5} {'removed':>8} {'steps':>5} {'wall s':>7} {'sim s':>7} "
-          f"{'RTF':>5} {'look-only':>9}  {header}")
+    header = (
+        " ".join(f"{k:>7}" for k in ("look", "pick", "push", "shake")) + "  (mean wall s per action kind)"
+    )
+    print(
+        f"{'strategy':<12} {'seed':>4} {'conv':>5} {'removed':>8} {'steps':>5} {'wall s':>7} {'sim s':>7} "
+        f"{'RTF':>5} {'look-only':>9}  {header}"
+    )
     for path in a.strategies:
         strategy = load_strategy(path)
         walls = []
@@ -49,14 +55,22 @@ def main() -> None:
                         looks.append(r.look_ms / 1e3)
             wall = time.perf_counter() - t0
             walls.append(wall)
-            cols = " ".join(f"{statistics.mean(per_kind[k]):7.2f}" if per_kind[k] else f"{'-':>7}"
-                            for k in ("look", "pick", "push", "shake"))
+            cols = " ".join(
+                f"{statistics.mean(per_kind[k]):7.2f}" if per_kind[k] else f"{'-':>7}"
+                for k in ("look", "pick", "push", "shake")
+            )
             rtf = s["sim_seconds"] / s["wall_seconds"] if s["wall_seconds"] else float("nan")
             look_only = statistics.mean(looks) if looks else float("nan")
-            print(f"{strategy.name:<12} {seed:>4} {'yes' if s['converged'] else 'no':>5} "
-                  f"{s['objects_removed']:>3}/{s['objects']:<4} {s['steps']:>5} {wall:7.1f} {s['sim_seconds']:7.1f} "
-                  f"{rtf:5.1f} {look_only:9.3f}  {cols}")
-        print(f"{strategy.name:<12} mean wall per episode {statistics.mean(walls):.1f} s (incl. building the heap)")
+            print(
+                f"{strategy.name:<12} {seed:>4} {'yes' if s['converged'] else 'no':>5} "
+                f"{s['objects_removed']:>3}/{s['objects']:<4} {s['steps']:>5} {wall:7.1f} "
+                f"{s['sim_seconds']:7.1f} "
+                f"{rtf:5.1f} {look_only:9.3f}  {cols}"
+            )
+        print(
+            f"{strategy.name:<12} mean wall per episode {statistics.mean(walls):.1f} s "
+            "(incl. building the heap)"
+        )
 
 
 if __name__ == "__main__":

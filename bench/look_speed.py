@@ -15,7 +15,7 @@ import time
 from dataclasses import replace
 
 from heapseg.cell.cell import Cell
-from heapseg.cell.config import CellConfig, SensorConfig
+from heapseg.cell.config import SensorConfig
 from heapseg.perception.look import perceive
 from heapseg.scene.spec import RandomSpec, SceneSpec
 
@@ -41,15 +41,21 @@ def main() -> None:
     with Cell(scene) as cell:
         wall = time.perf_counter() - t
         r = cell.settle_report
-        print(f"settle: {a.objects} objects poured in {r.waves} waves, {r.sim_seconds:.2f} s simulated in "
-              f"{r.wall_seconds:.2f} s wall (cell build total {wall:.2f} s), re-dropped {r.redropped}, "
-              f"at rest {r.at_rest}")
+        print(
+            f"settle: {a.objects} objects poured in {r.waves} waves, {r.sim_seconds:.2f} s simulated in "
+            f"{r.wall_seconds:.2f} s wall (cell build total {wall:.2f} s), re-dropped {r.redropped}, "
+            f"at rest {r.at_rest}"
+        )
         state = cell.d
         base = cell.config
-    print(f"{'resolution':<11} {'backend':<8} {'sense ms':>9} {'perceive ms':>12} {'look ms':>8} {'regions':>8}")
+    print(
+        f"{'resolution':<11} {'backend':<8} {'sense ms':>9} {'perceive ms':>12} {'look ms':>8} {'regions':>8}"
+    )
     for width, height in ((320, 240), (640, 480)):
         for backend in ("render", "raycast"):
-            config = replace(base, sensor=replace(SensorConfig(), width=width, height_px=height, backend=backend))
+            config = replace(
+                base, sensor=replace(SensorConfig(), width=width, height_px=height, backend=backend)
+            )
             try:
                 cell = Cell(scene, config=config)
             except Exception as exc:  # no GL context here: say so and go on
@@ -61,8 +67,10 @@ def main() -> None:
                     continue
                 sense_ms, image = median_ms(cell.sense, a.repeats)
                 perceive_ms, look = median_ms(lambda: perceive(image), a.repeats)  # noqa: B023
-                print(f"{width}x{height:<7} {backend:<8} {sense_ms:9.2f} {perceive_ms:12.2f} "
-                      f"{sense_ms + perceive_ms:8.2f} {len(look.regions):8d}")  # type: ignore[attr-defined]
+                print(
+                    f"{width}x{height:<7} {backend:<8} {sense_ms:9.2f} {perceive_ms:12.2f} "
+                    f"{sense_ms + perceive_ms:8.2f} {len(look.regions):8d}"
+                )  # type: ignore[attr-defined]
     del state
 
 

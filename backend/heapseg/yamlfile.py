@@ -26,7 +26,9 @@ def _walk(node: yaml.Node, key: PathKey, lines: dict[PathKey, int]) -> None:
             _walk(v, (*key, i), lines)
 
 
-def read_yaml(path: str | Path, error: type[InputFileError] = InputFileError) -> tuple[Any, dict[PathKey, int]]:
+def read_yaml(
+    path: str | Path, error: type[InputFileError] = InputFileError
+) -> tuple[Any, dict[PathKey, int]]:
     """Parse `path` with the safe loader; returns the data and a map from key path to 1-based line.
 
     Raises `error` (naming the file and the line) on a missing file or a YAML syntax error.

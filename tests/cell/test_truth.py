@@ -29,7 +29,11 @@ def test_shingled_flats_make_a_true_cycle() -> None:
     with Cell(load_scene(SCENES / "ambiguous.yaml"), seed=0) as cell:
         t = truth(cell)
         assert t.state is SceneState.AMBIGUOUS
-        assert names(cell, t.graph.edges) == {("flat-a", "flat-b"), ("flat-b", "flat-c"), ("flat-c", "flat-a")}
+        assert names(cell, t.graph.edges) == {
+            ("flat-a", "flat-b"),
+            ("flat-b", "flat-c"),
+            ("flat-c", "flat-a"),
+        }
 
 
 def test_dispersed_has_no_relations() -> None:

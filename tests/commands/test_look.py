@@ -56,7 +56,9 @@ def test_json_shape(capsys: pytest.CaptureFixture[str]) -> None:
     assert {"sense", "perceive"} <= out["timing_ms"].keys()
 
 
-def test_save_image_writes_16_bit_range_and_picture(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_save_image_writes_16_bit_range_and_picture(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     target = tmp_path / "look.png"
     assert main(["look", str(ROOT / "scenes" / "dispersed.yaml"), "--save-image", str(target)]) == 0
     depth = cv2.imread(str(target), cv2.IMREAD_UNCHANGED)
@@ -69,8 +71,12 @@ def test_save_image_writes_16_bit_range_and_picture(tmp_path: Path, capsys: pyte
 
 def test_bad_scene_exits_2_with_the_field_and_no_traceback(tmp_path: Path) -> None:
     bad = tmp_path / "bad.yaml"
-    bad.write_text("format: heapseg-scene/1\nobjects:\n  - {kind: parcel, size: [0.1, 0.1, 0.05], "
-                   "position: [0, 0], colour: red}\n")
-    p = subprocess.run([sys.executable, "-m", "heapseg.cli", "look", str(bad)], capture_output=True, text=True)
+    bad.write_text(
+        "format: heapseg-scene/1\nobjects:\n  - {kind: parcel, size: [0.1, 0.1, 0.05], "
+        "position: [0, 0], colour: red}\n"
+    )
+    p = subprocess.run(
+        [sys.executable, "-m", "heapseg.cli", "look", str(bad)], capture_output=True, text=True
+    )
     assert p.returncode == 2
     assert "colour" in p.stderr and str(bad) in p.stderr and "Traceback" not in p.stderr + p.stdout

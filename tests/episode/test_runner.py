@@ -17,8 +17,12 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def episode(scene: str, strategy: str = "strategy-1", seed: int = 0, **kw: Any) -> Episode:
-    return Episode(load_scene(ROOT / "scenes" / f"{scene}.yaml"), load_strategy(ROOT / "strategies" / f"{strategy}.yaml"),
-                   seed=seed, **kw)
+    return Episode(
+        load_scene(ROOT / "scenes" / f"{scene}.yaml"),
+        load_strategy(ROOT / "strategies" / f"{strategy}.yaml"),
+        seed=seed,
+        **kw,
+    )
 
 
 def comparable(record: dict[str, Any]) -> dict[str, Any]:
@@ -55,7 +59,15 @@ def test_trace_explains_every_step() -> None:
         for r in ep.history:
             j = r.to_json()
             assert j["state"] and j["next_state"] and j["why"]
-            assert j["action"]["kind"] in {"look", "pick", "push", "shake", "get_tool", "release_tool", "stop"}
+            assert j["action"]["kind"] in {
+                "look",
+                "pick",
+                "push",
+                "shake",
+                "get_tool",
+                "release_tool",
+                "stop",
+            }
             assert isinstance(j["alternatives"], list)
             if j["action"]["kind"] == "pick":
                 assert j["outcome"]["steps"], "a pick records its primitive steps"
@@ -64,12 +76,33 @@ def test_trace_explains_every_step() -> None:
 
 def test_run_json_summary_and_trace(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     trace = tmp_path / "trace.jsonl"
-    code = main(["run", str(ROOT / "scenes" / "dispersed.yaml"), "--strategy",
-                 str(ROOT / "strategies" / "strategy-1.yaml"), "--max-actions", "4", "--json", "--trace", str(trace)])
+    code = main(
+        [
+            "run",
+            str(ROOT / "scenes" / "dispersed.yaml"),
+            "--strategy",
+            str(ROOT / "strategies" / "strategy-1.yaml"),
+            "--max-actions",
+            "4",
+            "--json",
+            "--trace",
+            str(trace),
+        ]
+    )
     assert code == 0
     s = json.loads(capsys.readouterr().out)
-    for key in ("converged", "final_state", "actions", "objects_removed", "objects_lost", "tool_losses",
-                "pathological", "states_visited", "sim_seconds", "wall_seconds"):
+    for key in (
+        "converged",
+        "final_state",
+        "actions",
+        "objects_removed",
+        "objects_lost",
+        "tool_losses",
+        "pathological",
+        "states_visited",
+        "sim_seconds",
+        "wall_seconds",
+    ):
         assert key in s
     assert set(s["actions"]) == {"look", "pick", "push", "shake", "tool_change"}
     lines = trace.read_text().splitlines()

@@ -1,4 +1,4 @@
-"""The scene file contract: valid files load, and each kind of invalid one is refused with a precise message."""
+"""The scene file contract: valid files load; each kind of invalid one is refused with a precise message."""
 
 from __future__ import annotations
 
@@ -15,7 +15,8 @@ GOOD = """format: heapseg-scene/1
 name: good
 tray: {size: [0.60, 0.45]}
 objects:
-  - {kind: parcel, size: [0.10, 0.08, 0.05], position: [0.0, 0.0, 0.025], rpy: [0, 0, 15], mass: 0.3, name: box-1}
+  - {kind: parcel, size: [0.10, 0.08, 0.05], position: [0.0, 0.0, 0.025], rpy: [0, 0, 15], mass: 0.3,
+     name: box-1}
   - {kind: flat, size: [0.2, 0.1, 0.004], position: [0.1, 0.1], yaw: 30, porous: true}
   - {kind: tube, size: [0.25, 0.05], position: [-0.1, 0.1]}
 random: {count: 3, mix: {parcel: 1, flat: 0}, porous: 0.5, seed: 4}
@@ -45,7 +46,10 @@ def test_every_shipped_scene_loads(path: Path) -> None:
     assert s.name == path.stem
 
 
-OBJ = "format: heapseg-scene/1\nname: bad\nobjects:\n  - {kind: parcel, size: [0.1, 0.1, 0.05], position: [0, 0]}\n"
+OBJ = (
+    "format: heapseg-scene/1\nname: bad\nobjects:\n"
+    "  - {kind: parcel, size: [0.1, 0.1, 0.05], position: [0, 0]}\n"
+)
 
 
 @pytest.mark.parametrize(
@@ -55,21 +59,40 @@ OBJ = "format: heapseg-scene/1\nname: bad\nobjects:\n  - {kind: parcel, size: [0
         ("format: heapseg-scene/2\n", ["format"]),
         ("format: heapseg-scene/1\ncolour: red\n", ["field 'colour'", "unknown field"]),
         (OBJ.replace("parcel", "crate"), ["objects[0]", "field 'kind'", "crate"]),
-        (OBJ.replace("position: [0, 0]", "position: [0, 0], colour: red"), ["objects[0]", "'colour'", "line 4"]),
+        (
+            OBJ.replace("position: [0, 0]", "position: [0, 0], colour: red"),
+            ["objects[0]", "'colour'", "line 4"],
+        ),
         (OBJ.replace("[0.1, 0.1, 0.05]", "[0.1, '0.1', 0.05]"), ["field 'size.1'", "number"]),
         (OBJ.replace("[0.1, 0.1, 0.05]", "[0.1, 0.0, 0.05]"), ["field 'size'", "> 0"]),
         (OBJ.replace("position: [0, 0]", "position: [0, 0], mass: 0.5"), ["field 'mass'", "0.45"]),
         (OBJ.replace("position: [0, 0]", "position: [0.5, 0]"), ["field 'position'", "outside the tray"]),
         (OBJ.replace("parcel", "flat"), ["field 'size'", "thick"]),
         (OBJ.replace("position: [0, 0]", "position: [0, 0], flexible: true"), ["flexible", "only flats"]),
-        (OBJ.replace("position: [0, 0]", "position: [0, 0], name: a")
-         + "  - {kind: tube, size: [0.2, 0.05], position: [0.1, 0], name: a}\n",
-         ["objects[1] (a)", "duplicate name"]),
+        (
+            OBJ.replace("position: [0, 0]", "position: [0, 0], name: a")
+            + "  - {kind: tube, size: [0.2, 0.05], position: [0.1, 0], name: a}\n",
+            ["objects[1] (a)", "duplicate name"],
+        ),
         ("format: heapseg-scene/1\nrandom: {count: 5, seed: x}\n", ["random.seed", "integer"]),
         ("format: heapseg-scene/1\nrandom: {count: 5, mix: {box: 1}}\n", ["random.mix.box", "unknown field"]),
     ],
-    ids=["yaml", "format", "top-field", "kind", "object-field", "type", "size", "mass", "outside", "flat-thickness",
-         "flexible", "duplicate", "seed", "mix"],
+    ids=[
+        "yaml",
+        "format",
+        "top-field",
+        "kind",
+        "object-field",
+        "type",
+        "size",
+        "mass",
+        "outside",
+        "flat-thickness",
+        "flexible",
+        "duplicate",
+        "seed",
+        "mix",
+    ],
 )
 def test_bad_file_names_file_place_and_field(tmp_path: Path, text: str, needles: list[str]) -> None:
     path = write(tmp_path, text)

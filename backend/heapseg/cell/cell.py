@@ -10,8 +10,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heapseg.cell.config import CellConfig
-from heapseg.cell.manipulator import Robot
 from heapseg.cell.heap import SettleReport, in_tray, place, pour, settle
+from heapseg.cell.manipulator import Robot
 from heapseg.cell.model import ObjectEntry, build_spec
 from heapseg.cell.objects import sample_objects
 from heapseg.cell.sensor import RangeSensor
@@ -72,8 +72,12 @@ class Cell:
         if self.scene.settle and declared:
             t0 = time.perf_counter()
             seconds, at_rest = settle(self.m, self.d, self.body_ids)
-            report = replace(report, sim_seconds=report.sim_seconds + seconds, at_rest=at_rest and report.at_rest,
-                             wall_seconds=report.wall_seconds + time.perf_counter() - t0)
+            report = replace(
+                report,
+                sim_seconds=report.sim_seconds + seconds,
+                at_rest=at_rest and report.at_rest,
+                wall_seconds=report.wall_seconds + time.perf_counter() - t0,
+            )
         mujoco.mj_forward(self.m, self.d)
         return report
 
@@ -102,11 +106,21 @@ class Cell:
         for e, b in zip(self.objects, self.body_ids, strict=True):
             pos = self.d.xpos[b]
             q = self.d.xquat[b]
-            out.append(ObjectState(e.id, e.spec.name or e.body, e.spec.kind, (float(pos[0]), float(pos[1]),
-                                   float(pos[2])), (float(q[0]), float(q[1]), float(q[2]), float(q[3])),
-                                   in_tray(pos, self.config.inner_half)))
+            out.append(
+                ObjectState(
+                    e.id,
+                    e.spec.name or e.body,
+                    e.spec.kind,
+                    (float(pos[0]), float(pos[1]), float(pos[2])),
+                    (float(q[0]), float(q[1]), float(q[2]), float(q[3])),
+                    in_tray(pos, self.config.inner_half),
+                )
+            )
         return out
 
     def objects_in_tray(self) -> list[ObjectEntry]:
-        return [e for e, b in zip(self.objects, self.body_ids, strict=True)
-                if in_tray(self.d.xpos[b], self.config.inner_half)]
+        return [
+            e
+            for e, b in zip(self.objects, self.body_ids, strict=True)
+            if in_tray(self.d.xpos[b], self.config.inner_half)
+        ]

@@ -20,7 +20,8 @@ Part = tuple[NDArray[np.float64], NDArray[np.int32]]
 
 def cache_dir() -> Path:
     root = os.environ.get("HEAPSEG_CACHE") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "heapseg")
+        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "heapseg"
+    )
     return Path(root) / "convex"
 
 

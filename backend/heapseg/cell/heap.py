@@ -9,8 +9,9 @@ import mujoco
 import numpy as np
 
 from heapseg.cell.model import GROUP_OBJECT, GROUP_TRAY, ObjectEntry, rpy_to_quat
-from heapseg.errors import HeapsegError
 from heapseg.cell.physics import free_qpos_adr, is_asleep, max_speed, set_free_pose, wake_all
+from heapseg.errors import HeapsegError
+
 
 class SimulationError(HeapsegError):
     """MuJoCo diverged (and reset its state): the heap is no longer what it was."""
@@ -39,9 +40,17 @@ def supporting_height(m: mujoco.MjModel, d: mujoco.MjData, x: float, y: float, r
     groups[GROUP_TRAY] = groups[GROUP_OBJECT] = 1
     top = 0.0
     gid = np.zeros(1, dtype=np.int32)
-    for dx, dy in ((0, 0), (radius, 0), (-radius, 0), (0, radius), (0, -radius),
-                   (0.7 * radius, 0.7 * radius), (-0.7 * radius, 0.7 * radius),
-                   (0.7 * radius, -0.7 * radius), (-0.7 * radius, -0.7 * radius)):
+    for dx, dy in (
+        (0, 0),
+        (radius, 0),
+        (-radius, 0),
+        (0, radius),
+        (0, -radius),
+        (0.7 * radius, 0.7 * radius),
+        (-0.7 * radius, 0.7 * radius),
+        (0.7 * radius, -0.7 * radius),
+        (-0.7 * radius, -0.7 * radius),
+    ):
         start = np.array([x + dx, y + dy, 2.0])
         dist = mujoco.mj_ray(m, d, start, np.array([0.0, 0.0, -1.0]), groups, 1, -1, gid)
         if dist >= 0 and gid[0] >= 0:
@@ -57,8 +66,15 @@ def vertical_half_extent(entry: ObjectEntry, quat: np.ndarray) -> float:
     return float(np.abs(r[2]) @ np.array(entry.spec.half_extents))
 
 
-def drop_pose(m: mujoco.MjModel, d: mujoco.MjData, entry: ObjectEntry, x: float, y: float,
-              rpy_deg: tuple[float, float, float], clearance: float = 0.006) -> tuple[np.ndarray, np.ndarray]:
+def drop_pose(
+    m: mujoco.MjModel,
+    d: mujoco.MjData,
+    entry: ObjectEntry,
+    x: float,
+    y: float,
+    rpy_deg: tuple[float, float, float],
+    clearance: float = 0.006,
+) -> tuple[np.ndarray, np.ndarray]:
     quat = rpy_to_quat(rpy_deg)
     radius = 0.6 * max(entry.spec.half_extents[:2])
     z = supporting_height(m, d, x, y, radius) + vertical_half_extent(entry, quat) + clearance
@@ -102,11 +118,14 @@ def lift_clear(m: mujoco.MjModel, d: mujoco.MjData, body: int, clearance: float 
 
 
 def in_tray(pos: np.ndarray, inner_half: tuple[float, float], margin: float = 0.0) -> bool:
-    return bool(abs(pos[0]) < inner_half[0] - margin and abs(pos[1]) < inner_half[1] - margin and pos[2] > -0.02)
+    return bool(
+        abs(pos[0]) < inner_half[0] - margin and abs(pos[1]) < inner_half[1] - margin and pos[2] > -0.02
+    )
 
 
-def settle(m: mujoco.MjModel, d: mujoco.MjData, bodies: list[int], max_seconds: float = 6.0,
-           min_seconds: float = 0.3) -> tuple[float, bool]:
+def settle(
+    m: mujoco.MjModel, d: mujoco.MjData, bodies: list[int], max_seconds: float = 6.0, min_seconds: float = 0.3
+) -> tuple[float, bool]:
     """Step until every body is asleep or slower than REST_SPEED. Returns (sim seconds, at rest)."""
     wake_all(m, d)
     start = d.time
@@ -125,9 +144,16 @@ def settle(m: mujoco.MjModel, d: mujoco.MjData, bodies: list[int], max_seconds: 
     return d.time - start, False
 
 
-def pour(m: mujoco.MjModel, d: mujoco.MjData, entries: list[ObjectEntry], inner_half: tuple[float, float],
-         spread: float, rng: np.random.Generator, wave_size: int = 4, settle_each: bool = True,
-         ) -> SettleReport:
+def pour(
+    m: mujoco.MjModel,
+    d: mujoco.MjData,
+    entries: list[ObjectEntry],
+    inner_half: tuple[float, float],
+    spread: float,
+    rng: np.random.Generator,
+    wave_size: int = 4,
+    settle_each: bool = True,
+) -> SettleReport:
     """Pour `entries` in waves onto the tray; objects that leave it are dropped again."""
     wall = time.perf_counter()
     sim = 0.0

@@ -55,18 +55,28 @@ def sample_objects(spec: RandomSpec, tray_size: tuple[float, float]) -> list[Obj
         porous = bool(rng.random() < spec.porous)
         hole = bool(rng.random() < spec.hole)
         cavity = bool(not hole and rng.random() < spec.cavity)
-        out.append(ObjectSpec(kind, size, position, rpy, porous=porous, hole=hole, cavity=cavity, name=f"{kind}-{i}"))
+        out.append(
+            ObjectSpec(kind, size, position, rpy, porous=porous, hole=hole, cavity=cavity, name=f"{kind}-{i}")
+        )
     return out
 
 
-def _random_shape(kind: MailClass, rng: np.random.Generator) -> tuple[tuple[float, ...], tuple[float, float, float]]:
+def _random_shape(
+    kind: MailClass, rng: np.random.Generator
+) -> tuple[tuple[float, ...], tuple[float, float, float]]:
     yaw = float(rng.uniform(-180, 180))
     if kind == "parcel":
-        dims = sorted([rng.uniform(0.06, 0.15), rng.uniform(0.05, 0.11), rng.uniform(0.03, 0.08)], reverse=True)
+        dims = sorted(
+            [rng.uniform(0.06, 0.15), rng.uniform(0.05, 0.11), rng.uniform(0.03, 0.08)], reverse=True
+        )
         size = (round(dims[0], 3), round(dims[1], 3), round(dims[2], 3))
         return size, (float(rng.normal(0, 4)), float(rng.normal(0, 4)), yaw)
     if kind == "flat":
-        size = (round(rng.uniform(0.14, 0.26), 3), round(rng.uniform(0.10, 0.17), 3), round(rng.uniform(0.003, 0.006), 4))
+        size = (
+            round(rng.uniform(0.14, 0.26), 3),
+            round(rng.uniform(0.10, 0.17), 3),
+            round(rng.uniform(0.003, 0.006), 4),
+        )
         return size, (float(rng.normal(0, 3)), float(rng.normal(0, 3)), yaw)
     size = (round(rng.uniform(0.15, 0.30), 3), round(rng.uniform(0.035, 0.07), 3))
     return size, (0.0, 0.0, yaw)

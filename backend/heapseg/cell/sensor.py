@@ -149,8 +149,9 @@ def incidence_cos(depth: NDArray[np.float32], camera: CameraModel) -> NDArray[np
     return np.where(z > 0, cos, np.float32(1.0)).astype(np.float32)
 
 
-def add_noise(depth: NDArray[np.float32], camera: CameraModel, s: SensorConfig,
-              rng: np.random.Generator) -> NDArray[np.float32]:
+def add_noise(
+    depth: NDArray[np.float32], camera: CameraModel, s: SensorConfig, rng: np.random.Generator
+) -> NDArray[np.float32]:
     """Gaussian range noise, dropouts that become certain towards grazing incidence, and random dropouts."""
     valid = depth > 0
     cos_start = np.cos(np.radians(s.dropout_start_deg))

@@ -19,7 +19,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("scene", help="a scene file (heapseg-scene/1)")
     p.add_argument("--seed", type=int, default=None, help="seed of the random heap and the sensor noise")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--save-image", metavar="PATH", help="write the range image (16-bit PNG) and PATH-regions.png")
+    p.add_argument(
+        "--save-image", metavar="PATH", help="write the range image (16-bit PNG) and PATH-regions.png"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -54,14 +56,18 @@ def save_images(report: LookReport, path: Path) -> tuple[Path, Path]:
 def format_report(report: LookReport) -> str:
     j = report.to_json()
     lines = [f"scene {j['scene']} (seed {j['seed']}): {len(j['regions'])} regions, state {j['state']}", ""]
-    lines.append(f"{'id':>3} {'class':<5} {'centroid x,y,z (mm)':<22} {'normal':<19} {'size L,W,H (mm)':<18} "
-                 f"{'C 1/m':>6} {'px':>5} {'object':>6}")
+    lines.append(
+        f"{'id':>3} {'class':<5} {'centroid x,y,z (mm)':<22} {'normal':<19} {'size L,W,H (mm)':<18} "
+        f"{'C 1/m':>6} {'px':>5} {'object':>6}"
+    )
     for r in j["regions"]:
         c = ",".join(f"{v * 1000:.0f}" for v in r["centroid"])
         n = ",".join(f"{v:+.2f}" for v in r["normal"])
         s = ",".join(f"{v * 1000:.0f}" for v in r["size"])
-        lines.append(f"{r['id']:>3} {r['shape']:<5} {c:<22} {n:<19} {s:<18} {r['curvature']:>6.1f} "
-                     f"{r['pixels']:>5} {r['object']:>6}")
+        lines.append(
+            f"{r['id']:>3} {r['shape']:<5} {c:<22} {n:<19} {s:<18} {r['curvature']:>6.1f} "
+            f"{r['pixels']:>5} {r['object']:>6}"
+        )
     edges = ", ".join(f"{u}->{v}" for u, v in j["edges"]) or "none"
     lines += ["", f"On-Top-Of (region u on top of v): {edges}", f"state: {j['state']}", ""]
     t = j["truth"]
@@ -73,7 +79,9 @@ def format_report(report: LookReport) -> str:
         lines.append("hidden from the sensor: " + ", ".join(names[i] for i in t["hidden"]))
     lines.append(("OK: " if j["vision_matches_truth"] else "DIFFERS: ") + j["note"])
     tm = j["timing_ms"]
-    lines.append(f"timing: sense {tm['sense']:.1f} ms ({j['sensor']['backend']}), perceive {tm['perceive']:.1f} ms, "
-                 f"look {tm['look']:.1f} ms; settle {j['settle']['sim_seconds']:.2f} s simulated in "
-                 f"{j['settle']['wall_seconds']:.2f} s")
+    lines.append(
+        f"timing: sense {tm['sense']:.1f} ms ({j['sensor']['backend']}), perceive {tm['perceive']:.1f} ms, "
+        f"look {tm['look']:.1f} ms; settle {j['settle']['sim_seconds']:.2f} s simulated in "
+        f"{j['settle']['wall_seconds']:.2f} s"
+    )
     return "\n".join(lines)

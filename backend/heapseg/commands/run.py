@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -53,23 +54,27 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _line(step: dict) -> str:  # type: ignore[type-arg]
+def _line(step: dict[str, Any]) -> str:
     action = step["action"]
     target = f" region {action['target_region']}" if action.get("target_region") is not None else ""
     tool = f" with {action['tool']}" if action.get("tool") else ""
     event = f" -> {step['outcome']['event']}" if step["outcome"] else ""
     patho = f" [{step['pathological']}]" if step["pathological"] else ""
-    return (f"{step['step']:>3} {step['state']:<14} {action['kind']}{target}{tool}{event}{patho}"
-            f" => {step['next_state']}")
+    return (
+        f"{step['step']:>3} {step['state']:<14} {action['kind']}{target}{tool}{event}{patho}"
+        f" => {step['next_state']}"
+    )
 
 
-def _summary_text(s: dict) -> str:  # type: ignore[type-arg]
+def _summary_text(s: dict[str, Any]) -> str:
     acts = ", ".join(f"{k} {v}" for k, v in s["actions"].items())
     patho = ", ".join(f"{k} {v}" for k, v in s["pathological"].items()) or "none"
-    return "\n".join([
-        f"{'converged' if s['converged'] else 'did not converge'}: {s['why']}",
-        f"actions: {acts}",
-        f"objects removed {s['objects_removed']} of {s['objects']}, lost {s['objects_lost']}, "
-        f"tool losses {s['tool_losses']}; pathological: {patho}",
-        f"{s['steps']} steps, {s['sim_seconds']:.1f} s simulated in {s['wall_seconds']:.1f} s",
-    ])
+    return "\n".join(
+        [
+            f"{'converged' if s['converged'] else 'did not converge'}: {s['why']}",
+            f"actions: {acts}",
+            f"objects removed {s['objects_removed']} of {s['objects']}, lost {s['objects_lost']}, "
+            f"tool losses {s['tool_losses']}; pathological: {patho}",
+            f"{s['steps']} steps, {s['sim_seconds']:.1f} s simulated in {s['wall_seconds']:.1f} s",
+        ]
+    )

@@ -20,7 +20,11 @@ _PLAIN = (bool, int, float, str, type(None), dict, list, tuple, set, frozenset, 
 
 def _plain_state(obj: object) -> dict[str, Any]:
     """The Python-side state of a robot or tool rack: its plain attributes (not the MuJoCo model/data)."""
-    return {k: copy.deepcopy(v) for k, v in vars(obj).items() if isinstance(v, _PLAIN) or hasattr(v, "__dataclass_fields__")}
+    return {
+        k: copy.deepcopy(v)
+        for k, v in vars(obj).items()
+        if isinstance(v, _PLAIN) or hasattr(v, "__dataclass_fields__")
+    }
 
 
 class Executor:

@@ -19,15 +19,25 @@ def region_infos(look: LookResult) -> tuple[RegionInfo, ...]:
         shape = str(r.shape)
         covered = look.graph.in_degree(r.id) > 0
         graspable = shape == "flat" or min(r.size[0], r.size[1]) <= MAX_JAW_OPENING
-        out.append(RegionInfo(
-            id=r.id, shape=shape, centroid=tuple(r.centroid), size=tuple(r.size), yaw_deg=r.yaw_deg,
-            normal=tuple(r.normal), topmost=r.id in top, partially_visible=covered, graspable=graspable,
-        ))
+        out.append(
+            RegionInfo(
+                id=r.id,
+                shape=shape,
+                centroid=(float(r.centroid[0]), float(r.centroid[1]), float(r.centroid[2])),
+                size=(float(r.size[0]), float(r.size[1]), float(r.size[2])),
+                yaw_deg=r.yaw_deg,
+                normal=(float(r.normal[0]), float(r.normal[1]), float(r.normal[2])),
+                topmost=r.id in top,
+                partially_visible=covered,
+                graspable=graspable,
+            )
+        )
     return tuple(out)
 
 
-def observation(look: LookResult, outcome: str = "none", sensors: Mapping[str, float] | None = None,
-                tool: str = "none") -> Observation:
+def observation(
+    look: LookResult, outcome: str = "none", sensors: Mapping[str, float] | None = None, tool: str = "none"
+) -> Observation:
     return Observation(
         scene=look.state.value,
         regions=region_infos(look),

@@ -37,8 +37,9 @@ class StepRecord:
         return {
             "step": self.index,
             "state": self.state_before,
-            "transition": None if d.transition is None else {
-                "index": d.transition.index, "label": d.transition.label, "note": d.transition.note},
+            "transition": None
+            if d.transition is None
+            else {"index": d.transition.index, "label": d.transition.label, "note": d.transition.note},
             "why": d.reason,
             "guard_values": {k: _plain(v) for k, v in d.guard_values.items()},
             "alternatives": [
@@ -52,7 +53,9 @@ class StepRecord:
             "expected": self.expected,
             "sensors": self.sensors,
             "scene_state": None if self.look is None else self.look.state.value,
-            "digraph": None if self.look is None else {
+            "digraph": None
+            if self.look is None
+            else {
                 "vertices": [{"id": r.id, "shape": str(r.shape)} for r in self.look.regions],
                 "edges": [[int(u), int(v)] for u, v in sorted(self.look.graph.edges)],
             },

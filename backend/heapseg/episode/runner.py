@@ -78,8 +78,14 @@ class Snapshot:
 class Episode:
     """One cell, one automaton. `step()` fires one transition; `run()` goes to the end."""
 
-    def __init__(self, scene: SceneSpec, strategy: Strategy, seed: int = 0, config: CellConfig | None = None,
-                 max_actions: int | None = None) -> None:
+    def __init__(
+        self,
+        scene: SceneSpec,
+        strategy: Strategy,
+        seed: int = 0,
+        config: CellConfig | None = None,
+        max_actions: int | None = None,
+    ) -> None:
         self.scene = scene
         self.strategy = strategy
         self.seed = seed
@@ -134,16 +140,28 @@ class Episode:
     def manual(self, request: ActionRequest) -> StepRecord:
         """An intervention while paused: the user's action, executed and looked at, outside the automaton."""
         t0 = time.perf_counter()
-        decision = Decision(self.engine.step, self.engine.state, None, request, {}, (), "manual",
-                            "manual action by the user")
+        decision = Decision(
+            self.engine.step, self.engine.state, None, request, {}, (), "manual", "manual action by the user"
+        )
         tool_before = self.executor.tool
         outcome = self.executor.execute(request, self.look)
         look = self.take_look()
         self.obs = observation(look, outcome.event, outcome.readings, outcome.tool)
         self._count(request, outcome, tool_before)
-        record = StepRecord(len(self.history), self.engine.state, decision, request, outcome, look,
-                            self.engine.state, outcome.pathological, True, dict(outcome.readings),
-                            self.cell.d.time - self._sim_start, (time.perf_counter() - t0) * 1e3)
+        record = StepRecord(
+            len(self.history),
+            self.engine.state,
+            decision,
+            request,
+            outcome,
+            look,
+            self.engine.state,
+            outcome.pathological,
+            True,
+            dict(outcome.readings),
+            self.cell.d.time - self._sim_start,
+            (time.perf_counter() - t0) * 1e3,
+        )
         self.history.append(record)
         return record
 
@@ -176,9 +194,21 @@ class Episode:
         if pathological:
             self.tally.pathological[pathological] += 1
         sensors = dict(outcome.readings) if outcome else self.executor.readings()
-        record = StepRecord(len(self.history), state_before, decision, req, outcome, look, next_state,
-                            pathological, expected, sensors, self.cell.d.time - self._sim_start,
-                            (time.perf_counter() - t0) * 1e3, 0.0 if req.kind == "stop" else self.last_look_ms)
+        record = StepRecord(
+            len(self.history),
+            state_before,
+            decision,
+            req,
+            outcome,
+            look,
+            next_state,
+            pathological,
+            expected,
+            sensors,
+            self.cell.d.time - self._sim_start,
+            (time.perf_counter() - t0) * 1e3,
+            0.0 if req.kind == "stop" else self.last_look_ms,
+        )
         self.history.append(record)
         self._check_end(decision)
         if self._pending_strategy is not None and req.kind != "stop":
@@ -221,7 +251,9 @@ class Episode:
                 self.end_reason = f"stuck in {decision.state}: {decision.reason}"
             else:
                 note = decision.transition.note or decision.transition.label
-                self.end_reason = f"stopped in {decision.state} by transition {decision.transition.index} ({note})"
+                self.end_reason = (
+                    f"stopped in {decision.state} by transition {decision.transition.index} ({note})"
+                )
         elif self.max_actions is not None and self.engine.counters["actions"] >= self.max_actions:
             self.done = True
             self.end_reason = f"action budget of {self.max_actions} spent in {self.engine.state}"
@@ -248,7 +280,9 @@ class Episode:
             "final_state": self.engine.state,
             "last_scene_state": self.look.state.value if self.look else None,
             "why": self.end_reason or "still running",
-            "actions": {k: int(t.actions.get(k, 0)) for k in ("look", "pick", "push", "shake", "tool_change")},
+            "actions": {
+                k: int(t.actions.get(k, 0)) for k in ("look", "pick", "push", "shake", "tool_change")
+            },
             "objects": len(self.cell.objects),
             "objects_removed": t.removed,
             "objects_lost": t.lost,
@@ -272,9 +306,20 @@ class Episode:
         spec = int(mujoco.mjtState.mjSTATE_INTEGRATION)
         physics = np.empty(mujoco.mj_stateSize(m, spec))
         mujoco.mj_getState(m, d, physics, spec)
-        return Snapshot(len(self.history), physics, self.engine.snapshot(), self.executor.snapshot(),
-                        copy.deepcopy(self.cell.rng.bit_generator.state), self.look, self.image, self.obs,
-                        copy.deepcopy(self.tally), self.done, self.end_reason, d.time)
+        return Snapshot(
+            len(self.history),
+            physics,
+            self.engine.snapshot(),
+            self.executor.snapshot(),
+            copy.deepcopy(dict(self.cell.rng.bit_generator.state)),
+            self.look,
+            self.image,
+            self.obs,
+            copy.deepcopy(self.tally),
+            self.done,
+            self.end_reason,
+            d.time,
+        )
 
     def restore(self, snap: Snapshot) -> None:
         """Return to `snap`; the steps after it are dropped, so the run goes on from there (a fork)."""
@@ -288,7 +333,7 @@ class Episode:
         self.look, self.image, self.obs = snap.look, snap.image, snap.obs
         self.tally = copy.deepcopy(snap.tally)
         self.done, self.end_reason = snap.done, snap.end_reason
-        del self.history[snap.step:]
+        del self.history[snap.step :]
 
     def set_strategy(self, strategy: Strategy) -> None:
         """Swap the strategy in at the next Look (the automaton restarts from its initial state)."""

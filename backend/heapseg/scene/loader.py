@@ -24,8 +24,22 @@ from heapseg.yamlfile import PathKey, line_of, read_yaml
 
 FORMAT = "heapseg-scene/1"
 TOP_FIELDS = {"format", "name", "description", "tray", "settle", "objects", "random"}
-OBJECT_FIELDS = {"kind", "size", "position", "rpy", "yaw", "mass", "porous", "hole", "cavity", "flexible", "name",
-                 "file", "scale", "class"}
+OBJECT_FIELDS = {
+    "kind",
+    "size",
+    "position",
+    "rpy",
+    "yaw",
+    "mass",
+    "porous",
+    "hole",
+    "cavity",
+    "flexible",
+    "name",
+    "file",
+    "scale",
+    "class",
+}
 MESH_ONLY = {"file", "scale", "class"}
 RANDOM_FIELDS = {"count", "mix", "porous", "hole", "cavity", "seed", "spread"}
 FLAGS = ("porous", "hole", "cavity", "flexible")
@@ -167,13 +181,17 @@ def _object(c: _Checker, raw: Any, i: int, tray_size: tuple[float, float]) -> Ob
         raise c.fail((*key, "size"), f"every size must be > 0, got {list(size)}")
     if kind == "flat" and not FLAT_THICKNESS[0] <= size[2] <= FLAT_THICKNESS[1]:
         lo, hi = FLAT_THICKNESS
-        raise c.fail((*key, "size"), f"a flat is {lo * 1000:.0f}-{hi * 1000:.0f} mm thick, got {size[2] * 1000:g} mm")
+        raise c.fail(
+            (*key, "size"), f"a flat is {lo * 1000:.0f}-{hi * 1000:.0f} mm thick, got {size[2] * 1000:g} mm"
+        )
     if "position" not in obj:
         raise c.fail((*key, "position"), "missing ([x, y] to drop it, or [x, y, z])")
     position = c.vector(obj["position"], (*key, "position"), (2, 3))
     hx, hy = tray_size[0] / 2, tray_size[1] / 2
     if abs(position[0]) > hx or abs(position[1]) > hy:
-        raise c.fail((*key, "position"), f"outside the tray (|x| <= {hx:g}, |y| <= {hy:g}), got {list(position)}")
+        raise c.fail(
+            (*key, "position"), f"outside the tray (|x| <= {hx:g}, |y| <= {hy:g}), got {list(position)}"
+        )
     if len(position) == 3 and position[2] < 0:
         raise c.fail((*key, "position"), f"below the tray surface (z < 0), got {list(position)}")
     if "rpy" in obj and "yaw" in obj:
@@ -192,9 +210,9 @@ def _object(c: _Checker, raw: Any, i: int, tray_size: tuple[float, float]) -> Ob
     flags = {f: c.boolean(obj.get(f, False), (*key, f)) for f in FLAGS}
     if flags["flexible"] and kind != "flat":
         raise c.fail((*key, "flexible"), f"only flats can be flexible, this is a {kind}")
-    name = c.text(obj["name"], (*key, "name")) if "name" in obj else None
+    label = c.text(obj["name"], (*key, "name")) if "name" in obj else None
     kind_typed: Kind = kind
-    return ObjectSpec(kind_typed, size, position, rpy, mass, name=name, mesh=mesh, **flags)
+    return ObjectSpec(kind_typed, size, position, rpy, mass, name=label, mesh=mesh, **flags)
 
 
 def _mesh(c: _Checker, obj: dict[str, Any], key: PathKey) -> tuple[MeshRef, tuple[float, ...]]:
@@ -239,7 +257,9 @@ def _random(c: _Checker, raw: Any) -> RandomSpec:
     mix = RandomSpec(count).mix
     if "mix" in r:
         m = c.mapping(r["mix"], (*key, "mix"), set(CLASSES))
-        weights = tuple((k, c.number(v, (*key, "mix", k))) for k, v in m.items())
+        weights: tuple[tuple[MailClass, float], ...] = tuple(
+            (cls, c.number(m[cls], (*key, "mix", cls))) for cls in CLASSES if cls in m
+        )
         if any(w < 0 for _, w in weights) or sum(w for _, w in weights) <= 0:
             raise c.fail((*key, "mix"), "weights must be >= 0 and not all zero")
         mix = weights

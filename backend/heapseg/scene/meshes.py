@@ -14,8 +14,10 @@ class MeshFileError(ValueError):
     """A mesh file is missing, of an unknown format, or holds no triangles."""
 
 
-def read_mesh(path: str | Path, scale: tuple[float, float, float] = (1.0, 1.0, 1.0),
-              ) -> tuple[NDArray[np.float64], NDArray[np.int32]]:
+def read_mesh(
+    path: str | Path,
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0),
+) -> tuple[NDArray[np.float64], NDArray[np.int32]]:
     """Vertices (n, 3), scaled and centred on their bounding box, and triangles (m, 3)."""
     import trimesh
 
