@@ -12,10 +12,14 @@ from collections.abc import Sequence
 from types import ModuleType
 
 from heapseg import __version__
-from heapseg.commands import look, run, serve, verify
+from heapseg.commands import evaluate, look, run, serve, verify
 from heapseg.errors import HeapsegError
 
 COMMANDS: dict[str, tuple[ModuleType, str]] = {
+    "evaluate": (
+        evaluate,
+        "every (strategy, scene, seed) episode in parallel: episodes.jsonl, tables, plots",
+    ),
     "look": (look, "one Look at a scene: regions, On-Top-Of digraph, scene state, and the truth"),
     "run": (run, "one episode, headless: look, act, look again until the goal, a fatal state or the budget"),
     "serve": (serve, "the browser workbench: 3D view, range image, digraph, automaton, strategy editor"),
