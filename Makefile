@@ -57,7 +57,10 @@ fmt: setup
 bench: setup frontend chromium
 	$(BIN)/python bench/look_speed.py
 	$(BIN)/python bench/look_accuracy.py
+	$(BIN)/python bench/episode_speed.py
 	$(BIN)/python bench/ui_rates.py
+	$(BIN)/python bench/evaluate_scaling.py
+	$(BIN)/python bench/paper_findings.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache

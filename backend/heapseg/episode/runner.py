@@ -271,7 +271,10 @@ class Episode:
 
     def summary(self) -> dict[str, Any]:
         t = self.tally
-        truth_removed = sum(1 for s in self.executor.binned_objects())
+        # Removals and losses are counted in the simulation (evaluation may use truth, control never does):
+        # a pick can carry two objects, a push can knock one out of the tray unseen by the robot.
+        in_bin = len(self.executor.binned_objects())
+        in_tray = len(self.cell.objects_in_tray())
         return {
             "scene": self.scene.name,
             "strategy": self.strategy.name,
@@ -284,8 +287,8 @@ class Episode:
                 k: int(t.actions.get(k, 0)) for k in ("look", "pick", "push", "shake", "tool_change")
             },
             "objects": len(self.cell.objects),
-            "objects_removed": t.removed,
-            "objects_lost": t.lost,
+            "objects_removed": in_bin,
+            "objects_lost": len(self.cell.objects) - in_bin - in_tray,
             "tool_losses": t.tool_losses,
             "pathological": dict(sorted(t.pathological.items())),
             "states_visited": dict(sorted(t.states.items())),
@@ -296,7 +299,8 @@ class Episode:
             "steps": len(self.history),
             "sim_seconds": round(self.cell.d.time - self._sim_start, 3),
             "wall_seconds": round(self._wall, 3),
-            "truth": {"objects_in_bin": truth_removed, "objects_in_tray": len(self.cell.objects_in_tray())},
+            "truth": {"objects_in_bin": in_bin, "objects_in_tray": in_tray},
+            "robot": {"objects_picked": t.removed, "objects_reported_lost": t.lost},
         }
 
     # ------------------------------------------------------------------ timeline
