@@ -17,9 +17,9 @@ choice: priority
 seed: 1
 
 params:
-  force_limit: 80.0          # N, raised (strategies 2-4 use 40)
-  torque_limit: 8.0          # N m, raised (strategies 2-4 use 4)
-  collision_threshold: 60.0  # N, raised (strategies 2-4 use 30)
+  force_limit: 45.0          # N, raised (strategies 2-4 use 25; the sensor is rated 60)
+  torque_limit: 1.2          # N m, raised past the coupling's 0.9 (strategies 2-4 use 0.4; rated 1.5)
+  collision_threshold: 20.0  # N, raised (strategies 2-4 use 10)
   shake_amplitude: 0.01      # m
   shake_frequency: 6.0       # Hz, the linear stage "in a vibration mode at maximum speed"
   shake_duration: 1.5        # s

@@ -17,9 +17,9 @@ choice: priority
 seed: 2
 
 params:
-  force_limit: 40.0          # N (strategy 1 raises these)
-  torque_limit: 4.0          # N m
-  collision_threshold: 30.0  # N
+  force_limit: 25.0          # N (strategy 1 raises these)
+  torque_limit: 0.4          # N m, below the tool coupling's 0.9 N m: refusals, not losses
+  collision_threshold: 10.0  # N
   push_distance: 0.06        # m, default push distance
   max_pushes: 12             # push budget before picking regardless
   max_failures: 4            # consecutive pathological outcomes before giving up
@@ -82,6 +82,12 @@ transitions:
     args: {tool: auto, target: any}
     priority: 10
     note: dispersed, pick objects one by one (rule 2 order)
+  - from: DISPERSED
+    action: push
+    args: {tool: auto, target: any, direction: outward}
+    when: counters.pushes < params.max_pushes
+    priority: 5
+    note: nothing graspable is left (rule 4), displace it (a plate hiding a box looks like one wide box)
   - from: "@scene"
     action: stop
     priority: -100

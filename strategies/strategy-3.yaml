@@ -15,9 +15,9 @@ choice: priority
 seed: 3
 
 params:
-  force_limit: 40.0          # N (strategy 1 raises these)
-  torque_limit: 4.0          # N m
-  collision_threshold: 30.0  # N
+  force_limit: 25.0          # N (strategy 1 raises these)
+  torque_limit: 0.4          # N m, below the tool coupling's 0.9 N m: refusals, not losses
+  collision_threshold: 10.0  # N
   push_distance: 0.06        # m, default push distance
   shake_amplitude: 0.01      # m
   shake_frequency: 6.0       # Hz

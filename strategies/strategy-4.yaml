@@ -16,9 +16,9 @@ choice: priority
 seed: 4
 
 params:
-  force_limit: 40.0          # N (strategy 1 raises these)
-  torque_limit: 4.0          # N m
-  collision_threshold: 30.0  # N
+  force_limit: 25.0          # N (strategy 1 raises these)
+  torque_limit: 0.4          # N m, below the tool coupling's 0.9 N m: refusals, not losses
+  collision_threshold: 10.0  # N
   push_distance: 0.06        # m, default push distance
   max_pushes: 12             # budget for pushing partially visible objects
   max_failures: 4            # consecutive pathological outcomes before giving up

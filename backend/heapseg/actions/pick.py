@@ -21,6 +21,9 @@ from heapseg.actions.toolchange import change_tool
 from heapseg.cell.manipulator import GRAVITY
 
 TEST_LIFT = 0.02
+FLOOR_CLEARANCE = 0.008
+"""Metres above the tray floor (z = 0, a cell constant) the fingertips stop: a finger pressed into the floor
+while the jaws close drags on it and overloads the wrist."""
 MIN_WEIGHT = 0.08
 """N: less than this after the test lift means nothing was lifted (objects weigh at least 0.2 N)."""
 
@@ -91,6 +94,7 @@ PICK_GRIPPER = ActionAutomaton(
         ("DESCEND", "blocked", "RETREAT_BLOCKED"),
         ("GRASP", "gripped", "TEST_LIFT"),
         ("GRASP", "empty", "RETREAT_EMPTY"),
+        ("GRASP", "blocked", "RETREAT_BLOCKED"),
         *_CARRY,
     ),
     finals=_COMMON_FINALS,
@@ -191,8 +195,10 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
 
     def descend(ctx: ActionContext) -> str:
         _x, _y, z = _target(ctx)
-        depth = float(np.clip(0.5 * ctx.plan.get("height", 0.04), 0.008, 0.03)) if gripper else 0.015
-        res = p.descend_until_contact(ctx, z - depth + ctx.robot.tip_offset)
+        # the fingertips go below the widest point (a tube's axis): a grasp above it squeezes the object out
+        depth = float(np.clip(0.75 * ctx.plan.get("height", 0.04), 0.008, 0.045)) if gripper else 0.015
+        tip_goal = max(z - depth, FLOOR_CLEARANCE) if gripper else z - depth
+        res = p.descend_until_contact(ctx, tip_goal + ctx.robot.tip_offset)
         tip = ctx.robot.wrist_pos()[2] - ctx.robot.tip_offset
         if gripper and res == "contact" and tip > z - 0.004:
             return "blocked"

@@ -34,10 +34,18 @@ PLACE = ActionAutomaton(
 )
 
 
+FALL_WAIT = 0.15
+"""Seconds the hand stays over the bin after letting go: the object drops below the rim first."""
+DROP_SPOTS = ((-0.05, -0.07), (-0.05, 0.07), (0.0, 0.0), (-0.05, 0.0), (0.0, -0.07), (0.0, 0.07))
+"""Offsets from the bin's centre where successive objects are let go, spread over its floor (all within
+reach) so they do not stack into a tower that the next transport runs into."""
+
+
 def bin_pose(ctx: ActionContext) -> np.ndarray:
     sid = mujoco.mj_name2id(ctx.m, mujoco.mjtObj.mjOBJ_SITE, "bin")
     x, y, _ = ctx.d.site_xpos[sid]
-    return np.array([x, y, RELEASE_CLEARANCE + ctx.robot.tip_offset])
+    dx, dy = DROP_SPOTS[ctx.robot.placed % len(DROP_SPOTS)]
+    return np.array([x + dx, y + dy, RELEASE_CLEARANCE + ctx.robot.tip_offset])
 
 
 def bin_yaw(ctx: ActionContext) -> float:
@@ -48,12 +56,25 @@ def bin_yaw(ctx: ActionContext) -> float:
 def place_in_bin(ctx: ActionContext) -> str:
     """Carry the held object over the bin and let go: 'placed', or what interrupted the transport."""
     res = p.move_to(ctx, bin_pose(ctx), bin_yaw(ctx))
+    if res == "collision" and _over_bin(ctx):
+        res = ctx.record("move_to", "arrived")  # the object touched what is already in the bin: let go here
     if res != "arrived":
         return res
     res = p.vacuum_off(ctx) if ctx.holding == "suction" else p.open_jaws(ctx)
+    ctx.robot.placed += 1
     ctx.holding = None
+    if res != "damaged":
+        res = p.wait(ctx, FALL_WAIT)  # let it fall clear of the hand before the next move
     ctx.held_weight = 0.0
     return "damaged" if res == "damaged" else "placed"
+
+
+def _over_bin(ctx: ActionContext) -> bool:
+    """The wrist is inside the bin's plan, below the travel height (on the way down into it)."""
+    cx, cy = ctx.cell.config.bin_centre
+    sx, sy, _ = (s / 2 for s in ctx.cell.config.bin_size)
+    w = ctx.robot.wrist_pos()
+    return abs(w[0] - cx) < sx and abs(w[1] - cy) < sy and w[2] < ctx.rc.travel_z - 0.02
 
 
 def handlers() -> dict:

@@ -13,6 +13,10 @@ from heapseg.actions import supervision as sv
 from heapseg.actions.context import ActionContext
 
 Vec = NDArray[np.float64]
+NEAR_ZONE = 0.06
+NEAR_SPEED = 0.35
+"""The last `NEAR_ZONE` metres down to a goal (over the heap, into the bin) are travelled at `NEAR_SPEED`
+m/s: an impact there is soft enough for the guards to stop it before the sensor is loaded."""
 PUSH_SPEED = 0.12
 """m/s: pushing speed (an impact faster than this reads as a collision on light boxes)."""
 
@@ -24,20 +28,28 @@ def _fast(ctx: ActionContext) -> tuple[float, float]:
 
 def move_to(ctx: ActionContext, goal: Vec, yaw: float) -> str:
     """Transit: up to the travel height, across (turning to `yaw`), down to `goal`. Guarded against
-    collisions and, while carrying, against losing the object."""
+    collisions and, while carrying, against losing the object. A held object is first drawn `NEAR_ZONE`
+    straight up at `NEAR_SPEED` (out of the heap), and the last `NEAR_ZONE` down to the goal is slow too."""
     vmax, amax = _fast(ctx)
     travel = max(ctx.rc.travel_z, float(goal[2]))
     here = ctx.robot.target
     legs = []
+    slow_legs = 0
+    if ctx.holding is not None and here[2] < travel - NEAR_ZONE - 1e-3:
+        legs.append(np.array([here[0], here[1], here[2] + NEAR_ZONE]))  # draw it out of the heap gently
+        slow_legs = 1
     if here[2] < travel - 1e-3:
         legs.append(np.array([here[0], here[1], travel]))
     if np.linalg.norm(goal[:2] - here[:2]) > 1e-4 or abs(yaw - ctx.robot.yaw) > 0.1:
         legs.append(np.array([goal[0], goal[1], travel]))
-    legs.append(np.asarray(goal, dtype=float))
+    goal = np.asarray(goal, dtype=float)
+    if travel - goal[2] > NEAR_ZONE + 1e-3:
+        legs.append(goal + np.array([0.0, 0.0, NEAR_ZONE]))
     result = "arrived"
-    for leg in legs:
+    for i, leg in enumerate([*legs, goal]):
+        near = i < slow_legs or (leg is goal and len(legs) > 0 and legs[-1][2] - goal[2] <= NEAR_ZONE + 1e-3)
         ctx.tare = ctx.robot.wrench()[0]
-        result = sv.move(ctx, leg, yaw, vmax, amax, sv.transport_guard)
+        result = sv.move(ctx, leg, yaw, NEAR_SPEED if near else vmax, amax, sv.transport_guard)
         if result != "arrived":
             break
     return ctx.record("move_to", result)
@@ -71,12 +83,17 @@ def descend_until_contact(ctx: ActionContext, z_min: float) -> str:
 
 
 def close(ctx: ActionContext, speed: float = 0.4) -> str:
-    """Force-servoed grasp: close until both jaw forces reach the set point; 'gripped', or 'empty' when the
-    jaws closed on nothing."""
+    """Force-servoed grasp: close until both jaw forces reach the set point; 'gripped', 'empty' when the
+    jaws closed on nothing, or 'blocked' when closing loads the wrist (a finger wedged on a neighbour or the
+    floor: the wrist force changes by the collision threshold or the torque passes the torque limit)."""
     robot, grip = ctx.robot, ctx.params.grip_force
     dt = ctx.m.opt.timestep
     command = robot.opening()
-    for _ in range(round(0.4 / dt)):
+    ctx.tare = robot.wrench()[0]
+    for i in range(round(0.4 / dt)):
+        if i % sv.CHECK_EVERY == 0 and _wedged(ctx):
+            robot.set_jaws(robot.opening())
+            return ctx.record("close", "blocked")
         left, right = robot.jaw_forces()
         if min(left, right) >= grip:
             break
@@ -94,6 +111,14 @@ def close(ctx: ActionContext, speed: float = 0.4) -> str:
     if sv.wait(ctx, 0.03) == "damaged":
         return ctx.record("close", "damaged")
     return ctx.record("close", "gripped")
+
+
+def _wedged(ctx: ActionContext) -> bool:
+    f, t = ctx.robot.wrench()
+    return bool(
+        np.linalg.norm(f - ctx.tare) > ctx.params.collision_threshold
+        or np.linalg.norm(t) > ctx.params.torque_limit
+    )
 
 
 def open_jaws(ctx: ActionContext, width: float | None = None) -> str:

@@ -20,6 +20,10 @@ from heapseg.actions.toolchange import change_tool
 
 CLEARANCE = 0.03
 """Metres behind the contact point where an edge push starts."""
+WALL_MARGIN = 0.015
+"""Metres a pushed footprint keeps from the tray's walls."""
+MIN_PUSH = 0.01
+"""A push with less room than this is not made (the object is against a wall): unable_to_push."""
 SUSTAINED = 3
 """Guard checks in a row over a threshold that stop a push (an impact's spike alone does not)."""
 
@@ -39,6 +43,7 @@ PUSH = ActionAutomaton(
     transitions=(
         ("CHECK_REACH", "ok", "CHANGE_TOOL"),
         ("CHECK_REACH", "unreachable", "UNREACHABLE"),
+        ("CHECK_REACH", "at_wall", "NOT_PUSHED"),
         ("CHANGE_TOOL", "ok", "ABOVE"),
         ("CHANGE_TOOL", "no_tool", "NO_TOOL"),
         ("ABOVE", "arrived", "DESCEND"),
@@ -77,7 +82,29 @@ def _geometry(ctx: ActionContext) -> tuple[np.ndarray, np.ndarray, float]:
     u = np.array(req.direction or (1.0, 0.0), dtype=float)
     u /= max(float(np.linalg.norm(u)), 1e-9)
     distance = req.distance if req.distance is not None else ctx.params.push_distance
-    return np.array(point, dtype=float), u, float(distance)
+    return np.array(point, dtype=float), u, min(float(distance), _room(ctx, u))
+
+
+def _room(ctx: ActionContext, u: np.ndarray) -> float:
+    """How far the region can be pushed along `u` before its footprint (vision's L x W at its yaw) reaches
+    the tray's walls less `WALL_MARGIN`: a push never shoves an object over a wall (a plate lying on a box
+    is above the wall's height)."""
+    req = ctx.request
+    assert req is not None
+    centre = req.target_centroid or req.point
+    if centre is None or "length" not in ctx.plan:
+        return math.inf
+    yaw = math.radians(ctx.plan.get("yaw", 0.0))
+    a = np.array([math.cos(yaw), math.sin(yaw)]) * ctx.plan["length"] / 2
+    b = np.array([-math.sin(yaw), math.cos(yaw)]) * ctx.plan["width"] / 2
+    corners = [np.array(centre[:2]) + sa * a + sb * b for sa in (-1, 1) for sb in (-1, 1)]
+    room = math.inf
+    for limit, axis in zip(ctx.cell.config.inner_half, (0, 1), strict=True):
+        if abs(u[axis]) < 1e-6:
+            continue
+        edge = max(float(c[axis]) * math.copysign(1.0, u[axis]) for c in corners)
+        room = min(room, (limit - WALL_MARGIN - edge) / abs(u[axis]))
+    return max(0.0, room)
 
 
 def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
@@ -93,6 +120,8 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
 
     def check_reach(ctx: ActionContext) -> str:
         _, u, dist = _geometry(ctx)
+        if dist < MIN_PUSH:
+            return ctx.record("check_reach", "at_wall")
         s = start(ctx)
         end = s[:2] + u * (dist + CLEARANCE)
         ok = all(ctx.robot.reachable(float(x), float(y), float(s[2])) for x, y in (s[:2], end))

@@ -53,7 +53,9 @@ class ActionRunner:
         ctx = ActionContext(self.cell, self.params, request)
         ctx.holding = self.holding
         if region is not None:
-            ctx.plan.update(width=region.size[1], length=region.size[0], height=region.size[2])
+            ctx.plan.update(
+                width=region.size[1], length=region.size[0], height=region.size[2], yaw=region.yaw_deg
+            )
         auto, handlers = self._select(request, region)
         if self.cell.robot.damaged and request.kind != "stop":
             final_name, final = "DAMAGED", Final("damaged", "sensor_damaged")

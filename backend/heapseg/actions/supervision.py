@@ -123,11 +123,13 @@ def force_change(ctx: ActionContext) -> NDArray[np.float64]:
 
 
 def collision_guard(ctx: ActionContext) -> str | None:
-    """A collision: the wrist force changed by more than the collision threshold, or exceeds the limit."""
-    f = ctx.robot.wrench()[0]
+    """A collision: the wrist force changed by more than the collision threshold or exceeds the force limit,
+    or the torque exceeds the torque limit (a held object dragging what lies on it)."""
+    f, t = ctx.robot.wrench()
     if (
         np.linalg.norm(f - ctx.tare) > ctx.params.collision_threshold
         or np.linalg.norm(f) > ctx.params.force_limit
+        or np.linalg.norm(t) > ctx.params.torque_limit
     ):
         return "collision"
     return None

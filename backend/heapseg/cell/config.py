@@ -57,7 +57,7 @@ class RobotConfig:
     accel: float = 6.0
     loaded_accel: float = 3.0
     """Acceleration with an object or tool in hand: lower, so it is not shed."""
-    slow_speed: float = 0.18
+    slow_speed: float = 0.12
     slow_accel: float = 1.0
     """Guarded moves: slow and smooth, so the inertial force of the hand stays far below the contact force."""
     max_opening: float = 0.16

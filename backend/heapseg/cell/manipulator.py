@@ -53,6 +53,8 @@ class Robot:
         self.damaged = False
         self.yaw = 0.0
         self.vacuum = 0.0
+        self.placed = 0
+        """Objects this robot has let go over the bin (it spreads its drops over the bin's floor)."""
         self.park()
         self.bare_force = np.array([0.0, 0.0, float(m.body_subtreemass[self.hand]) * GRAVITY])
         """Wrist force of the bare hand at rest (its calibrated weight): the tare of every weighing."""

@@ -119,13 +119,19 @@ def _add_stage_and_tray(spec: mujoco.MjSpec, config: CellConfig) -> None:
 
 BIN_FLOOR_HALF = 0.03
 """Half thickness of the release bin's floor, metres."""
+BIN_FLOOR_Z = -0.25
+BIN_RIM_Z = -0.03
+"""The bin's floor and rim heights: deep enough that a heap's worth of mail does not pile above the rim
+(`CellConfig.bin_size` gives its plan; its depth is this)."""
 
 
 def _add_bin(spec: mujoco.MjSpec, config: CellConfig) -> None:
     """The release bin beside the tray: a picked object dropped in it counts as removed."""
     cx, cy = config.bin_centre
-    sx, sy, sz = (s / 2 for s in config.bin_size)
-    floor_z = -0.15
+    sx, sy, _ = (s / 2 for s in config.bin_size)
+    rim_z = BIN_RIM_Z
+    floor_z = BIN_FLOOR_Z
+    wall_half = (rim_z - floor_z) / 2
     world = spec.worldbody
     colour = [0.35, 0.45, 0.35, 1]
     # A thick floor: a 3 mm flat dropped from the rim arrives at ~2 m/s, several millimetres per step, and
@@ -134,10 +140,10 @@ def _add_bin(spec: mujoco.MjSpec, config: CellConfig) -> None:
                    pos=[cx, cy, floor_z - BIN_FLOOR_HALF], rgba=colour, group=GROUP_FIXTURE)
     t = 0.005
     for name, pos, size in (
-        ("bin_px", [cx + sx, cy, floor_z + sz], [t, sy, sz]),
-        ("bin_nx", [cx - sx, cy, floor_z + sz], [t, sy, sz]),
-        ("bin_py", [cx, cy + sy, floor_z + sz], [sx, t, sz]),
-        ("bin_ny", [cx, cy - sy, floor_z + sz], [sx, t, sz]),
+        ("bin_px", [cx + sx, cy, floor_z + wall_half], [t, sy, wall_half]),
+        ("bin_nx", [cx - sx, cy, floor_z + wall_half], [t, sy, wall_half]),
+        ("bin_py", [cx, cy + sy, floor_z + wall_half], [sx, t, wall_half]),
+        ("bin_ny", [cx, cy - sy, floor_z + wall_half], [sx, t, wall_half]),
     ):
         world.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_BOX, size=size, pos=pos, rgba=colour,
                        group=GROUP_FIXTURE)

@@ -30,7 +30,9 @@ HANDLE_WIDTH = 0.024
 TOOL_MASS = 0.12
 COUPLE_TOLERANCE = 0.006
 CUP_RADIUS = 0.02
-CUP_MARGIN = 0.004
+CUP_MARGIN = 0.001
+"""Metres: the cup's contact margin, within which the adhesion actuator pulls. Below the thinnest flat (3 mm),
+so the cup never reaches through a flat to what lies under it."""
 BLADE_HALF = (0.004, 0.04, 0.015)
 """Half sizes of the push tool's blade: thickness (along the tool's x, the push direction), width, height."""
 

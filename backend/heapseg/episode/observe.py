@@ -9,7 +9,19 @@ from heapseg.perception.graphops import top_most
 from heapseg.perception.look import LookResult
 
 MAX_JAW_OPENING = 0.12
-"""m: a box or tube narrower than this across fits between the open jaws; flats are taken by suction."""
+"""m: a box or tube narrower than this across fits between the open jaws."""
+MIN_CUP_FACE = 0.04
+"""m: a planar face at least this wide on both sides takes the suction cup (rules 9 and 10)."""
+
+
+def graspable(shape: str, length: float, width: float) -> bool:
+    """Whether some tool can acquire the region, by vision alone: flats and wide planar boxes by suction,
+    narrow boxes and tubes by the gripper. A tube too wide for the jaws offers no face for the cup."""
+    if shape == "flat":
+        return True
+    if min(length, width) <= MAX_JAW_OPENING:
+        return True
+    return shape == "box" and min(length, width) >= MIN_CUP_FACE
 
 
 def region_infos(look: LookResult) -> tuple[RegionInfo, ...]:
@@ -18,7 +30,6 @@ def region_infos(look: LookResult) -> tuple[RegionInfo, ...]:
     for r in look.regions:
         shape = str(r.shape)
         covered = look.graph.in_degree(r.id) > 0
-        graspable = shape == "flat" or min(r.size[0], r.size[1]) <= MAX_JAW_OPENING
         out.append(
             RegionInfo(
                 id=r.id,
@@ -29,7 +40,7 @@ def region_infos(look: LookResult) -> tuple[RegionInfo, ...]:
                 normal=(float(r.normal[0]), float(r.normal[1]), float(r.normal[2])),
                 topmost=r.id in top,
                 partially_visible=covered,
-                graspable=graspable,
+                graspable=graspable(shape, r.size[0], r.size[1]),
             )
         )
     return tuple(out)
