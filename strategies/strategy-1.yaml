@@ -28,7 +28,7 @@ params:
   max_actions: 200           # action budget
 
 rules:
-  no_repeat: {enabled: true, x: 3}                   # rule 1
+  no_repeat: {enabled: true, x: 3, tolerance: 0.08}  # rule 1: the same object if within 8 cm (a nudged roll moves)
   topological_acquisition: true                      # rule 2: pick top-most first
   ambiguous_global_then_local: {enabled: true, max_shakes: 2}   # rule 5 (the "local" step is a pick here)
   unstable_global: {enabled: true, max_shakes: 2}    # rule 6

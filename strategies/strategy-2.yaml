@@ -27,7 +27,7 @@ params:
   max_actions: 200           # action budget
 
 rules:
-  no_repeat: {enabled: true, x: 3}                   # rule 1
+  no_repeat: {enabled: true, x: 3, tolerance: 0.08}  # rule 1: the same object if within 8 cm (a nudged roll moves)
   topological_acquisition: true                      # rule 2
   displace_non_graspable: true                       # rule 4
   outermost_first: true                              # rule 8
