@@ -6,6 +6,8 @@ import { KIND_COLOURS } from "./colormap";
 
 cytoscape.use(dagre);
 
+const ANY = "any state";
+
 interface DiagramState { name: string; kind: string; note: string }
 interface DiagramEdge { transition: number; source: string; target: string; action: string; label: string }
 export interface Diagram { name: string; initial: string; goal: string; states: DiagramState[]; edges: DiagramEdge[] }
@@ -14,6 +16,7 @@ export class AutomatonView {
   cy: cytoscape.Core;
   active = "";
   fired = -1;
+  anyTransitions = new Set<number>();
 
   constructor(el: HTMLElement, private decision: HTMLElement) {
     this.cy = cytoscape({
@@ -28,6 +31,10 @@ export class AutomatonView {
           "underlay-opacity": 0.5, "underlay-padding": 6 } },
         { selector: "edge", style: { width: 1, "line-color": "#c3c8d2", "target-arrow-shape": "triangle",
           "target-arrow-color": "#c3c8d2", "curve-style": "bezier", "arrow-scale": 0.7 } },
+        { selector: "node.any", style: { label: "any state", color: "#394257", "text-outline-width": 0,
+          "border-width": 1, "border-style": "dashed", "border-color": "#8892a6" } },
+        { selector: "edge.any", style: { "line-style": "dashed", label: "data(label)", "font-size": 8, color: "#6b7385",
+          "text-background-color": "#fff", "text-background-opacity": 1 } },
         { selector: "edge.fired", style: { width: 4, "line-color": "#ff8a00", "target-arrow-color": "#ff8a00",
           label: "data(action)", "font-size": 10, color: "#c25400", "z-index": 10 } },
       ],
@@ -41,12 +48,28 @@ export class AutomatonView {
     for (const e of d.edges) { used.add(e.source); used.add(e.target); }
     cy.add(d.states.filter((s) => used.has(s.name)).map((s) => ({ group: "nodes" as const,
       data: { id: s.name, kind: s.kind, colour: KIND_COLOURS[s.kind] ?? "#888" } })));
+    // A transition from (nearly) every state, like the `@any` budget stops, is drawn once, from one
+    // "any state" node, not as an edge from every state.
+    // The loader expands `@any` into one transition per state: group them back by what they do.
+    const what = (e: DiagramEdge): string => `${e.label}>${e.target}`;
+    const sources = new Map<string, Set<string>>();
+    for (const e of d.edges) sources.set(what(e), (sources.get(what(e)) ?? new Set()).add(e.source));
+    const shown = cy.nodes().length;
+    const wide = new Set([...sources].filter(([, s]) => s.size >= Math.max(4, 0.6 * shown)).map(([k]) => k));
+    const anyWide = new Set(d.edges.filter((e) => wide.has(what(e))).map((e) => e.transition));
+    this.anyTransitions = anyWide;
+    if (anyWide.size) {
+      cy.add({ group: "nodes", data: { id: ANY, kind: "any", colour: "#ffffff" }, classes: "any" });
+    }
     const seen = new Set<string>();
     for (const e of d.edges) {
-      const id = `t${e.transition}:${e.source}>${e.target}`;
+      const source = anyWide.has(e.transition) ? ANY : e.source;
+      const id = source === ANY ? `any:${what(e)}` : `t${e.transition}:${source}>${e.target}`;
       if (seen.has(id)) continue;
       seen.add(id);
-      cy.add({ group: "edges", data: { id, source: e.source, target: e.target, transition: e.transition, action: e.action } });
+      cy.add({ group: "edges", classes: source === ANY ? "any" : "",
+        data: { id, source, target: e.target, transition: e.transition, action: e.action,
+          label: source === ANY ? `#${e.transition} ${e.action}` : "" } });
     }
     cy.layout({ name: "dagre", rankDir: "TB", nodeSep: 12, rankSep: 40, edgeSep: 4 } as cytoscape.LayoutOptions).run();
     cy.fit(undefined, 10);
@@ -59,7 +82,9 @@ export class AutomatonView {
     this.cy.batch(() => {
       this.cy.nodes().forEach((n) => { n.toggleClass("active", n.id() === state); });
       this.cy.edges().forEach((e) => {
-        e.toggleClass("fired", Number(e.data("transition")) === fired && e.data("source") === before && e.data("target") === state);
+        const t = Number(e.data("transition"));
+        const from = this.anyTransitions.has(t) ? ANY : before;
+        e.toggleClass("fired", t === fired && e.data("source") === from && e.data("target") === state);
       });
     });
   }

@@ -5,14 +5,19 @@ export class Charts {
 
   constructor(private host: HTMLElement) {}
 
-  push(values: Record<string, number>): void {
+  /** Record `values`; draw only when the charts are visible (`redraw` then draws every series). */
+  push(values: Record<string, number>, visible = true): void {
     for (const [k, v] of Object.entries(values)) {
       const s = this.series.get(k) ?? [];
       s.push(v);
       if (s.length > 120) s.shift();
       this.series.set(k, s);
-      this.draw(k, s);
+      if (visible) this.draw(k, s);
     }
+  }
+
+  redraw(): void {
+    for (const [k, s] of this.series) this.draw(k, s);
   }
 
   private draw(name: string, s: number[]): void {

@@ -6,6 +6,7 @@ import { SHAPE_COLOURS } from "./colormap";
 
 export class DigraphView {
   cy: cytoscape.Core;
+  private key = "";
 
   constructor(el: HTMLElement, onPick: (region: number, object: number) => void) {
     this.cy = cytoscape({
@@ -34,6 +35,10 @@ export class DigraphView {
   }
 
   update(frame: Frame, selectedRegion: number): void {
+    // Frames repeat (pause, speed, breakpoints): lay out only when the Look changed.
+    const key = JSON.stringify([frame.regions.map((r) => [r.id, r.shape, r.topmost, r.object_id, r.image_centroid]), frame.edges, frame.cycles]);
+    if (key === this.key) { this.select(selectedRegion); return; }
+    this.key = key;
     const cy = this.cy;
     const cycleNodes = new Set(frame.cycles.flat());
     const cycleEdges = new Set<string>();

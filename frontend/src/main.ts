@@ -15,7 +15,19 @@ const $ = <T extends HTMLElement = HTMLElement>(id: string): T => {
   return el as T;
 };
 
-interface Stats { frames: number; images: number; lastFrameAt: number; latencies: number[] }
+interface Stats {
+  /** Messages handled (acknowledged to the server for flow control). */
+  received: number;
+  frames: number;
+  /** Range images painted. */
+  images: number;
+  lastFrameAt: number;
+  /** Seconds from the server firing a transition to the page painting its highlight (server clock). */
+  highlight: number[];
+  /** Server clock minus this page's clock, from the ping with the shortest round trip. */
+  offset: number;
+  rtt: number;
+}
 
 const state = {
   frame: null as Frame | null,
@@ -23,8 +35,12 @@ const state = {
   selectedObject: 0,
   selectedRegion: 0,
   log: [] as LogEntry[],
-  stats: { frames: 0, images: 0, lastFrameAt: 0, latencies: [] } as Stats,
+  stats: { received: 0, frames: 0, images: 0, lastFrameAt: 0, highlight: [], offset: 0, rtt: Infinity } as Stats,
 };
+
+// Superseding messages wait here for the next animation frame; only the newest is drawn.
+const pending = { frame: null as Frame | null, image: null as ArrayBuffer | null, log: false, scheduled: false };
+let lastFired = 0;
 
 const range = new RangeView($<HTMLCanvasElement>("range"), $("range-tip"), $("range-info"), (region) => {
   const r = state.frame?.regions.find((x) => x.id === region);
@@ -36,6 +52,7 @@ const charts = new Charts($("charts"));
 const editor = new StrategyEditor($("editor"), $("editor-status"), $<HTMLFormElement>("params-form"),
   $<HTMLSelectElement>("strategy-select"));
 let ws: WebSocket | null = null;
+let scrubbing = false;
 
 // Exposed for the end-to-end tests and the benchmark.
 const exposed = { state, digraph, automaton, range, editor, clientId: "" };
@@ -59,11 +76,9 @@ function select(objectId: number, regionId: number, send = true): void {
 
 function onFrame(f: Frame): void {
   const first = state.frame === null;
+  if (state.frame && (f.step < state.frame.step || f.scene !== state.frame.scene || f.seed !== state.frame.seed)) range.rewind();
   state.frame = f;
-  state.stats.frames += 1;
   state.stats.lastFrameAt = performance.now();
-  state.stats.latencies.push(Date.now() / 1000 - f.server_time);
-  if (state.stats.latencies.length > 200) state.stats.latencies.shift();
   $("scene-label").textContent = `${f.scene} · seed ${f.seed} · ${f.strategy}`;
   const ss = $("scene-state");
   ss.textContent = f.scene_state === "none" ? "–" : f.scene_state;
@@ -71,11 +86,12 @@ function onFrame(f: Frame): void {
   $("automaton-state").textContent = `${f.automaton_state}${f.done ? ` — ${f.end_reason}` : ""}`;
   digraph.update(f, state.selectedRegion);
   automaton.update(f);
-  if (Object.keys(f.sensors).length) charts.push(f.sensors);
+  if (Object.keys(f.sensors).length) charts.push(f.sensors, !$("tab-sensors").hidden);
   const tl = $<HTMLInputElement>("timeline");
   tl.max = String(f.history - 1);
-  if (document.activeElement !== tl) tl.value = String(f.step);
-  $("timeline-label").textContent = `step ${f.step} / ${f.history - 1}${f.running ? " · running" : ""}`;
+  if (!scrubbing) tl.value = String(f.step);
+  const past = f.step < f.history - 1;
+  $("timeline-label").textContent = `step ${f.step} / ${f.history - 1}${f.running ? " · running" : past ? " · looking back: Step or Run forks here" : ""}`;
   $<HTMLButtonElement>("btn-run").disabled = f.running;
   $<HTMLButtonElement>("btn-pause").disabled = !f.running;
   document.body.dataset.running = String(f.running);
@@ -87,6 +103,51 @@ function onFrame(f: Frame): void {
     const stem = f.strategy_path.split("/").pop()!.replace(/\.yaml$/, "");
     void editor.list(stem).then(() => editor.open(stem)).catch(() => undefined);
     $<HTMLInputElement>("seed").value = String(f.seed);
+  }
+  const sel = $<HTMLSelectElement>("scene-select");
+  if (document.activeElement !== sel && [...sel.options].some((o) => o.value === f.scene)) sel.value = f.scene;
+}
+
+function schedule(): void {
+  if (pending.scheduled) return;
+  pending.scheduled = true;
+  requestAnimationFrame(render);
+}
+
+/** One animation frame: draw the newest frame and range image, then tell the server what was handled. */
+function render(): void {
+  pending.scheduled = false;
+  const f = pending.frame;
+  pending.frame = null;
+  if (f) onFrame(f);
+  if (pending.image) {
+    const msg = decode(new Uint8Array(pending.image)) as RangeImageMsg;
+    pending.image = null;
+    if (range.show(msg)) state.stats.images += 1;
+  }
+  if (pending.log) { pending.log = false; renderLog(); }
+  const fired = f && f.fired_at > 0 && f.fired_at !== lastFired ? f.fired_at : 0;
+  if (fired) lastFired = fired;
+  // Right after this frame is painted (a task queued from the animation frame runs after its paint).
+  setTimeout(() => {
+    if (fired) {
+      state.stats.highlight.push(Date.now() / 1000 + state.stats.offset - fired);
+      if (state.stats.highlight.length > 500) state.stats.highlight.shift();
+    }
+    if (ws?.readyState === WebSocket.OPEN) ws.send(JSON.stringify({ type: "ack", received: state.stats.received }));
+  }, 0);
+}
+
+function ping(): void {
+  if (ws?.readyState === WebSocket.OPEN) ws.send(JSON.stringify({ type: "ping", t: Date.now() / 1000 }));
+}
+
+function onPong(t: number, serverTime: number): void {
+  const now = Date.now() / 1000;
+  const rtt = now - t;
+  if (rtt <= state.stats.rtt) {
+    state.stats.rtt = rtt;
+    state.stats.offset = serverTime - (t + now) / 2;
   }
 }
 
@@ -114,33 +175,51 @@ function dispatch(m: ServerMessage): void {
       ws?.send(JSON.stringify({ type: "client_hello", protocol: PROTOCOL_VERSION }));
       renderLease();
       break;
-    case "frame": onFrame(m); break;
+    case "frame": pending.frame = m; state.stats.frames += 1; schedule(); break;
     case "diagram": automaton.load(m.diagram as unknown as Diagram); if (state.frame) automaton.update(state.frame); break;
-    case "log": state.log.push(m); renderLog(); break;
-    case "log_reset": state.log = m.entries; renderLog(); break;
-    case "lease": state.controller = m.controller; renderLease(); break;
+    case "log": state.log.push(m); pending.log = true; schedule(); break;
+    case "log_reset": state.log = m.entries; pending.log = true; schedule(); break;
+    case "lease": leaseChanged(m.controller); break;
     case "selection": if (m.source !== clientId) select(m.object_id, m.region_id, false); break;
     case "error": say(m.message, true); break;
-    case "range_image": range.show(m); state.stats.images += 1; break;
-    case "pong": break;
+    case "range_image": break;  // binary: see connect()
+    case "pong": onPong(m.t, m.server_time); break;
   }
+}
+
+function leaseChanged(controller: string | null): void {
+  const before = state.controller;
+  state.controller = controller;
+  renderLease();
+  if (controller === before || !clientId) return;
+  if (controller === clientId) say("This tab took control of the session: other tabs now only watch.");
+  else if (before === clientId && controller) say(`Tab ${controller} took control: this tab now only watches (“Take control” to take it back).`, true);
 }
 
 function renderLease(): void {
   const mine = state.controller === clientId;
-  $("lease").textContent = state.controller === null ? "nobody controls" : mine ? "you control this session" : `tab ${state.controller} controls`;
+  const el = $("lease");
+  el.textContent = state.controller === null ? "no tab controls yet: the first control you use takes it"
+    : mine ? "this tab controls the session" : `watching: tab ${state.controller} controls`;
+  el.className = `lease ${state.controller === null ? "free" : mine ? "mine" : "other"}`;
   $("btn-take").hidden = mine || state.controller === null;
+  document.body.dataset.lease = state.controller === null ? "free" : mine ? "mine" : "other";
 }
 
 function connect(): void {
   const proto = location.protocol === "https:" ? "wss" : "ws";
   ws = new WebSocket(`${proto}://${location.host}/ws`);
   ws.binaryType = "arraybuffer";
-  ws.onopen = () => { $("conn").textContent = "live"; $("conn").className = "pill ok"; };
+  ws.onopen = () => {
+    $("conn").textContent = "connected"; $("conn").className = "pill ok";
+    state.stats.rtt = Infinity;
+    for (let i = 0; i < 5; i++) setTimeout(ping, 100 * i);
+  };
   ws.onclose = () => { $("conn").textContent = "disconnected"; $("conn").className = "pill"; setTimeout(connect, 1000); };
   ws.onmessage = (ev) => {
+    state.stats.received += 1;
     if (typeof ev.data === "string") dispatch(JSON.parse(ev.data) as ServerMessage);
-    else dispatch(decode(new Uint8Array(ev.data as ArrayBuffer)) as RangeImageMsg);
+    else { pending.image = ev.data as ArrayBuffer; schedule(); }  // decoded in the animation frame, newest only
   };
 }
 
@@ -161,8 +240,10 @@ function wire(): void {
   $("btn-take").onclick = () => void api("POST", "/api/session/lease", { client_id: clientId, force: true });
   const speed = $<HTMLInputElement>("speed");
   speed.onchange = () => void control("speed", { speed: Math.round(10 ** Number(speed.value) * 100) / 100 });
-  $("btn-reset").onclick = () => void control("reset", { seed: Number($<HTMLInputElement>("seed").value) || 0,
+  const resetTo = (): Promise<void> => control("reset", { seed: Number($<HTMLInputElement>("seed").value) || 0,
     scene: $<HTMLSelectElement>("scene-select").value || null });
+  $("btn-reset").onclick = () => void resetTo();
+  $<HTMLSelectElement>("scene-select").onchange = () => void resetTo();  // choosing a scene loads it
   $("btn-save-scene").onclick = async () => {
     const name = window.prompt("Save the heap as scenes/NAME.yaml — name:", `${state.frame?.scene ?? "heap"}-step${state.frame?.step ?? 0}`);
     if (!name) return;
@@ -175,8 +256,19 @@ function wire(): void {
     say(`saved scenes/${name}.yaml`);
     await listScenes();
   };
+  // The timeline seeks while dragging: at most one seek in flight, the newest position wins.
   const tl = $<HTMLInputElement>("timeline");
-  tl.onchange = () => void control("seek", { step: Number(tl.value) });
+  let seeking = false, wanted = -1;
+  const seek = async (): Promise<void> => {
+    if (seeking || wanted < 0) return;
+    const step = wanted;
+    wanted = -1;
+    seeking = true;
+    try { await control("seek", { step }); } finally { seeking = false; }
+    if (wanted >= 0) void seek();
+  };
+  tl.oninput = () => { scrubbing = true; wanted = Number(tl.value); void seek(); };
+  tl.onchange = () => { scrubbing = false; wanted = Number(tl.value); void seek(); };
   $("log").addEventListener("click", (e) => {
     const a = (e.target as HTMLElement).closest("a");
     if (!a) return;
@@ -188,6 +280,7 @@ function wire(): void {
       document.querySelectorAll(".tabs button").forEach((x) => x.classList.toggle("active", x === b));
       document.querySelectorAll<HTMLElement>(".tab").forEach((t) => { t.hidden = t.id !== `tab-${b.dataset.tab}`; });
       if (b.dataset.tab === "editor") editor.view.requestMeasure();
+      if (b.dataset.tab === "sensors") charts.redraw();
     };
   });
   $("btn-validate").onclick = () => void editor.validate();
@@ -238,6 +331,7 @@ async function start(): Promise<void> {
   await authorize();
   wire();
   connect();
+  setInterval(ping, 5000);
   $<HTMLIFrameElement>("viser").src = "/viser/";
   await listScenes();
 }

@@ -2,15 +2,26 @@
 import type { RangeImageMsg } from "./generated/messages";
 import { turbo } from "./colormap";
 
+/** Turbo as a 1024-entry RGB table (the per-pixel polynomial costs more than the image). */
+const LUT_N = 1024;
+const LUT = (() => {
+  const t = new Uint8Array(LUT_N * 3);
+  for (let i = 0; i < LUT_N; i++) t.set(turbo(i / (LUT_N - 1)), i * 3);
+  return t;
+})();
+
 export class RangeView {
   private ctx: CanvasRenderingContext2D;
-  private depth = new Uint16Array(0);
+  private img: ImageData | null = null;
+  depth = new Uint16Array(0);
   private labels = new Uint16Array(0);
   private w = 0;
   private h = 0;
   selected = 0;
   frames = 0;
   lastLive = false;
+  step = 0;
+  private lookStep = -1;
 
   constructor(private canvas: HTMLCanvasElement, private tip: HTMLElement, private info: HTMLElement,
               private onPick: (region: number) => void) {
@@ -25,16 +36,31 @@ export class RangeView {
     });
   }
 
-  show(msg: RangeImageMsg): void {
+  /** Paint `msg`; false when it is a live image older than the Look already shown (it arrived late). */
+  show(msg: RangeImageMsg): boolean {
+    if (msg.live && msg.step < this.lookStep) return false;
+    if (!msg.live) this.lookStep = msg.step;
     this.frames += 1;
     this.lastLive = msg.live;
-    if (msg.width === 0) return;
+    this.step = msg.step;
+    if (msg.width === 0) return true;
     this.w = msg.width;
     this.h = msg.height;
     this.depth = new Uint16Array(msg.depth.slice().buffer);
     this.labels = new Uint16Array(msg.labels.slice().buffer);
-    this.info.textContent = `${msg.width}×${msg.height}${msg.live ? " · live (outlines of the last Look)" : ` · Look of step ${msg.step}`}`;
+    this.label();
     this.draw();
+    return true;
+  }
+
+  /** The timeline went back or was reset: the next Look image may have a lower step. */
+  rewind(): void { this.lookStep = -1; }
+
+  private label(): void {
+    const pill = this.lastLive
+      ? `<span class="pill live">LIVE</span> mid-action · outlines from the Look of step ${this.step}`
+      : `<span class="pill look">Look of step ${this.step}</span>`;
+    this.info.innerHTML = `${pill} <span class="muted">${this.w}×${this.h}</span>`;
   }
 
   select(region: number): void {
@@ -57,7 +83,8 @@ export class RangeView {
     }
     if (lo === 65535) lo = Math.max(loAny, hi - 1500);
     const span = Math.max(1, hi - lo);
-    const img = this.ctx.createImageData(w, h);
+    if (!this.img || this.img.width !== w || this.img.height !== h) this.img = this.ctx.createImageData(w, h);
+    const img = this.img;
     const px = img.data;
     for (let v = 0; v < h; v++) {
       for (let u = 0; u < w; u++) {
@@ -69,7 +96,8 @@ export class RangeView {
         const l = labels[i]!;
         const edge = (u + 1 < w && labels[i + 1] !== l) || (v + 1 < h && labels[i + w] !== l);
         if (edge) { px[o] = px[o + 1] = px[o + 2] = 0; continue; }
-        let [r, g, b] = turbo((hi - d) / span);
+        const k = Math.min(LUT_N - 1, Math.max(0, Math.round(((hi - d) / span) * (LUT_N - 1)))) * 3;
+        let r = LUT[k]!, g = LUT[k + 1]!, b = LUT[k + 2]!;
         if (this.selected && l === this.selected) { r = (r + 255 * 2) / 3; g = (g + 214 * 2) / 3; b = b / 3; }
         px[o] = r; px[o + 1] = g; px[o + 2] = b;
       }

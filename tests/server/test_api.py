@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import time
 
 import msgpack
 import numpy as np
@@ -58,7 +59,7 @@ def test_malformed_requests_change_nothing(client: TestClient) -> None:
 def test_websocket_hello_frame_image_and_errors(client: TestClient) -> None:
     with client.websocket_connect("/ws") as ws:
         hello = json.loads(ws.receive_text())
-        assert hello["type"] == "hello" and hello["protocol"] == 1
+        assert hello["type"] == "hello" and hello["protocol"] == 2
         seen: dict[str, object] = {}
         while "range_image" not in seen or "frame" not in seen:
             m = ws.receive()
@@ -84,6 +85,14 @@ def test_websocket_hello_frame_image_and_errors(client: TestClient) -> None:
             if j["type"] == "pong":
                 break
         assert j["t"] == 1.5
+        assert abs(j["server_time"] - time.time()) < 5, "the pong carries the server's clock"
+        ws.send_text(json.dumps({"type": "ack", "received": 3}))
+        t0 = time.time()
+        client.post("/api/session/lease", json={"client_id": "tester", "force": True})
+        frame = client.post("/api/session/step", headers=H).json()
+        assert t0 <= frame["fired_at"] <= frame["server_time"] + 1e-3, (
+            "the transition is stamped when it fired"
+        )
 
 
 def test_strategy_validate_apply_save(client: TestClient, folders) -> None:  # type: ignore[no-untyped-def]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import functools
 from collections.abc import AsyncIterator
 from pathlib import Path
 from typing import Any
@@ -35,12 +36,9 @@ def start_viser(settings: Settings, session_ref: dict[str, Any]) -> tuple[Any, A
     server = viser.ViserServer(host="127.0.0.1", port=settings.viser_port, verbose=False)
     server.scene.set_up_direction("+z")
     server.gui.configure_theme(
-        control_layout="collapsible",
-        control_width="small",
-        show_logo=False,
-        show_share_button=False,
-        dark_mode=False,
+        control_width="small", show_logo=False, show_share_button=False, dark_mode=False
     )
+    server.gui.main_panel.minimize()  # viser's own panel starts as a bar: the workbench has the controls
     server.initial_camera.position = (0.0, -0.62, 0.62)
     server.initial_camera.look_at = (0.0, 0.0, 0.0)
 
@@ -56,6 +54,21 @@ def viser_root() -> Path:
     import viser
 
     return Path(viser.__file__).parent / "client" / "build"
+
+
+EMBED_STYLE = (
+    "<style>/* heapseg: the workbench shows status itself; viser's toasts (e.g. 'Software WebGL"
+    " rendering detected') would cover the embedded 3D view */"
+    " .mantine-Notifications-root { display: none !important; }"
+    "</style>"
+)
+
+
+@functools.cache
+def embedded_viser_index(path: Path) -> str:
+    """viser's page for the iframe, with its notifications hidden."""
+    html = path.read_text(encoding="utf-8")
+    return html.replace("</head>", EMBED_STYLE + "</head>", 1)
 
 
 def create_app(settings: Settings) -> FastAPI:
@@ -134,6 +147,8 @@ def create_app(settings: Settings) -> FastAPI:
         full = (root / rel).resolve()
         if root.resolve() not in full.parents or not full.is_file():
             return JSONResponse({"detail": "not found"}, 404)
+        if rel == "index.html":
+            return HTMLResponse(embedded_viser_index(full))
         return FileResponse(full)
 
     static = settings.static_dir

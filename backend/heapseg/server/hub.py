@@ -1,5 +1,9 @@
 """Fan-out of messages to websocket clients: newest-wins slots for superseding messages, a queue for the
-rest. Publishing is thread-safe (the simulation thread publishes; the event loop sends)."""
+rest. Publishing is thread-safe (the simulation thread publishes; the event loop sends).
+
+Flow control: a page that acknowledges what it painted (`ack`) has at most `WINDOW` messages in flight, so
+the newest-wins slots also win end to end: a slow page gets the latest frame and image, never a backlog in
+its socket. A client that never acknowledges is sent to as fast as its socket takes."""
 
 from __future__ import annotations
 
@@ -16,6 +20,11 @@ Payload = str | bytes
 COALESCED = ("diagram", "frame", "range_image", "selection", "lease")
 """Keys whose newest message replaces any unsent older one."""
 
+WINDOW = 6
+"""Messages sent but not yet acknowledged, at most, once a client acknowledges."""
+ACK_TIMEOUT = 1.0
+"""Seconds to wait for an acknowledgement before sending anyway (a hidden tab paints nothing)."""
+
 
 @dataclass
 class Client:
@@ -25,6 +34,23 @@ class Client:
     queue: deque[Payload] = field(default_factory=lambda: deque(maxlen=2000))
     sent: int = 0
     dropped: int = 0
+    acked: int = -1
+    """Messages the page has acknowledged (-1: it does not acknowledge)."""
+    acks: asyncio.Event = field(default_factory=asyncio.Event)
+
+    def ack(self, received: int) -> None:
+        self.acked = max(self.acked, received)
+        self.acks.set()
+
+    async def credit(self) -> None:
+        """Wait until fewer than WINDOW messages are unacknowledged (or ACK_TIMEOUT passes)."""
+        if self.acked < 0:
+            return
+        with contextlib.suppress(TimeoutError):
+            async with asyncio.timeout(ACK_TIMEOUT):
+                while self.sent - self.acked >= WINDOW:
+                    self.acks.clear()
+                    await self.acks.wait()
 
     def take(self) -> list[Payload]:
         out = list(self.queue)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import json
+import time
 from typing import Any
 
 from fastapi import APIRouter, WebSocket, WebSocketDisconnect
@@ -34,6 +35,7 @@ async def live(ws: WebSocket) -> None:
         client.id, M.PROTOCOL_VERSION, __version__, session.controller, settings.token is not None, "/viser/"
     )
     await ws.send_text(views.encode(hello))
+    client.sent += 1  # the page counts every message it handled, the hello too
     hub._deliver("diagram", views.encode(session.diagram_msg()), client.id)
     hub._deliver("log", views.encode(M.LogReset(session._log_entries())), client.id)
     point = session.history[session.cursor]
@@ -65,7 +67,12 @@ def _handle(session: Session, hub: Hub, client_id: str, raw: str) -> Any:
             return M.ErrorMsg(f"protocol {msg.protocol} is not the server's {M.PROTOCOL_VERSION}: reload")
         return None
     if isinstance(msg, M.Ping):
-        return M.Pong(msg.t)
+        return M.Pong(msg.t, time.time())
+    if isinstance(msg, M.Ack):
+        client = hub.clients.get(client_id)
+        if client is not None:
+            client.ack(msg.received)
+        return None
     if isinstance(msg, M.Selection):
         session.select(M.Selection(msg.object_id, msg.region_id, client_id))
     return None
@@ -75,6 +82,7 @@ async def _send(ws: WebSocket, client: Any) -> None:
     try:
         while True:
             await client.event.wait()
+            await client.credit()
             client.event.clear()
             for payload in client.take():
                 if isinstance(payload, bytes):

@@ -11,7 +11,7 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any, Literal
 
-PROTOCOL_VERSION = 1
+PROTOCOL_VERSION = 2
 """Bumped whenever a message changes; the client sends its version in `client_hello`."""
 
 
@@ -89,6 +89,9 @@ class Frame:
     speed: float
     server_time: float
     """time.time() on the server when the frame was made (for latency measurements)."""
+    fired_at: float
+    """time.time() on the server when the transition of this step fired (0: step 0). The page measures the
+    delay from here to painting the highlight, with a clock offset it measures by `ping`/`pong`."""
     breakpoints: dict[str, list[str]]
     type: Literal["frame"] = "frame"
 
@@ -182,8 +185,20 @@ class Ping:
 
 @dataclass(frozen=True)
 class Pong:
+    """Server -> client: `t` echoed, and the server's clock when it answered (the page's clock offset)."""
+
     t: float
+    server_time: float
     type: Literal["pong"] = "pong"
+
+
+@dataclass(frozen=True)
+class Ack:
+    """Client -> server: the page has handled and painted `received` messages (flow control: the server keeps
+    only a few unacknowledged messages in flight, so a slow page gets the newest state, not a backlog)."""
+
+    received: int
+    type: Literal["ack"] = "ack"
 
 
 SERVER_MESSAGES: tuple[type, ...] = (
@@ -198,7 +213,7 @@ SERVER_MESSAGES: tuple[type, ...] = (
     RangeImageMsg,
     Pong,
 )
-CLIENT_MESSAGES: tuple[type, ...] = (ClientHello, Selection, Ping)
+CLIENT_MESSAGES: tuple[type, ...] = (ClientHello, Selection, Ping, Ack)
 PARTS: tuple[type, ...] = (RegionView, AlternativeView, ObjectView)
 BINARY: tuple[type, ...] = (RangeImageMsg,)
 
@@ -246,6 +261,7 @@ __all__ = [
     "CLIENT_MESSAGES",
     "PROTOCOL_VERSION",
     "SERVER_MESSAGES",
+    "Ack",
     "AlternativeView",
     "ClientHello",
     "DiagramMsg",

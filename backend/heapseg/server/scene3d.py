@@ -3,6 +3,7 @@ from the simulation each update. Clicking an object instance selects it."""
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -59,6 +60,8 @@ class Scene3D:
         self.geom_object: NDArray[np.int32] = np.zeros(0, np.int32)
         self.selected = 0
         self.updates = 0
+        self._sent: list[tuple[NDArray[np.float32], NDArray[np.float32]]] = []
+        self._lock = threading.Lock()  # the session's worker and its live pump both update
         server.scene.set_up_direction("+z")
 
     def build(self, m: mujoco.MjModel, d: mujoco.MjData, geom_object: NDArray[np.int32]) -> None:
@@ -66,6 +69,7 @@ class Scene3D:
         for b in self.batches:
             b.handle.remove()
         self.batches = []
+        self._sent = []
         self.geom_object = geom_object
         keep = (m.geom_group <= GROUP_FIXTURE) & (m.geom_rgba[:, 3] > 0)
         for shape in ("box", "cylinder", "sphere"):
@@ -126,14 +130,26 @@ class Scene3D:
 
         return cb
 
-    def update(self, d: mujoco.MjData) -> None:
-        """Send every instance's pose (one message per batch)."""
+    def update(self, d: mujoco.MjData) -> bool:
+        """Send every instance's pose, all batches in one atomic viser window; nothing when nothing moved
+        (viser then renders nothing new). True when poses were sent."""
+        with self._lock:
+            return self._update(d)
+
+    def _update(self, d: mujoco.MjData) -> bool:
+        poses = [self._poses(d, b.geoms) for b in self.batches]
+        if len(poses) == len(self._sent) and all(
+            np.array_equal(p, q) and np.array_equal(w, x)
+            for (p, w), (q, x) in zip(poses, self._sent, strict=True)
+        ):
+            return False
         with self.server.atomic():
-            for b in self.batches:
-                pos, quat = self._poses(d, b.geoms)
+            for b, (pos, quat) in zip(self.batches, poses, strict=True):
                 b.handle.batched_positions = pos
                 b.handle.batched_wxyzs = quat
+        self._sent = poses
         self.updates += 1
+        return True
 
     def select(self, object_id: int) -> None:
         if object_id == self.selected:

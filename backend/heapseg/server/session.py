@@ -32,6 +32,19 @@ from heapseg.server import views
 from heapseg.server.hub import Hub
 from heapseg.server.settings import Settings
 
+POSE_HZ = 40.0
+"""Rate at which the live pump offers poses to the 3D view while an action runs."""
+
+
+def name_os_thread(name: str) -> None:
+    """Give the calling thread `name` in /proc (bench/ui_rates.py tells the simulation's CPU from the
+    serving's by it); nothing where prctl is missing."""
+    with contextlib.suppress(Exception):
+        import ctypes
+
+        libc = ctypes.CDLL(None)
+        libc.prctl(15, name.encode()[:15], 0, 0, 0)  # PR_SET_NAME
+
 
 class SessionError(HeapsegError):
     """A request the session refuses (nothing was changed)."""
@@ -89,6 +102,7 @@ class Session:
         self._commands: queue.Queue[tuple[Callable[[], Any], Future[Any]]] = queue.Queue()
         self._stop = threading.Event()
         self._busy = threading.Event()
+        self._image_lock = threading.Lock()
         self._worker = threading.Thread(target=self._work, name="heapseg-session", daemon=True)
         self._pump = threading.Thread(target=self._pump_loop, name="heapseg-live", daemon=True)
         self._pump_sensor: Any = None
@@ -107,6 +121,7 @@ class Session:
         return fut.result(timeout)
 
     def _work(self) -> None:
+        name_os_thread("heapseg-session")
         while not self._stop.is_set():
             try:
                 fn, fut = self._commands.get(timeout=0.02)
@@ -191,10 +206,12 @@ class Session:
             before = ep.engine.strategy
             rec = ep.manual(manual) if manual is not None else ep.step()
         finally:
-            self._busy.clear()
+            with self._image_lock:  # no live image of this action is published after this point's image
+                self._busy.clear()
+        fired_at = time.time()
         self.last_step_time = time.perf_counter() - t0
         self.steps_done += 1
-        point = self._record(rec)
+        point = self._record(rec, fired_at)
         if ep.engine.strategy is not before:
             self.strategy = ep.engine.strategy
             self.hub.publish("diagram", views.encode(self.diagram_msg()))
@@ -215,13 +232,13 @@ class Session:
             self.history[min(self.cursor, len(self.history) - 1)].log.append(entry)
         self.hub.publish("log", views.encode(entry))
 
-    def _record(self, rec: Any) -> Point:
+    def _record(self, rec: Any, fired_at: float = 0.0) -> Point:
         ep = self.ep
         look = ep.look
         truth = ep.cell.label_image() if look is not None else None
         self._owners = views.region_objects(look, truth) if look is not None else {}
         step = len(self.history)
-        frame = self._frame(rec, step)
+        frame = self._frame(rec, step, fired_at)
         image = views.encode_binary(views.range_image(step, ep.image, look, live=False))
         log = [views.log_entry(rec)] if rec is not None else []
         point = Point(
@@ -238,7 +255,7 @@ class Session:
         self.cursor = step
         return point
 
-    def _frame(self, rec: Any, step: int) -> M.Frame:
+    def _frame(self, rec: Any, step: int, fired_at: float) -> M.Frame:
         ep = self.ep
         look = ep.look
         edges, cyc = views.digraph(look)
@@ -275,6 +292,7 @@ class Session:
             sim_time=float(rec.sim_time) if rec is not None else 0.0,
             speed=self.speed,
             server_time=time.time(),
+            fired_at=fired_at,
             breakpoints=self.breakpoints.as_dict(),
         )
 
@@ -311,15 +329,16 @@ class Session:
     # ------------------------------------------------------------ the live pump
 
     def _pump_loop(self) -> None:
-        period = 1.0 / 40.0
+        name_os_thread("heapseg-live")
+        period = 1.0 / POSE_HZ
         image_period = 1.0 / max(self.settings.live_hz, 1e-3)
         next_image = 0.0
         while not self._stop.is_set():
             t = time.monotonic()
             ep = self.ep
-            if ep is not None and self.running and self.viewer is not None:
+            if ep is not None and self._busy.is_set() and self.viewer is not None:
                 with contextlib.suppress(Exception):
-                    self.viewer.update(ep.cell.d)
+                    self.viewer.update(ep.cell.d)  # sends nothing when nothing moved
             if ep is not None and self._busy.is_set() and t >= next_image:
                 next_image = t + image_period
                 self._live_image(ep)
@@ -339,7 +358,10 @@ class Session:
                 self._pump_cell = ep.cell
             image = self._pump_sensor.capture(ep.cell.d, self._rng)
             msg = views.range_image(len(self.history) - 1, image, ep.look, live=True)
-            self.hub.publish("range_image", views.encode_binary(msg))
+            payload = views.encode_binary(msg)
+            with self._image_lock:
+                if self._busy.is_set():  # the action is still running: its final image comes after this one
+                    self.hub.publish("range_image", payload)
         except Exception:
             traceback.print_exc()
 
