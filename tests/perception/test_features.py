@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from synthetic import Box, Cylinder, plate, render, rotation
+from synthetic import Box, Cylinder, plate, render, rotation, tilted_plate
 
 from heapseg.perception import Shape, perceive
 from heapseg.perception.features import classify
@@ -184,3 +184,22 @@ def test_a_tube_lying_against_a_box_does_not_make_it_thin() -> None:
     )
     box = next(r for r in res.regions if r.curvature < 5.0)
     assert box.shape is Shape.BOX and abs(box.size[2] - 0.04) < 0.003
+
+
+def test_classify_a_curved_fit_wider_than_its_barrel_is_no_tube() -> None:
+    """C = 31 /m is a 6.5 cm barrel: a 12 cm wide region with that curvature is a bent fit, not a tube."""
+    p = LookParams()
+    assert classify(31.0, 0.05, 0.03, p) is Shape.TUBE
+    assert classify(31.0, 0.12, 0.04, p) is Shape.BOX
+    assert classify(19.0, 0.05, 0.04, p) is Shape.BOX  # under 20 /m: a radius over 5 cm
+
+
+def test_a_plate_propped_on_a_box_with_its_low_edge_on_the_tray_is_flat() -> None:
+    """Its border with the tray is thin only along the low edge; elsewhere it stands high over the tray."""
+    objs = [
+        Box.resting(0.06, 0, (0.06, 0.14, 0.05)),
+        tilted_plate((-0.1, 0.0), (0.06, 0.0), 0.0, 0.05, 0.1, 0.004, overhang=0.02),
+    ]
+    res = perceive(render(objs, noise=NOISE))
+    plate_region = max(res.regions, key=lambda r: r.pixels)
+    assert plate_region.normal[2] < 0.99 and plate_region.shape is Shape.FLAT

@@ -34,13 +34,13 @@ def stages(img, params: LookParams, repeat: int) -> dict[str, float]:
         t.append(time.perf_counter())
         vor = voronoi(s, seg)
         t.append(time.perf_counter())
-        steps = border_evidence(s, vor, params).above(
-            params.on_top_min_px * s.scale, params.on_top_min_fraction
-        )
+        evidence = border_evidence(s, vor, params)
+        steps = evidence.above(params.on_top_min_px * s.scale, params.on_top_min_fraction)
+        flush = evidence.flush(params.end_cap_min_px * s.scale, params.on_top_min_fraction)
         t.append(time.perf_counter())
         labels = reclaim(s, seg, vor, params)
         t.append(time.perf_counter())
-        regions = measure_regions(s, labels, seg.count, steps, img.workspace.surface_z, params)
+        regions = measure_regions(s, labels, seg.count, steps, img.workspace.surface_z, params, flush)
         t.append(time.perf_counter())
         on_top_of(regions, steps, s.gsd)
         t.append(time.perf_counter())

@@ -73,12 +73,25 @@ def true_graph(cell: Cell) -> nx.DiGraph:
     return g
 
 
-def lies_over(cell: Cell, samples: int = 6, layers: int = 6) -> set[tuple[int, int]]:
-    """Pairs (u, v): v is somewhere straight below u (u rests on v, or overhangs it, maybe with others between).
+SAMPLE_SPACING_M = 0.004
+"""Spacing of the rays cast down from an object's underside by `lies_over`: two pixels of the 320x240
+sensor, so an overhang a range image can show (a strip a few pixels wide) is hit by several rays."""
+SAMPLE_INSET_M = 0.0015
+"""The rays start this far inside the underside's rim (not a share of the size, which left the outer
+centimetre of a large flat unsampled)."""
+MIN_OVER_HITS = 2
+"""u lies over v when at least this many of u's rays meet v: an overlap of about 0.3 cm^2 or more."""
+
+
+def lies_over(cell: Cell, spacing: float = SAMPLE_SPACING_M, layers: int = 6) -> set[tuple[int, int]]:
+    """Pairs (u, v): v is somewhere straight below u (u rests on or overhangs v, maybe with others between).
 
     That is what a border between two regions in a range image can show: the higher side covers part of the
-    lower one. Samples a grid on each object's lowest face (boxes, flats) or bottom line (tubes) and casts
-    rays down from just inside it, through every object below in turn.
+    lower one. Samples a regular grid, `spacing` apart, on every downward-facing face of each box or flat and
+    on the lower half of each tube's barrel, and casts rays down from just inside it, through every object
+    below in turn. (Sampling only a 6 x 6 grid at 90 % of the lowest face, or a tube's bottom line, missed
+    the narrow overhangs a range image shows plainly: a tube's flank over the box beside it, the rim of a
+    large flat over its neighbour.)
     """
     m, d = cell.m, cell.d
     mujoco.mj_forward(m, d)
@@ -93,7 +106,7 @@ def lies_over(cell: Cell, samples: int = 6, layers: int = 6) -> set[tuple[int, i
         if e.id not in in_tray:
             continue
         hits: dict[int, int] = {}
-        for start in _underside_points(d.xpos[b], d.xmat[b].reshape(3, 3), e, samples):
+        for start in _underside_points(d.xpos[b], d.xmat[b].reshape(3, 3), e, spacing):
             exclude = b
             for _ in range(layers):
                 dist = mujoco.mj_ray(m, d, start, down, groups, 1, exclude, gid)
@@ -107,30 +120,42 @@ def lies_over(cell: Cell, samples: int = 6, layers: int = 6) -> set[tuple[int, i
                     hits[other] = hits.get(other, 0) + 1
                 start = start + down * (dist + 0.001)
                 exclude = body
-        out |= {(e.id, v) for v, n in hits.items() if n >= 2}
+        out |= {(e.id, v) for v, n in hits.items() if n >= MIN_OVER_HITS}
     return out
 
 
-def _underside_points(pos: np.ndarray, rot: np.ndarray, e: ObjectEntry, samples: int) -> list[np.ndarray]:
-    """World points just inside the lowest face of a box or flat, or the bottom line of a tube."""
-    grid = np.linspace(-0.9, 0.9, samples)
+def _grid(half: float, spacing: float) -> np.ndarray:
+    """Points from -half to +half (less the inset), at most `spacing` apart."""
+    reach = max(half - SAMPLE_INSET_M, 0.0)
+    return np.linspace(-reach, reach, max(2, int(np.ceil(2 * reach / spacing)) + 1))
+
+
+def _underside_points(pos: np.ndarray, rot: np.ndarray, e: ObjectEntry, spacing: float) -> list[np.ndarray]:
+    """World points just inside every downward-facing face of a box or flat, or a tube's lower barrel."""
     hx, hy, hz = e.spec.half_extents
+    local: list[np.ndarray] = []
     if e.spec.kind == "tube":
-        radial = rot.T @ np.array([0.0, 0.0, -1.0])
-        radial[0] = 0.0
-        radial = radial / (np.linalg.norm(radial) or 1.0)
-        local = [np.array([gx * hx, 0.0, 0.0]) + radial * hy * 0.97 for gx in grid]
+        r = hy
+        # Directions around the axis (local x) whose outward normal points down in the world.
+        n_arc = max(3, int(np.ceil(np.pi * r / spacing)) + 1)
+        for phi in np.linspace(0.0, 2 * np.pi, 2 * n_arc, endpoint=False):
+            radial = np.array([0.0, np.cos(phi), np.sin(phi)])
+            if (rot @ radial)[2] >= -0.05:
+                continue
+            local += [np.array([gx, 0.0, 0.0]) + radial * (r - SAMPLE_INSET_M) for gx in _grid(hx, spacing)]
     else:
-        axis = int(np.argmax(np.abs(rot[2])))
         half = np.array([hx, hy, hz])
-        a, b = [i for i in range(3) if i != axis]
-        local = []
-        for ga in grid:
-            for gb in grid:
-                p = np.zeros(3)
-                p[axis] = -np.sign(rot[2, axis]) * half[axis] * 0.97
-                p[a], p[b] = ga * half[a], gb * half[b]
-                local.append(p)
+        for axis in range(3):
+            for sign in (-1.0, 1.0):
+                if sign * rot[2, axis] >= -0.05:
+                    continue  # this face does not look down
+                a, b = [i for i in range(3) if i != axis]
+                for ga in _grid(half[a], spacing):
+                    for gb in _grid(half[b], spacing):
+                        p = np.zeros(3)
+                        p[axis] = sign * max(half[axis] - SAMPLE_INSET_M, 0.0)
+                        p[a], p[b] = ga, gb
+                        local.append(p)
     return [pos + rot @ p for p in local]
 
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import networkx as nx
+
 from heapseg.cell.truth import SHAPE_OF_KIND
 from heapseg.evaluation.look_report import LookReport
 from heapseg.evaluation.matching import adjacent_objects, object_edges
@@ -51,9 +52,9 @@ def score(report: LookReport) -> LookScore:
     obj_labels = report.object_labels
     visible = {n for n in tg.nodes if tg.nodes[n]["visible_pixels"] >= 30}
     regions_of: dict[int, int] = {}
-    for m in matches.values():
-        if m.object:
-            regions_of[m.object] = regions_of.get(m.object, 0) + 1
+    for match in matches.values():
+        if match.object:
+            regions_of[match.object] = regions_of.get(match.object, 0) + 1
     covers_hidden = {u for u, v in tg.edges if v in truth.hidden}
     shape_checked = shape_right = 0
     shape_errors: list[str] = []
@@ -72,10 +73,14 @@ def score(report: LookReport) -> LookScore:
     found = object_edges(report.look.graph, matches)
     true_edges = set(truth.over)
     adjacent = adjacent_objects(obj_labels)
-    visible_edges = {(u, v) for u, v in true_edges if u in visible and v in visible
-                     and frozenset((u, v)) in adjacent}
-    hidden = tuple(f"{tg.nodes[n]['name']} (seed {report.seed}: vision {report.look.state.name}, "
-                   f"truth {truth.state.name})" for n in truth.hidden)
+    visible_edges = {
+        (u, v) for u, v in true_edges if u in visible and v in visible and frozenset((u, v)) in adjacent
+    }
+    hidden = tuple(
+        f"{tg.nodes[n]['name']} (seed {report.seed}: vision {report.look.state.name}, "
+        f"truth {truth.state.name})"
+        for n in truth.hidden
+    )
     return LookScore(
         regions=len(matches),
         purity_sum=float(sum(m.purity for m in matches.values())),
@@ -116,9 +121,19 @@ class Totals:
 
     def add(self, s: LookScore, label: str, vision: str, true_state: str) -> None:
         self.looks += 1
-        for name in ("regions", "purity_sum", "visible_objects", "over_segmented", "under_segmented",
-                     "shape_checked", "shape_right", "edges_found", "edges_found_right", "visible_true_edges",
-                     "visible_true_edges_found"):
+        for name in (
+            "regions",
+            "purity_sum",
+            "visible_objects",
+            "over_segmented",
+            "under_segmented",
+            "shape_checked",
+            "shape_right",
+            "edges_found",
+            "edges_found_right",
+            "visible_true_edges",
+            "visible_true_edges_found",
+        ):
             setattr(self, name, getattr(self, name) + getattr(s, name))
         self.states_agree += int(s.state_agrees)
         self.hidden.extend(s.hidden)

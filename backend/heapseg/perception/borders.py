@@ -7,9 +7,10 @@ plane is followed (a short way) to the other side's seed, and the step is the sm
 the two planes at the two ends, or zero where the planes cross in between. So a crease or a tilted plane
 shows no step, while an occluding surface, which hovers over the one below all along the gap, shows its
 height. Where the gap between two surfaces dips below both (the tray, or the bottom of a crevice, shows
-between them), the higher one's wall goes down past the lower surface: they stand side by side, and
-neither is on top (`BorderEvidence.above`). Touching flush, or with the gap hidden behind the taller one's
-top edge (off-nadir), side by side looks like an overhang to a range image, and stays an edge.
+between them), the higher one's wall goes down past the lower surface: they stand side by side there, and
+such points are no evidence that either is on top (`BorderEvidence.above`). Touching flush, or with the gap
+hidden behind the taller one's top edge (off-nadir), side by side looks like an overhang to a range image, and
+stays an edge.
 """
 
 from __future__ import annotations
@@ -64,22 +65,38 @@ class BorderEvidence:
     down_mean: F64
     trough: I64
     """Border points where the gap between the two surfaces dips below both (see `border_evidence`)."""
+    up_clear: I64
+    down_clear: I64
+    """Of `up` and `down`, the points with no trough: where the higher side hovers over the lower one."""
+    up_thin: I64
+    down_thin: I64
+    """Of `up` and `down`, the points where the step is thinner than a plate (`flat_max_height_m`)."""
+    up_thin_median: F64
+    down_thin_median: F64
+    """Median of those thin steps (metres, positive; 0 where there are none)."""
     tray: int
 
     def __len__(self) -> int:
         return len(self.a)
 
-    def above(self, min_points: int, min_fraction: float, side_fraction: float = 1.0) -> Steps:
+    def above(self, min_points: int, min_fraction: float) -> Steps:
         """The relations "upper is higher than lower" with enough support; both ways where both hold.
 
-        Pairs whose border dips below both sides over at least `side_fraction` of its points stand side by
-        side (the higher one's wall goes down past the lower surface) and are not related.
+        Between two regions only the border points where the upper side hovers over the lower one count: it
+        is higher and the gap between them shows no trough (`trough`: something lower than both, where the
+        higher one's wall goes down past the lower surface, side by side). They must be at least
+        `min_points` and `min_fraction` of the border. So a border that is side by side along one stretch and
+        an overhang along another (a box lying across a plate's edge and standing beside the rest of it) is
+        an overhang, while two surfaces standing apart all along are not related. Against the tray (which
+        only gives H) every higher point counts.
         """
         n = np.maximum(self.count, 1)
         frac_up, frac_down = self.up / n, self.down / n
-        apart = (self.trough / n >= side_fraction) & (self.a != self.tray) & (self.b != self.tray)
-        fw = (self.up >= min_points) & (frac_up >= min_fraction) & ~apart
-        bw = (self.down >= min_points) & (frac_down >= min_fraction) & ~apart
+        tray = (self.a == self.tray) | (self.b == self.tray)
+        up = np.where(tray, self.up, self.up_clear)
+        down = np.where(tray, self.down, self.down_clear)
+        fw = (up >= min_points) & (up / n >= min_fraction)
+        bw = (down >= min_points) & (down / n >= min_fraction)
         return Steps(
             np.r_[self.a[fw], self.b[bw]],
             np.r_[self.b[fw], self.a[bw]],
@@ -87,7 +104,24 @@ class BorderEvidence:
             np.r_[frac_up[fw], frac_down[bw]],
             np.r_[self.up_median[fw], self.down_median[bw]],
             np.r_[self.up_mean[fw], self.down_mean[bw]],
+            np.r_[self.up_thin[fw], self.down_thin[bw]],
+            np.r_[self.up_thin_median[fw], self.down_thin_median[bw]],
         )
+
+    def flush(self, min_points: int, max_fraction: float) -> tuple[I64, I64]:
+        """Pairs of regions (not the tray) that meet over at least `min_points` border points with no step
+        either way and no gap between them (each under `max_fraction` of the points): a crease, where two
+        faces of one object meet (or two surfaces touch exactly level)."""
+        n = np.maximum(self.count, 1)
+        ok = (
+            (self.count >= min_points)
+            & (self.up / n < max_fraction)
+            & (self.down / n < max_fraction)
+            & (self.trough / n < max_fraction)
+            & (self.a != self.tray)
+            & (self.b != self.tray)
+        )
+        return self.a[ok], self.b[ok]
 
 
 class Steps(NamedTuple):
@@ -102,6 +136,10 @@ class Steps(NamedTuple):
     median_step: F64
     mean_step: F64
     """Of the step heights at those points, metres."""
+    thin: I64
+    """Of those points, the ones where the step is thinner than a plate (`LookParams.flat_max_height_m`)."""
+    thin_median: F64
+    """Median of those thin steps, metres (0 where there are none)."""
 
 
 def voronoi(surface: Surface, seg: Segmentation) -> Voronoi:
@@ -167,15 +205,18 @@ def border_evidence(surface: Surface, vor: Voronoi, params: LookParams) -> Borde
     zs, valid = surface.z.ravel(), surface.valid.ravel()
     floor = np.minimum(zs[sp], zs[sq]) - params.side_gap_m
     trough = (valid[p] & (zs[p] < floor)) | (valid[q] & (zs[q] < floor))
-    return _aggregate(a, b, step, trough, params.on_top_step_m, vor.tray)
+    return _aggregate(a, b, step, trough, params.on_top_step_m, params.flat_max_height_m, vor.tray)
 
 
-def _aggregate(a: I64, b: I64, step: F64, trough: NDArray[np.bool_], t: float, tray: int) -> BorderEvidence:
-    """Per (a, b) group: counts, medians and means of the steps beyond +-t, by one sort and no loop."""
+def _aggregate(
+    a: I64, b: I64, step: F64, trough: NDArray[np.bool_], t: float, thin: float, tray: int
+) -> BorderEvidence:
+    """Per (a, b) group: counts, medians and means of the steps beyond +-t (and of those under `thin`), by one
+    sort and no loop."""
     if len(a) == 0:
         e = np.zeros(0, np.int64)
         z = np.zeros(0)
-        return BorderEvidence(e, e, e, e, e, z, z, z, z, e, tray)
+        return BorderEvidence(e, e, e, e, e, z, z, z, z, e, e, e, e, e, z, z, tray)
     key = a * (tray + 2) + b
     order = np.lexsort((step, key))
     key, step, trough = key[order], step[order], trough[order]
@@ -190,11 +231,38 @@ def _aggregate(a: I64, b: I64, step: F64, trough: NDArray[np.bool_], t: float, t
     down_mean = np.bincount(group, np.where(step < -t, -step, 0.0), minlength=len(starts)) / np.maximum(
         down, 1
     )
+    # The steps are sorted within each group, so the thin ones (t < step < thin) are a contiguous run.
+    n_g = len(starts)
+    last = len(step) - 1
+    up_lo = starts + np.bincount(group, step <= t, minlength=n_g).astype(np.int64)
+    up_thin = starts + np.bincount(group, step < thin, minlength=n_g).astype(np.int64) - up_lo
+    up_thin_med = np.where(up_thin > 0, step[np.clip(up_lo + up_thin // 2, 0, last)], 0.0)
+    down_hi = starts + np.bincount(group, step < -t, minlength=n_g).astype(np.int64)
+    down_thin = down_hi - starts - np.bincount(group, step <= -thin, minlength=n_g).astype(np.int64)
+    down_thin_med = np.where(down_thin > 0, -step[np.clip(down_hi - 1 - down_thin // 2, 0, last)], 0.0)
     gk = key[starts]
     a_g, b_g = gk // (tray + 2), gk % (tray + 2)
-    troughs = np.bincount(group, trough, minlength=len(starts)).astype(np.int64)
+    troughs = np.bincount(group, trough, minlength=n_g).astype(np.int64)
+    up_clear = np.bincount(group, (step > t) & ~trough, minlength=n_g).astype(np.int64)
+    down_clear = np.bincount(group, (step < -t) & ~trough, minlength=n_g).astype(np.int64)
     return BorderEvidence(
-        a_g, b_g, ends - starts, up, down, up_med, down_med, up_mean, down_mean, troughs, tray
+        a_g,
+        b_g,
+        ends - starts,
+        up,
+        down,
+        up_med,
+        down_med,
+        up_mean,
+        down_mean,
+        troughs,
+        up_clear,
+        down_clear,
+        up_thin,
+        down_thin,
+        up_thin_med,
+        down_thin_med,
+        tray,
     )
 
 

@@ -5,7 +5,11 @@ height H is how far it stands above what it borders below (a thin step counting 
 lie on that surface). A plate that hides a smaller box with only the tray around it therefore measures as
 a tall box, the deliberate failure of vision the paper names. Within a heap, a region too large in plan
 for any parcel face is a flat however high it stands, and coplanar fragments of one plate cut apart by an
-object across it share the plate's extent and thinnest step.
+object across it share the plate's extent and thinnest step. A plate propped up on the heap is a flat where
+its low edge meets the tray within a plate's thickness, however high the rest of it stands. A tube shows
+two kinds of surface: its barrel (curved: C is about 1 / r, and the barrel is no wider than its diameter)
+and, when it lies tilted, a planar end face meeting the barrel at a crease, no longer than the diameter:
+that disc is a tube too.
 """
 
 from __future__ import annotations
@@ -95,49 +99,28 @@ def _fit_all(
     fit = ((np.arange(len(rep)) - starts[rep]) % k[rep]) == 0
     near |= few[rep] & fit
 
-    g = rep[near]
-    x, y, z = q[near].T
-    m = np.stack(
-        [np.bincount(g, c, minlength=n) for c in (x, y, z, x * x, x * y, x * z, y * y, y * z, z * z)]
-    )
-    w = np.bincount(g, minlength=n).astype(np.float64)
-    mx, my, mz = m[:3] / w
-    sxx, sxy, sxz, syy, syz, szz = m[3:] / w
-    cov = np.stack(
-        [
-            np.stack([sxx - mx * mx, sxy - mx * my, sxz - mx * mz], -1),
-            np.stack([sxy - mx * my, syy - my * my, syz - my * mz], -1),
-            np.stack([sxz - mx * mz, syz - my * mz, szz - mz * mz], -1),
-        ],
-        axis=1,
-    )
+    # Every region keeps at least its first point in `fit`, hence in `near`: no group below is empty, so
+    # np.add.reduceat over each group's contiguous run is its sum.
+    qn = q[near]
+    near_starts = np.r_[0, np.cumsum(np.bincount(rep[near], minlength=n))[:-1]]
+    w = np.diff(np.r_[near_starts, len(qn)]).astype(np.float64)
+    mean = np.add.reduceat(qn, near_starts, axis=0) / w[:, None]
+    second = np.add.reduceat((qn[:, :, None] * qn[:, None, :]).reshape(-1, 9), near_starts, axis=0)
+    cov = second.reshape(n, 3, 3) / w[:, None, None] - mean[:, :, None] * mean[:, None, :]
     _, vecs = np.linalg.eigh(cov)
     normal = vecs[:, :, 0]
     normal = normal * np.where(normal[:, 2:3] < 0, -1.0, 1.0)
 
     g = rep[fit]
-    cnt = np.bincount(g, minlength=n).astype(np.float64)
+    fit_starts = np.r_[0, np.cumsum(np.bincount(g, minlength=n))[:-1]]
+    cnt = np.diff(np.r_[fit_starts, len(g)]).astype(np.float64)
     # Per-region scale (about the region's radius) keeps the 6x6 normal equations well conditioned.
-    sc = np.sqrt(np.bincount(g, d2[fit], minlength=n) / cnt) + 1e-9
+    sc = np.sqrt(np.add.reduceat(d2[fit], fit_starts) / cnt) + 1e-9
     x, y, z = (q[fit] / sc[g][:, None]).T
-    xx, xy, yy = x * x, x * y, y * y
-    rows = [xx * xx, xx * xy, xx * yy, xy * yy, yy * yy, xx * x, xx * y, x * yy, y * yy, xx, xy, yy, x, y]
-    rows += [z * xx, z * xy, z * yy, z * x, z * y, z]
-    m = np.stack([np.bincount(g, r, minlength=n) for r in rows])
-    x4, x3y, x2y2, xy3, y4, x3, x2y, xy2, y3, x2, xy_, y2, x1, y1 = m[:14]
-    zx2, zxy, zy2, zx, zy, z1 = m[14:20]
-    ata = np.stack(
-        [
-            np.stack([x4, x3y, x2y2, x3, x2y, x2], -1),
-            np.stack([x3y, x2y2, xy3, x2y, xy2, xy_], -1),
-            np.stack([x2y2, xy3, y4, xy2, y3, y2], -1),
-            np.stack([x3, x2y, xy2, x2, xy_, x1], -1),
-            np.stack([x2y, xy2, y3, xy_, y2, y1], -1),
-            np.stack([x2, xy_, y2, x1, y1, cnt], -1),
-        ],
-        axis=1,
-    )
-    atb = np.stack([zx2, zxy, zy2, zx, zy, z1], -1)
+    design = np.stack([x * x, x * y, y * y, x, y, np.ones_like(x)], axis=1)  # (m, 6)
+    ata = np.add.reduceat((design[:, :, None] * design[:, None, :]).reshape(-1, 36), fit_starts, axis=0)
+    ata = ata.reshape(n, 6, 6)
+    atb = np.add.reduceat(design * z[:, None], fit_starts, axis=0)
     ata += np.eye(6) * (1e-9 * np.trace(ata, axis1=1, axis2=2) + 1e-12)[:, None, None]
     coef = np.linalg.solve(ata, atb[..., None])[..., 0]
     # Back to metres: z/sc = A (x/sc)^2 + ... gives a = A / sc, the gradient unchanged.
@@ -169,7 +152,8 @@ def classify(
     """The paper's generic shape from C, L, W and H.
 
     Tube when strongly curved for its width (see `LookParams.tube_min_width_m`: the noise of a fitted
-    curvature grows as 1 / W^2); otherwise flat when thin (H under `flat_max_height_m`); else box, unless
+    curvature grows as 1 / W^2) and no wider than the barrel it would be (`tube_max_width_diameters`);
+    otherwise flat when thin (H under `flat_max_height_m`); else box, unless
     the region is larger in plan than any parcel face and is `in_heap`, on top of or under some other
     visible region: a plate lying high on the heap measures a tall H (the step down to whatever is beside
     or under it), but no box top is that big. A region with only the tray around it is the top of one
@@ -179,8 +163,10 @@ def classify(
     is a fragment of.
     """
     if width >= params.tube_min_fit_width_m:
-        needed = params.tube_min_curvature * max(1.0, (params.tube_min_width_m / width) ** 2)
-        if curvature >= needed:
+        needed = max(
+            params.tube_min_curvature, params.tube_noise_curvature * (params.tube_min_width_m / width) ** 2
+        )
+        if curvature >= needed and width * curvature <= 2.0 * params.tube_max_width_diameters:
             return Shape.TUBE
     if height < params.flat_max_height_m:
         return Shape.FLAT
@@ -233,6 +219,9 @@ def surface_groups(
     return np.array([find(k) for k in range(n)], dtype=np.intp)
 
 
+REST_MAX_CURVATURE = 12.0
+"""A surface more curved than this (1/m, a radius under about 8 cm) is no support a plate lies flat on."""
+
 _CENTROID_POINTS = 400
 """Target lattice points per region for the centroid (the stride is 1 to 3 whatever the size)."""
 
@@ -275,7 +264,7 @@ def _group(labels: Labels, mask: NDArray[np.bool_]) -> tuple[NDArray[np.intp], N
 
 
 def _support_heights(
-    ids: NDArray[np.intp], fits: _Fits, steps: Steps, params: LookParams
+    ids: NDArray[np.intp], fits: _Fits, steps: Steps, params: LookParams, tray_thin_px: int = 4
 ) -> dict[int, float]:
     """H per region: the smallest median step down to a neighbour it may stand on.
 
@@ -284,31 +273,79 @@ def _support_heights(
     `rest_max_deg`) and not strongly curved. Otherwise the thin step is something leaning against the
     region's wall or meeting it at a crease (a tube beside a box, a box's own side face, a plate propped on
     its top edge) and says nothing about the region's thickness. A thin step down to the tray always counts:
-    nothing leans on the tray from beside a region, so it is a plate's edge lying on it, even a propped one.
+    nothing leans on the tray from beside a region, so it is a plate's edge lying on it, even a propped one;
+    and it counts over `tray_thin_px` border points already, not only as the median: a plate propped up on
+    the heap touches the tray along its low edge only, and stands high over it elsewhere.
     """
     index = {rid: k for k, rid in enumerate(ids.tolist())}
     cos_rest = np.cos(np.radians(params.rest_max_deg))
     support: dict[int, float] = {}
-    for up, low, med in zip(
-        steps.upper.tolist(), steps.lower.tolist(), steps.median_step.tolist(), strict=True
+    for up, low, med, thin, thin_med in zip(
+        steps.upper.tolist(),
+        steps.lower.tolist(),
+        steps.median_step.tolist(),
+        steps.thin.tolist(),
+        steps.thin_median.tolist(),
+        strict=True,
     ):
         if up not in index:
             continue
+        if low not in index and thin >= tray_thin_px:
+            med = min(med, thin_med)
         if med < params.flat_max_height_m and low in index:
             k, j = index[up], index[low]
             if (
                 abs(float(fits.normal[k] @ fits.normal[j])) < cos_rest
-                or fits.curvature[j] >= params.tube_min_curvature
+                or fits.curvature[j] >= REST_MAX_CURVATURE
             ):
                 continue
         support[up] = min(support.get(up, np.inf), med)
     return support
 
 
+def _end_caps(
+    ids: list[int],
+    shapes: list[Shape],
+    length: list[float],
+    width: list[float],
+    curvature: NDArray[np.float64],
+    flush: tuple[NDArray[np.int64], NDArray[np.int64]],
+    params: LookParams,
+) -> set[int]:
+    """Regions (indices into `ids`) that are the end face of a tube they meet flush (see `end_cap_max_ratio`).
+
+    The barrel must look like one: curved enough to be a tube and longer than wide (by
+    `end_cap_barrel_elongation`; the mail stream's tubes are several diameters long), so a box face that
+    only fits as curved (a fit across a fold) does not turn its neighbouring faces into tubes.
+    """
+    index = {rid: k for k, rid in enumerate(ids)}
+    out: set[int] = set()
+    for a, b in zip(flush[0].tolist(), flush[1].tolist(), strict=True):
+        if a not in index or b not in index:
+            continue
+        for cap, tube in ((index[a], index[b]), (index[b], index[a])):
+            if shapes[cap] is Shape.TUBE or shapes[tube] is not Shape.TUBE:
+                continue
+            if length[tube] < params.end_cap_barrel_elongation * width[tube]:
+                continue
+            if length[cap] <= params.end_cap_max_ratio * 2.0 / max(float(curvature[tube]), 1e-9):
+                out.add(cap)
+    return out
+
+
 def measure_regions(
-    surface: Surface, labels: Labels, count: int, steps: Steps, surface_z: float, params: LookParams
+    surface: Surface,
+    labels: Labels,
+    count: int,
+    steps: Steps,
+    surface_z: float,
+    params: LookParams,
+    flush: tuple[NDArray[np.int64], NDArray[np.int64]] | None = None,
 ) -> tuple[Region, ...]:
     """Measure every region 1..count of `labels`; H from `steps` (the supported steps down across borders).
+
+    `flush` are the pairs of regions meeting at a crease (`BorderEvidence.flush`): a planar region meeting a
+    tube there, no longer than its diameter, is the tube's end face, and a tube.
 
     Pixel counts use every pixel; centroids and plane fits a square lattice of each region (stride 1 to 3);
     quadric fits at most about `params.max_fit_points` of those; the rectangle the boundary pixels.
@@ -348,12 +385,17 @@ def measure_regions(
     sub_r, sub_c = np.divmod(sub, w)
     mean_r = np.add.reduceat(sub_r, sub_starts[:-1]) / sub_counts
     mean_c = np.add.reduceat(sub_c, sub_starts[:-1]) / sub_counts
-    # The 95th percentile of height per region: sort the lattice points by (region, z).
-    group = np.repeat(np.arange(len(ids)), sub_counts)
-    z_sorted = pts[np.lexsort((pts[:, 2], group)), 2]
-    top = z_sorted[sub_starts[:-1] + (0.95 * (sub_counts - 1)).astype(np.intp)]
+    # The 95th percentile of height per region (a partial sort of each region's lattice points).
+    rank = (0.95 * (sub_counts - 1)).astype(np.intp)
+    z_all = pts[:, 2]
+    top = np.array(
+        [
+            np.partition(z_all[a:b], k)[k]
+            for a, b, k in zip(sub_starts[:-1].tolist(), sub_starts[1:].tolist(), rank.tolist(), strict=True)
+        ]
+    )
     bxy = np.stack([bx, by], axis=1)
-    support = _support_heights(ids, fits, steps, params)
+    support = _support_heights(ids, fits, steps, params, params.tray_thin_min_px * surface.scale)
     rects = [cv2.minAreaRect(bxy[bstarts[rid] : bstarts[rid + 1]]) for rid in ids.tolist()]
     heights = [min(support.get(rid, np.inf), float(top[k]) - surface_z) for k, rid in enumerate(ids.tolist())]
     # Shape evidence of the whole surface each region is a fragment of: its extent and its thinnest step.
@@ -382,16 +424,28 @@ def measure_regions(
             min(heights[k] for k in members.tolist()),
             any(ids[k] in in_heap for k in members.tolist()),
         )
+    shapes: list[Shape] = []
+    lengths: list[float] = []
+    widths: list[float] = []
+    for k, (_, (rw, rh), _) in enumerate(rects):
+        width = min(rw, rh) + pix[k]
+        shape = classify(float(fits.curvature[k]), width, heights[k], params)
+        if shape is not Shape.TUBE:
+            g_len, g_wid, g_h, g_heap = extent[int(group[k])]
+            shape = classify(0.0, g_wid, g_h, params, g_len, g_heap)
+        shapes.append(shape)
+        lengths.append(float(max(rw, rh) + pix[k]))
+        widths.append(float(width))
+    if flush is not None:
+        for k in _end_caps(ids.tolist(), shapes, lengths, widths, fits.curvature, flush, params):
+            shapes[k] = Shape.TUBE
     out = []
     for k, (rid, (_, (rw, rh), ang)) in enumerate(zip(ids.tolist(), rects, strict=True)):
         length, width = max(rw, rh) + pix[k], min(rw, rh) + pix[k]
         height = heights[k]
         curv = float(fits.curvature[k])
         cen, nor = centroid[k].tolist(), fits.normal[k].tolist()
-        g_len, g_wid, g_h, g_heap = extent[int(group[k])]
-        shape = classify(curv, width, height, params)
-        if shape is not Shape.TUBE:
-            shape = classify(0.0, g_wid, g_h, params, g_len, g_heap)
+        shape = shapes[k]
         out.append(
             Region(
                 id=rid,

@@ -67,11 +67,11 @@ def perceive(image: RangeImage, params: LookParams = DEFAULT_PARAMS) -> LookResu
     seg = segment(surface, params)
     vor = voronoi(surface, seg)
     s = surface.scale
-    steps = border_evidence(surface, vor, params).above(
-        params.on_top_min_px * s, params.on_top_min_fraction, params.side_min_fraction
-    )
+    evidence = border_evidence(surface, vor, params)
+    steps = evidence.above(params.on_top_min_px * s, params.on_top_min_fraction)
+    flush = evidence.flush(params.end_cap_min_px * s, params.on_top_min_fraction)
     labels = reclaim(surface, seg, vor, params)
-    regions = measure_regions(surface, labels, seg.count, steps, image.workspace.surface_z, params)
+    regions = measure_regions(surface, labels, seg.count, steps, image.workspace.surface_z, params, flush)
     graph = on_top_of(regions, steps, surface.gsd)
     kept = np.zeros(seg.count + 1, np.int32)
     for r in regions:

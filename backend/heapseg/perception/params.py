@@ -29,8 +29,10 @@ class LookParams:
     """A crease: neighbouring normals (one scale apart on either side) differ by more than this."""
     steep_deg: float = 62.0
     """Normals steeper than this from vertical are side walls seen at grazing angles, never region pixels."""
-    min_region_px: int = 30
-    """Regions smaller than this (at 320x240; scaled by area) are dropped as noise."""
+    min_region_px: int = 20
+    """Regions smaller than this (at 320x240; scaled by area) are dropped as noise: about 9 x 9 mm, enough
+    points for a plane fit. (At 30 the visible strips of objects deep in a layered heap, between the edge
+    lines of the objects over them, were dropped, and with them their On-Top-Of relations.)"""
     reclaim_px: float = 2.0
     """Edge pixels this close to a region and on its local plane are given back to it (for its true size)."""
     reclaim_tol_m: float = 0.0012
@@ -46,30 +48,52 @@ class LookParams:
     """... and over at least this many border points (at 320x240; scaled with width)."""
     side_gap_m: float = 0.006
     """Between two surfaces side by side the gap shows something lower than both (the tray, or the bottom of a
-    crevice) by more than this: the higher one's wall goes down past the lower surface."""
-    side_min_fraction: float = 0.3
-    """... over at least this share of their border points, and then neither is on top of the other."""
+    crevice) by more than this: the higher one's wall goes down past the lower surface, and at such border
+    points neither is on top of the other (`BorderEvidence.above`)."""
     normal_fit_points: int = 80
     """About this many (lattice) points nearest the centroid make the plane fit of the normal."""
     max_fit_points: int = 150
     """Points per region used for the quadric (curvature) fit, a regular subsample of larger regions."""
-    tube_min_curvature: float = 12.0
-    """Maximum curvature (1/m) above which a region is a tube: a radius under about 8 cm."""
+    tube_min_curvature: float = 20.0
+    """Maximum curvature (1/m) above which a region is a tube: a radius under 5 cm. The mail stream's tubes
+    are at most 7 cm thick (C >= 28 /m, and the fit reads a barrel a little more curved still), while a box
+    face or a plate whose fit runs across a fold or a crease can read up to about 20."""
+    tube_max_width_diameters: float = 1.6
+    """... and no wider than this many diameters (2 / C): seen from above, a barrel is never wider than it is
+    thick. The fitted curvature of a barrel cut off at `steep_deg` on both flanks reads up to a third too
+    high (so W reaches 1.37 "diameters" on real tubes); a wide planar region whose fit bends reads far
+    more."""
     tube_min_width_m: float = 0.024
-    """... when at least this wide. The curvature of a quadric fitted across a width W has a noise of about
-    sigma / W^2, so a narrower region must be more strongly curved: at W the threshold is
-    tube_min_curvature * (tube_min_width_m / W)^2."""
+    tube_noise_curvature: float = 12.0
+    """The curvature of a quadric fitted across a width W has a noise of about sigma / W^2, so a region
+    narrower than `tube_min_width_m` must be more strongly curved still: at W the threshold is
+    tube_noise_curvature * (tube_min_width_m / W)^2 when that exceeds `tube_min_curvature`."""
     tube_min_fit_width_m: float = 0.012
     """Below this width (about six pixels) curvature is never trusted."""
     flat_max_height_m: float = 0.009
     """A region standing less than this above its support is a flat."""
+    tray_thin_min_px: int = 4
+    """A region is that thin where it comes down to the tray within `flat_max_height_m` over at least this
+    many border points (at 320x240; scaled with width), whatever the rest of its border to the tray shows: a
+    plate propped up on the heap has its low edge on the tray, while the top of a box stands at least its
+    height (3 cm or more) above the tray all round."""
     rest_max_deg: float = 20.0
     """A thin step counts as a plate's thickness only over a surface within this angle of parallel to it
     (a plate lying on something follows it)."""
-    box_max_length_m: float = 0.165
-    box_max_width_m: float = 0.12
+    box_max_length_m: float = 0.152
+    box_max_width_m: float = 0.112
     """No face of a parcel is longer or wider than these (the mail stream's parcels are at most 15 x 11 cm
-    in plan, plus a pixel of measurement): a planar surface seen larger is a flat, however high it stands."""
+    on their largest face, plus a pixel of measurement): a planar surface seen larger is a flat, however high
+    it stands."""
+    end_cap_min_px: int = 12
+    """A planar region meeting a tube's barrel flush (no step either way) over at least this many border
+    points (at 320x240; scaled with width) ..."""
+    end_cap_max_ratio: float = 1.5
+    """... and no longer than this many times the barrel's diameter (2 / C) is the tube's end face: the crease
+    between the disc and the barrel of one tube (a box top or a plate beside a tube always steps up or down
+    to it, the barrel falling away from its top line)."""
+    end_cap_barrel_elongation: float = 1.5
+    """... provided the barrel region is at least this many times longer than wide."""
     coplanar_deg: float = 4.0
     coplanar_m: float = 0.003
     """Two regions under one occluder are fragments of one surface when their normals agree within
