@@ -45,7 +45,8 @@ def pick(
     shape: str = "box",
 ):
     p = top(c, i) if point is None else point
-    req = ActionRequest("pick", tool=tool, target_region=i + 1, point=tuple(float(v) for v in p), yaw_deg=0.0)
+    aim = (float(p[0]), float(p[1]), float(p[2]))
+    req = ActionRequest("pick", tool=tool, target_region=i + 1, point=aim, yaw_deg=0.0)
     return runner.execute(req, region(c, i, shape))
 
 

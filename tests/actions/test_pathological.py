@@ -4,7 +4,10 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import numpy as np
+
 from heapseg.actions import STRATEGY_1, ActionRunner
+from heapseg.cell.cell import Cell
 from heapseg.cell.config import RobotConfig
 from heapseg.control.model import ActionRequest
 
@@ -13,7 +16,7 @@ from ._cells import ObjectSpec, cell, in_bin, pick, settle, top
 HEAVY_TUBE = ObjectSpec("tube", (0.30, 0.05), (0.0, 0.0), mass=0.44)
 
 
-def off_centre(c, dx: float):  # type: ignore[no-untyped-def]
+def off_centre(c: Cell, dx: float) -> np.ndarray:
     p = top(c)
     p[0] += dx
     return p

@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
 import pytest
 
 from heapseg.actions import ActionRunner
+from heapseg.control.model import ActionRequest, RegionInfo
 
-from ._cells import ObjectSpec, cell, in_bin, pick, settle
+from ._cells import ObjectSpec, cell, in_bin, pick, settle, top
 
 
 def test_gripper_pick_box_weighs_it_and_drops_it_in_the_bin() -> None:
@@ -61,3 +65,21 @@ def test_tool_change_back_to_the_gripper() -> None:
     assert "release_tool" not in [s.primitive for s in out.steps]  # steps are primitives
     settle(c)
     assert not c.objects_in_tray()
+
+
+@pytest.mark.parametrize("on_flat", [True, False])
+def test_gripper_picks_a_tube_lying_off_the_hand_centre(on_flat: bool) -> None:
+    """Vision's height of a tube undershoots its diameter and the tube rolled 15 mm since the Look: the
+    fingers still go below its axis, the first jaw to touch holds, and the tube is gripped across it."""
+    objs = [ObjectSpec("flat", (0.24, 0.17, 0.005), (-0.05, 0.02))] if on_flat else []
+    c = cell(*objs, ObjectSpec("tube", (0.22, 0.05), (-0.05, 0.03), (0.0, 0.0, 70.0)))
+    i = len(objs)
+    yaw = math.radians(70.0)
+    x, y, z = top(c, i) + 0.015 * np.array([math.sin(yaw), -math.cos(yaw), 0.0])
+    p = (float(x), float(y), float(z))
+    req = ActionRequest("pick", tool="gripper", target_region=1, point=p, yaw_deg=70.0)
+    out = ActionRunner(c, {}).execute(req, RegionInfo(1, "tube", p, (0.22, 0.05, 0.031), yaw_deg=70.0))
+    assert out.event == "picked", [(s.primitive, s.result) for s in out.steps]
+    assert out.measured["width"] == pytest.approx(0.05, abs=0.005)
+    settle(c)
+    assert in_bin(c, i)

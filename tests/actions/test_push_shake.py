@@ -56,3 +56,25 @@ def test_look_parks_the_arm_out_of_view() -> None:
     from heapseg.actions.scene import in_view
 
     assert not in_view(ActionContext(c, ActionParams()))
+
+
+def test_a_light_box_pushed_with_the_push_tool_moves_by_most_of_the_distance() -> None:
+    """A box light enough to slide at less than the contact force is still felt (the mean resistance)."""
+    c = cell(ObjectSpec("parcel", (0.10, 0.08, 0.05), (0.0, 0.0), mass=0.05))
+    y0 = c.d.xpos[c.body_ids[0]][1]
+    req = ActionRequest(
+        "push", tool="push_tool", point=(0.0, -0.04, 0.025), direction=(0.0, 1.0), distance=0.06
+    )
+    out = ActionRunner(c, {}).execute(req)
+    assert out.event == "pushed", (out.final_state, out.steps[-3:])
+    assert c.d.xpos[c.body_ids[0]][1] - y0 > 0.045
+    assert out.measured["resistance"] > 0.04
+
+
+def test_a_push_through_air_is_not_pushed() -> None:
+    c = cell(ObjectSpec("parcel", (0.10, 0.08, 0.05), (0.0, 0.15)))
+    req = ActionRequest(
+        "push", tool="push_tool", point=(0.0, -0.04, 0.025), direction=(0.0, 1.0), distance=0.06
+    )
+    out = ActionRunner(c, {}).execute(req)
+    assert (out.event, out.pathological) == ("blocked", "unable_to_push")

@@ -156,6 +156,16 @@ def _loss(ctx: ActionContext, result: str) -> str:
     return "dropped_above" if ctx.lost_over_tray else "dropped_away"
 
 
+def grasp_depth(plan: dict[str, float]) -> float:
+    """Metres below the top the fingertips go: below the widest point (a tube's axis), since closing above it
+    squeezes the object out or wedges it against what it lies on. A tube's visible height undershoots its
+    diameter (its flanks turn away from the sensor), its width does not: a tube's depth uses the larger."""
+    height = plan.get("height", 0.04)
+    if plan.get("tube"):
+        height = max(height, plan.get("width", height))
+    return float(np.clip(0.75 * height, 0.008, 0.045))
+
+
 def _torque_guard(ctx: ActionContext) -> str | None:
     f, t = ctx.robot.wrench()
     if sv.holding_lost(ctx):
@@ -195,8 +205,7 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
 
     def descend(ctx: ActionContext) -> str:
         _x, _y, z = _target(ctx)
-        # the fingertips go below the widest point (a tube's axis): a grasp above it squeezes the object out
-        depth = float(np.clip(0.75 * ctx.plan.get("height", 0.04), 0.008, 0.045)) if gripper else 0.015
+        depth = grasp_depth(ctx.plan) if gripper else 0.015
         tip_goal = max(z - depth, FLOOR_CLEARANCE) if gripper else z - depth
         res = p.descend_until_contact(ctx, tip_goal + ctx.robot.tip_offset)
         tip = ctx.robot.wrist_pos()[2] - ctx.robot.tip_offset

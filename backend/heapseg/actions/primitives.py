@@ -83,33 +83,71 @@ def descend_until_contact(ctx: ActionContext, z_min: float) -> str:
 
 
 def close(ctx: ActionContext, speed: float = 0.4) -> str:
-    """Force-servoed grasp: close until both jaw forces reach the set point; 'gripped', 'empty' when the
-    jaws closed on nothing, or 'blocked' when closing loads the wrist (a finger wedged on a neighbour or the
-    floor: the wrist force changes by the collision threshold or the torque passes the torque limit)."""
+    """Force-servoed grasp that does not shove the object: each jaw closes at `speed` until its face
+    touches (`TOUCH_FORCE`) and then holds there, so an object lying off the hand's centre (a tube that
+    rolled since the Look) is not pushed across its support by the first finger; once both faces touch,
+    both squeeze to the grip force. 'gripped'; 'empty' when the jaws closed on nothing (or the grip force
+    never built up); 'blocked' when closing loads the wrist (a finger wedged on a neighbour or the floor:
+    the wrist force changes by the collision threshold or the torque passes the torque limit)."""
     robot, grip = ctx.robot, ctx.params.grip_force
     dt = ctx.m.opt.timestep
-    command = robot.opening()
+    command = list(robot.jaw_positions())
+    touched = [False, False]
+    hold = [True, True]
     ctx.tare = robot.wrench()[0]
     for i in range(round(0.4 / dt)):
         if i % sv.CHECK_EVERY == 0 and _wedged(ctx):
             robot.set_jaws(robot.opening())
             return ctx.record("close", "blocked")
-        left, right = robot.jaw_forces()
-        if min(left, right) >= grip:
+        forces, halves = robot.jaw_forces(), robot.jaw_positions()
+        for j in (0, 1):
+            if not touched[j] and forces[j] >= TOUCH_FORCE:
+                touched[j] = True
+                command[j] = halves[j] if hold[j] else command[j]
+            if not touched[j] and command[j] <= 0.0 and halves[j] < JAW_CLOSED:
+                hold[1 - j] = False  # this jaw closed on nothing: the other pushes the object to its face
+                touched[1 - j] = False
+        if all(touched):
             break
-        if robot.opening() < 0.004 and command <= 0.0:
+        if robot.opening() < 2 * JAW_CLOSED and max(command) <= 0.0:
             return ctx.record("close", "empty")
-        rate = speed if max(left, right) < 0.5 * grip else 0.1 * speed
-        command = max(0.0, command - 2 * rate * dt)
-        robot.set_jaws(command)
+        for j in (0, 1):
+            if not touched[j]:
+                command[j] = max(0.0, command[j] - speed * dt)
+            robot.set_jaw(j, command[j])
         if sv.step(ctx, 1) == "damaged":
             return ctx.record("close", "damaged")
     else:
-        if min(robot.jaw_forces()) < 0.6 * grip:
-            return ctx.record("close", "empty")
-    robot.set_jaws(max(0.0, robot.opening() - 2 * grip / ctx.rc.jaw_kp))
+        return ctx.record("close", "empty")
+    return _squeeze(ctx, grip)
+
+
+TOUCH_FORCE = 1.0
+"""N across a jaw's face that means it touches (above the pad's own inertia while the jaw closes)."""
+JAW_CLOSED = 0.002
+SQUEEZE_TIME = 0.06
+"""Seconds over which both jaws ramp from touch to the grip force (no impact on the object)."""
+
+
+def _squeeze(ctx: ActionContext, grip: float) -> str:
+    """Both faces touch: drive each past its face by the grip force's servo error, gently; 'gripped' when
+    both forces reach most of the set point."""
+    robot = ctx.robot
+    dt = ctx.m.opt.timestep
+    start = robot.jaw_positions()
+    n = max(1, round(SQUEEZE_TIME / dt))
+    for i in range(1, n + 1):
+        for j in (0, 1):
+            robot.set_jaw(j, start[j] - (i / n) * grip / ctx.rc.jaw_kp)
+        if i % sv.CHECK_EVERY == 0 and _wedged(ctx):
+            robot.set_jaws(robot.opening())
+            return ctx.record("close", "blocked")
+        if sv.step(ctx, 1) == "damaged":
+            return ctx.record("close", "damaged")
     if sv.wait(ctx, 0.03) == "damaged":
         return ctx.record("close", "damaged")
+    if min(robot.jaw_forces()) < 0.6 * grip or robot.opening() < 2 * JAW_CLOSED:
+        return ctx.record("close", "empty")
     return ctx.record("close", "gripped")
 
 

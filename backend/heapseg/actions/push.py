@@ -26,6 +26,17 @@ MIN_PUSH = 0.01
 """A push with less room than this is not made (the object is against a wall): unable_to_push."""
 SUSTAINED = 3
 """Guard checks in a row over a threshold that stop a push (an impact's spike alone does not)."""
+HARD = 1.5
+"""A push stops at once past this multiple of a threshold (the default torque limit's 1.5 times stays under
+the tool coupling's holding limit); below it only a sustained overload stops it."""
+TOUCH_MEAN = 0.04
+"""N: mean resistance along the push direction over the translation below which the tool touched nothing.
+The hand's own inertia cancels over a rest-to-rest move (it reads +-0.5 N only while speeding up and slowing
+down); the lightest object (0.2 N) slides at 0.12 N and a card tube rolls off the blade at less, both far
+under the contact force, so a threshold on the force alone missed them."""
+SETBACKS = 2
+"""Further tries of an edge push's descent, each `CLEARANCE` further back, when the tool lands on something
+well above the goal (a flat overhanging the object, a neighbour, the occluded part of the object itself)."""
 
 PUSH = ActionAutomaton(
     name="push",
@@ -110,12 +121,13 @@ def _room(ctx: ActionContext, u: np.ndarray) -> float:
 def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
     by_suction = tool == "suction"
 
-    def start(ctx: ActionContext) -> np.ndarray:
+    def start(ctx: ActionContext, setback: float | None = None) -> np.ndarray:
         point, u, _ = _geometry(ctx)
         if by_suction:
             return point
         tip_z = max(0.008, point[2] - 0.012)
-        back = CLEARANCE + (0.012 if tool == "gripper" else 0.006)
+        extra = ctx.plan.get("setback", 0.0) if setback is None else setback
+        back = CLEARANCE + (0.012 if tool == "gripper" else 0.006) + extra
         return np.array([point[0] - back * u[0], point[1] - back * u[1], tip_z])
 
     def check_reach(ctx: ActionContext) -> str:
@@ -145,10 +157,31 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
         res = p.descend_until_contact(ctx, goal)
         if res == "damaged":
             return res
-        tip = ctx.robot.wrist_pos()[2] - ctx.robot.tip_offset
         if by_suction:
             return "ready" if res == "contact" else "blocked"
-        return "blocked" if res == "contact" and tip > s[2] + 0.012 else "ready"
+        for _ in range(SETBACKS):
+            tip = ctx.robot.wrist_pos()[2] - ctx.robot.tip_offset
+            if res != "contact" or tip <= s[2] + 0.012:
+                return "ready"
+            # landed on something above the goal: up clear of it, back along -u, down again
+            _, u, dist = _geometry(ctx)
+            extra = ctx.plan.get("setback", 0.0) + CLEARANCE
+            s = start(ctx, extra)
+            end = s[:2] + u * (dist + CLEARANCE + extra)
+            if not all(ctx.robot.reachable(float(x), float(y), float(s[2])) for x, y in (s[:2], end)):
+                return "blocked"
+            ctx.plan["setback"] = extra
+            if p.lift(ctx, 0.01, sv.collision_guard) != "lifted":
+                return "blocked"
+            here = ctx.robot.target
+            if p.approach(ctx, np.array([s[0], s[1], here[2]])) != "arrived":
+                return "blocked"
+            res = p.descend_until_contact(ctx, goal)
+            if res == "damaged":
+                return res
+            if res == "contact" and ctx.robot.wrist_pos()[2] - ctx.robot.tip_offset <= s[2] + 0.012:
+                return "blocked"  # set back, it still lands on something: not free floor, do not drag on it
+        return "blocked" if res == "contact" else "ready"
 
     def attach(ctx: ActionContext) -> str:
         if not by_suction:
@@ -161,26 +194,36 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
 
     def push(ctx: ActionContext) -> str:
         _, u, dist = _geometry(ctx)
-        travel = dist + (0.0 if by_suction else CLEARANCE)
+        setback = 0.0 if by_suction else CLEARANCE + ctx.plan.get("setback", 0.0)
+        travel = dist + setback
         ctx.plan["touched"] = 0.0
+        resistance: list[float] = []
         origin = ctx.robot.wrist_pos()
 
         def guard(c: ActionContext) -> str | None:
             df = sv.force_change(c)
             horizontal = float(np.linalg.norm(df[:2]))
+            resistance.append(float(np.dot(df[:2], u)))
             if horizontal > c.rc.contact_force:
                 c.plan["touched"] = 1.0
             _, t = c.robot.wrench()
             if by_suction and sv.holding_lost(c):
                 return "dropped"
-            over = horizontal > c.params.collision_threshold or np.linalg.norm(t) > c.params.torque_limit
+            torque = float(np.linalg.norm(t))
+            if horizontal > HARD * c.params.collision_threshold or torque > HARD * c.params.torque_limit:
+                return "blocked"  # not a spike: pressed against a wall, it builds up within a check
+            over = horizontal > c.params.collision_threshold or torque > c.params.torque_limit
             c.plan["over"] = c.plan.get("over", 0.0) + 1.0 if over else 0.0
             return "blocked" if c.plan["over"] >= SUSTAINED else None
 
         res = p.translate(ctx, np.array([u[0], u[1], 0.0]) * travel, guard)
         moved = float(np.dot(ctx.robot.wrist_pos()[:2] - origin[:2], u))
-        ctx.measured["pushed"] = max(0.0, moved - (0.0 if by_suction else CLEARANCE))
+        ctx.measured["pushed"] = max(0.0, moved - setback)
         ctx.measured["peak_force"] = ctx.peak_force
+        if resistance:
+            ctx.measured["resistance"] = float(np.mean(resistance))
+            if ctx.measured["resistance"] > TOUCH_MEAN:
+                ctx.plan["touched"] = 1.0
         if res == "damaged":
             return res
         if ctx.robot.tool != "gripper" and sv.tool_lost(ctx):

@@ -56,6 +56,8 @@ class ActionRunner:
             ctx.plan.update(
                 width=region.size[1], length=region.size[0], height=region.size[2], yaw=region.yaw_deg
             )
+            if region.shape == "tube":
+                ctx.plan["tube"] = 1.0
         auto, handlers = self._select(request, region)
         if self.cell.robot.damaged and request.kind != "stop":
             final_name, final = "DAMAGED", Final("damaged", "sensor_damaged")

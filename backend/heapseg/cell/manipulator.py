@@ -88,6 +88,10 @@ class Robot:
         for a in self.jaw_act:
             self.d.ctrl[a] = half
 
+    def set_jaw(self, side: int, half: float) -> None:
+        """Command one jaw (0: left, 1: right) to `half`, its face's distance from the hand's centre."""
+        self.d.ctrl[self.jaw_act[side]] = float(np.clip(half, 0.0, self.rc.max_opening / 2))
+
     def jaw_command(self) -> float:
         return float(sum(self.d.ctrl[a] for a in self.jaw_act))
 
@@ -123,6 +127,10 @@ class Robot:
 
     def opening(self) -> float:
         return float(self._sensor("jaw_l_pos")[0] + self._sensor("jaw_r_pos")[0])
+
+    def jaw_positions(self) -> tuple[float, float]:
+        """Each jaw face's distance from the hand's centre (the finger position sensors), metres."""
+        return float(self._sensor("jaw_l_pos")[0]), float(self._sensor("jaw_r_pos")[0])
 
     def jaw_forces(self) -> tuple[float, float]:
         """Force across each jaw's face (the pads' sensors' closing-axis component), N."""
