@@ -170,9 +170,7 @@ test("a breakpoint on a state stops the run there", async () => {
   await waitFor(() => page.evaluate(() => window.heapseg.state.frame?.breakpoints.states.length === 0), 10000, "breakpoint cleared");
 });
 
-// The push itself reports `blocked` for every region of overlapped.yaml (heapseg.actions), so the scene does
-// not change yet: the test is marked todo until pushes move objects; everything before that check must pass.
-test("a manual push while paused changes the scene", { todo: "pushes are blocked in heapseg.actions" }, async () => {
+test("a manual push while paused changes the scene", async () => {
   await reset();
   await page.click("#btn-step");
   await waitFor(async () => (await body("step")) === "1" && (await page.evaluate(() => !window.heapseg.range.lastLive)), 20000, "a Look");

@@ -24,6 +24,8 @@ import numpy as np
 from heapseg import __version__
 from heapseg.control import Strategy, load_strategy
 from heapseg.control.model import ActionRequest
+from heapseg.control.resolve import edge_point
+from heapseg.episode.observe import region_infos
 from heapseg.errors import HeapsegError
 from heapseg.scene import load_scene
 from heapseg.scene.spec import SceneSpec
@@ -569,17 +571,23 @@ def manual_request(kind: str, region: int, look: Any, strategy: Strategy) -> Act
             notes=("manual",),
         )
     if kind == "push":
-        norm = math.hypot(c[0], c[1]) or 1.0
+        # outward from the tray centre; the contact per rules 9 and 10, as the engine resolves it
+        norm = math.hypot(c[0], c[1])
         direction = (c[0] / norm, c[1] / norm) if norm > 1e-6 else (1.0, 0.0)
+        info = next(i for i in region_infos(look) if i.id == r.id)
+        flat = info.shape == "flat"
         return ActionRequest(
             "push",
-            tool="push_tool",
+            tool="suction" if flat else "push_tool",
             target_region=r.id,
             target_centroid=c,
-            point=c,
+            point=c if flat else edge_point(info, direction),
             direction=direction,
-            distance=0.06,
-            notes=("manual",),
+            distance=float(params.get("push_distance", 0.05)),
+            notes=(
+                "manual",
+                "rule 9: flat by suction at the visible centroid" if flat else "rule 10: pushed at the edge",
+            ),
         )
     raise SessionError(f"unknown manual action {kind!r} (pick, push or shake)")
 
