@@ -106,6 +106,8 @@ class CellConfig:
     )
     timestep: float = 0.002
     friction: float = 0.6
+    tube_rolling_friction: float = 0.0015
+    """m: rolling friction of tubes and rolls."""
     contact_timeconst: float = 0.008
     """solref time constant of object contacts: stiff enough that a 3 mm flat does not sink into its
     support, soft enough to stay stable at `timestep` (MuJoCo wants at least twice the timestep)."""

@@ -177,8 +177,11 @@ def _add_object(spec: mujoco.MjSpec, config: CellConfig, obj: ObjectSpec, index:
             body.add_geom(name=f"{body_name}:geom{i}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh_name, **part)
     elif obj.kind == "tube":
         # A cylinder's axis is its local z: turn it onto the body's x axis.
+        # Card tubes and rolls do not roll freely: rolling friction (condim 6) stops a pushed or nudged roll
+        # within centimetres instead of across the tray.
+        rolling = dict(common, condim=6, friction=[config.friction, 0.005, config.tube_rolling_friction])
         body.add_geom(name=f"{body_name}:geom", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[hy, hx, 0],
-                      quat=[math.sqrt(0.5), 0, math.sqrt(0.5), 0], **common)
+                      quat=[math.sqrt(0.5), 0, math.sqrt(0.5), 0], **rolling)
     else:
         body.add_geom(name=f"{body_name}:geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=[hx, hy, hz], **common)
     return ObjectEntry(index, obj, body_name, mass)
