@@ -1,4 +1,4 @@
-"""Builds the cell as a MuJoCo model with `mujoco.MjSpec`: stage and tray, walls, bin, rack, camera, objects."""
+"""Builds the cell as a MuJoCo model with `mujoco.MjSpec`: stage, tray, walls, bin, rack, camera, objects."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ GROUP_TRAY = 0
 GROUP_OBJECT = 1
 GROUP_ROBOT = 2
 GROUP_FIXTURE = 3
-"""Geom groups: the range sensor sees the tray and the objects, not the robot or the fixtures beside the tray."""
+"""Geom groups: the range sensor sees the tray and the objects, not the robot or the fixtures beside it."""
 
 CAMERA = "range_sensor"
 PARK_Z = 3.0
@@ -60,8 +60,12 @@ def build_spec(config: CellConfig, objects: list[ObjectSpec]) -> tuple[mujoco.Mj
     world = spec.worldbody
     world.add_light(pos=[0, 0, 2.5], dir=[0, 0, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
     world.add_geom(
-        name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[2, 2, 0.1], pos=[0, 0, -0.3],
-        rgba=[0.3, 0.3, 0.32, 1], group=GROUP_FIXTURE,
+        name="floor",
+        type=mujoco.mjtGeom.mjGEOM_PLANE,
+        size=[2, 2, 0.1],
+        pos=[0, 0, -0.3],
+        rgba=[0.3, 0.3, 0.32, 1],
+        group=GROUP_FIXTURE,
     )
     _add_stage_and_tray(spec, config)
     _add_bin(spec, config)
@@ -69,7 +73,9 @@ def build_spec(config: CellConfig, objects: list[ObjectSpec]) -> tuple[mujoco.Mj
         world.add_site(name=f"rack_{tool}", pos=list(place), size=[0.02, 0, 0], rgba=[0.2, 0.6, 0.9, 1])
     sensor = config.sensor
     world.add_camera(
-        name=CAMERA, pos=[0, 0, sensor.height], fovy=sensor.fov_y_deg(config.tray_size),
+        name=CAMERA,
+        pos=[0, 0, sensor.height],
+        fovy=sensor.fov_y_deg(config.tray_size),
         resolution=[sensor.width, sensor.height_px],
     )
     entries = [_add_object(spec, config, obj, i + 1) for i, obj in enumerate(objects)]
@@ -85,20 +91,35 @@ def _add_stage_and_tray(spec: mujoco.MjSpec, config: CellConfig) -> None:
     t, h = config.wall_thickness, config.wall_height
     world = spec.worldbody
     world.add_geom(
-        name="stage_base", type=mujoco.mjtGeom.mjGEOM_BOX, size=[hx + 0.04, hy + 0.04, 0.04],
-        pos=[0, 0, -0.09], rgba=[0.25, 0.25, 0.28, 1], group=GROUP_FIXTURE, contype=0, conaffinity=0,
+        name="stage_base",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[hx + 0.04, hy + 0.04, 0.04],
+        pos=[0, 0, -0.09],
+        rgba=[0.25, 0.25, 0.28, 1],
+        group=GROUP_FIXTURE,
+        contype=0,
+        conaffinity=0,
     )
     tray = world.add_body(name="tray", pos=[0, 0, 0])
     travel = config.stage_travel
     for axis, name in (([1, 0, 0], "stage_x"), ([0, 1, 0], "stage_y")):
         tray.add_joint(
-            name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis, range=[-travel, travel], limited=True,
+            name=name,
+            type=mujoco.mjtJoint.mjJNT_SLIDE,
+            axis=axis,
+            range=[-travel, travel],
+            limited=True,
             damping=config.stage_damping,
         )
     grey = [0.55, 0.57, 0.6, 1]
     tray.add_geom(
-        name="tray_floor", type=mujoco.mjtGeom.mjGEOM_BOX, size=[hx + t, hy + t, 0.01], pos=[0, 0, -0.01],
-        rgba=grey, group=GROUP_TRAY, friction=[config.friction, 0.005, 0.0001],
+        name="tray_floor",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[hx + t, hy + t, 0.01],
+        pos=[0, 0, -0.01],
+        rgba=grey,
+        group=GROUP_TRAY,
+        friction=[config.friction, 0.005, 0.0001],
         mass=config.tray_mass,
     )
     walls = (
@@ -108,8 +129,15 @@ def _add_stage_and_tray(spec: mujoco.MjSpec, config: CellConfig) -> None:
         ("wall_ny", [0, -hy - t / 2, h / 2], [hx, t / 2, h / 2]),
     )
     for name, pos, size in walls:
-        tray.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_BOX, size=size, pos=pos, rgba=grey, group=GROUP_TRAY,
-                      mass=0.2)
+        tray.add_geom(
+            name=name,
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=size,
+            pos=pos,
+            rgba=grey,
+            group=GROUP_TRAY,
+            mass=0.2,
+        )
     for name in ("stage_x", "stage_y"):
         act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.set_to_position(kp=config.stage_kp)
@@ -136,8 +164,14 @@ def _add_bin(spec: mujoco.MjSpec, config: CellConfig) -> None:
     colour = [0.35, 0.45, 0.35, 1]
     # A thick floor: a 3 mm flat dropped from the rim arrives at ~2 m/s, several millimetres per step, and
     # passes through a thin box (its contact normal flips once it is past the middle).
-    world.add_geom(name="bin_floor", type=mujoco.mjtGeom.mjGEOM_BOX, size=[sx, sy, BIN_FLOOR_HALF],
-                   pos=[cx, cy, floor_z - BIN_FLOOR_HALF], rgba=colour, group=GROUP_FIXTURE)
+    world.add_geom(
+        name="bin_floor",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[sx, sy, BIN_FLOOR_HALF],
+        pos=[cx, cy, floor_z - BIN_FLOOR_HALF],
+        rgba=colour,
+        group=GROUP_FIXTURE,
+    )
     t = 0.005
     for name, pos, size in (
         ("bin_px", [cx + sx, cy, floor_z + wall_half], [t, sy, wall_half]),
@@ -145,8 +179,9 @@ def _add_bin(spec: mujoco.MjSpec, config: CellConfig) -> None:
         ("bin_py", [cx, cy + sy, floor_z + wall_half], [sx, t, wall_half]),
         ("bin_ny", [cx, cy - sy, floor_z + wall_half], [sx, t, wall_half]),
     ):
-        world.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_BOX, size=size, pos=pos, rgba=colour,
-                       group=GROUP_FIXTURE)
+        world.add_geom(
+            name=name, type=mujoco.mjtGeom.mjGEOM_BOX, size=size, pos=pos, rgba=colour, group=GROUP_FIXTURE
+        )
     world.add_site(name="bin", pos=[cx, cy, floor_z + 0.05], size=[0.02, 0, 0])
 
 
@@ -165,8 +200,14 @@ def _add_object(spec: mujoco.MjSpec, config: CellConfig, obj: ObjectSpec, index:
     body.add_freejoint(name=f"{body_name}:free")
     mass = mass_of(obj)
     hx, hy, hz = obj.half_extents
-    common = dict(rgba=list(colour_of(obj)), group=GROUP_OBJECT, friction=[config.friction, 0.005, 0.0001],
-                  mass=mass, condim=4, solref=[config.contact_timeconst, 1.0])
+    common = dict(
+        rgba=list(colour_of(obj)),
+        group=GROUP_OBJECT,
+        friction=[config.friction, 0.005, 0.0001],
+        mass=mass,
+        condim=4,
+        solref=[config.contact_timeconst, 1.0],
+    )
     if obj.mesh is not None:
         parts = convex_parts(obj.mesh)
         volumes = [max(_hull_volume(v, f), 1e-9) for v, f in parts]
@@ -174,14 +215,21 @@ def _add_object(spec: mujoco.MjSpec, config: CellConfig, obj: ObjectSpec, index:
             mesh_name = f"{body_name}:mesh{i}"
             spec.add_mesh(name=mesh_name, uservert=verts.ravel().tolist(), userface=faces.ravel().tolist())
             part = dict(common, mass=mass * vol / sum(volumes))
-            body.add_geom(name=f"{body_name}:geom{i}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh_name, **part)
+            body.add_geom(
+                name=f"{body_name}:geom{i}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh_name, **part
+            )
     elif obj.kind == "tube":
         # A cylinder's axis is its local z: turn it onto the body's x axis.
         # Card tubes and rolls do not roll freely: rolling friction (condim 6) stops a pushed or nudged roll
         # within centimetres instead of across the tray.
         rolling = dict(common, condim=6, friction=[config.friction, 0.005, config.tube_rolling_friction])
-        body.add_geom(name=f"{body_name}:geom", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[hy, hx, 0],
-                      quat=[math.sqrt(0.5), 0, math.sqrt(0.5), 0], **rolling)
+        body.add_geom(
+            name=f"{body_name}:geom",
+            type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+            size=[hy, hx, 0],
+            quat=[math.sqrt(0.5), 0, math.sqrt(0.5), 0],
+            **rolling,
+        )
     else:
         body.add_geom(name=f"{body_name}:geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=[hx, hy, hz], **common)
     return ObjectEntry(index, obj, body_name, mass)

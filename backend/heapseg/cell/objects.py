@@ -78,5 +78,5 @@ def _random_shape(
             round(rng.uniform(0.003, 0.006), 4),
         )
         return size, (float(rng.normal(0, 3)), float(rng.normal(0, 3)), yaw)
-    size = (round(rng.uniform(0.15, 0.30), 3), round(rng.uniform(0.035, 0.07), 3))
-    return size, (0.0, 0.0, yaw)
+    tube = (round(rng.uniform(0.15, 0.30), 3), round(rng.uniform(0.035, 0.07), 3))
+    return tube, (0.0, 0.0, yaw)

@@ -28,7 +28,7 @@ class Truth:
     """What is really in the tray."""
 
     graph: nx.DiGraph
-    """Vertices: object ids in the tray (attributes name, kind, shape, visible_pixels); u -> v: u rests on v."""
+    """Vertices: object ids in the tray (name, kind, shape, visible_pixels); u -> v: u rests on v."""
     state: SceneState
     hidden: tuple[int, ...]
     """Objects in the tray that the range sensor cannot see at all: vision alone cannot get them right."""
@@ -55,8 +55,12 @@ def true_graph(cell: Cell) -> nx.DiGraph:
     g = nx.DiGraph()
     for e in cell.objects:
         if e.id in in_tray:
-            g.add_node(e.id, name=e.spec.name or e.body, kind=e.spec.mail_class,
-                       shape=SHAPE_OF_KIND[e.spec.mail_class])
+            g.add_node(
+                e.id,
+                name=e.spec.name or e.body,
+                kind=e.spec.mail_class,
+                shape=SHAPE_OF_KIND[e.spec.mail_class],
+            )
     for i in range(d.ncon):
         c = d.contact[i]
         if c.dist > 0.001:

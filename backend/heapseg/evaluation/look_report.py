@@ -52,8 +52,13 @@ class LookReport:
             "truth": {
                 "state": self.truth.state.name,
                 "objects": [
-                    {"id": int(n), "name": a["name"], "kind": a["kind"], "shape": a["shape"],
-                     "visible_pixels": a["visible_pixels"]}
+                    {
+                        "id": int(n),
+                        "name": a["name"],
+                        "kind": a["kind"],
+                        "shape": a["shape"],
+                        "visible_pixels": a["visible_pixels"],
+                    }
                     for n, a in sorted(g.nodes(data=True))
                 ],
                 "edges": sorted([[int(u), int(v)] for u, v in g.edges]),
@@ -61,12 +66,20 @@ class LookReport:
             },
             "vision_matches_truth": self.agrees,
             "note": self.note(),
-            "timing_ms": {"sense": round(self.sense_ms, 3), "perceive": round(self.perceive_ms, 3),
-                          "look": round(self.sense_ms + self.perceive_ms, 3)},
-            "settle": {"sim_seconds": round(self.settle_seconds, 3),
-                       "wall_seconds": round(self.settle_wall_seconds, 3)},
-            "sensor": {"backend": self.sensor_backend, "width": self.image.camera.width,
-                       "height": self.image.camera.height},
+            "timing_ms": {
+                "sense": round(self.sense_ms, 3),
+                "perceive": round(self.perceive_ms, 3),
+                "look": round(self.sense_ms + self.perceive_ms, 3),
+            },
+            "settle": {
+                "sim_seconds": round(self.settle_seconds, 3),
+                "wall_seconds": round(self.settle_wall_seconds, 3),
+            },
+            "sensor": {
+                "backend": self.sensor_backend,
+                "width": self.image.camera.width,
+                "height": self.image.camera.height,
+            },
         }
 
     def note(self) -> str:
@@ -90,5 +103,17 @@ def look_at(cell: Cell) -> LookReport:
     tr = truth(cell, labels)
     matches = match_regions(np.asarray(look.labels), labels)
     r = cell.settle_report
-    return LookReport(cell.scene, cell.seed, image, look, tr, matches, (t1 - t0) * 1e3, (t2 - t1) * 1e3,
-                      r.sim_seconds, r.wall_seconds, cell.sensor.backend, labels)
+    return LookReport(
+        cell.scene,
+        cell.seed,
+        image,
+        look,
+        tr,
+        matches,
+        (t1 - t0) * 1e3,
+        (t2 - t1) * 1e3,
+        r.sim_seconds,
+        r.wall_seconds,
+        cell.sensor.backend,
+        labels,
+    )
