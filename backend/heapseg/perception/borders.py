@@ -36,14 +36,26 @@ class Voronoi:
 
     seed_label: Labels
     """(height, width): region id, `tray` id, `outside` id of the seed pixels; 0 elsewhere."""
-    nearest: I64
-    """(height * width,) flat index of the nearest seed pixel."""
+    seed_number: NDArray[np.int32]
+    """(height * width,) number 1..k of the nearest seed pixel (seeds numbered in raster order)."""
+    seed_pixel: I64
+    """(k + 1,) flat index of seed number i (entry 0 unused)."""
     grown: Labels
     """(height, width) the label of the nearest seed."""
     dist: NDArray[np.float32]
     """(height, width) pixels to the nearest seed."""
     tray: int
     outside: int
+
+    def nearest_at(self, idx: I64) -> I64:
+        """Flat index of the nearest seed pixel of the flat pixels `idx`. Only the few pixels on borders and
+        next to regions need it, so it is looked up on demand rather than built for the whole image."""
+        return np.asarray(self.seed_pixel[self.seed_number[idx]], dtype=np.int64)
+
+    @property
+    def nearest(self) -> I64:
+        """(height * width,) flat index of the nearest seed pixel."""
+        return np.asarray(np.take(self.seed_pixel, self.seed_number), dtype=np.int64)
 
 
 @dataclass(frozen=True, eq=False)
@@ -151,13 +163,15 @@ def voronoi(surface: Surface, seg: Segmentation) -> Voronoi:
     src = (seed == 0).astype(np.uint8)
     flat_seed = np.flatnonzero(src.ravel() == 0)
     if len(flat_seed) == 0 or not src.any():
-        nearest = np.arange(seed.size, dtype=np.int64)
-        return Voronoi(seed, nearest, seed, np.zeros(seed.shape, np.float32), tray, outside)
+        number = np.arange(1, seed.size + 1, dtype=np.int32)
+        pixel = np.arange(-1, seed.size, dtype=np.int64)
+        return Voronoi(seed, number, pixel, seed, np.zeros(seed.shape, np.float32), tray, outside)
     dist, lab = cv2.distanceTransformWithLabels(src, cv2.DIST_L2, 5, labelType=cv2.DIST_LABEL_PIXEL)
-    # DIST_LABEL_PIXEL numbers the seed pixels 1..k in raster order.
-    nearest = flat_seed[lab.ravel() - 1]
-    grown = seed.ravel()[nearest].reshape(seed.shape)
-    return Voronoi(seed, nearest, grown, dist, tray, outside)
+    # DIST_LABEL_PIXEL numbers the seed pixels 1..k in raster order: look-up tables with an unused entry 0
+    # map those numbers straight to pixels and labels (np.take, much faster than fancy indexing).
+    flat_lab = lab.ravel()
+    grown = np.take(np.r_[0, seed.ravel()[flat_seed]].astype(seed.dtype), flat_lab).reshape(seed.shape)
+    return Voronoi(seed, flat_lab, np.r_[0, flat_seed], grown, dist, tray, outside)
 
 
 def _extrapolate(surface: Surface, seeds: I64, tx: F64, ty: F64, limit: float) -> F64:
@@ -174,21 +188,26 @@ def border_evidence(surface: Surface, vor: Voronoi, params: LookParams) -> Borde
     """Compare the heights on the two sides of every shared border, pointwise, and aggregate per pair."""
     s = surface.scale
     g, d = vor.grown, vor.dist
-    w = g.shape[1]
+    h, w = g.shape
     p_list, q_list = [], []
-    for gp, gq, dp, dq, off in (
-        (g[:, :-1], g[:, 1:], d[:, :-1], d[:, 1:], (0, 1)),
-        (g[:-1], g[1:], d[:-1], d[1:], (1, 0)),
+    # Each pair test fills a full-size mask (the last column or row stays False), so np.flatnonzero gives
+    # flat indices directly, in the same raster order as np.nonzero and several times faster.
+    for gp, gq, dp, dq, view, off in (
+        (g[:, :-1], g[:, 1:], d[:, :-1], d[:, 1:], np.s_[:, :-1], 1),
+        (g[:-1], g[1:], d[:-1], d[1:], np.s_[:-1], w),
     ):
-        hit = (gp != gq) & (gp != vor.outside) & (gq != vor.outside) & (dp + dq <= params.max_gap_px * s)
-        r, c = np.nonzero(hit)
-        p_list.append(r * w + c)
-        q_list.append((r + off[0]) * w + c + off[1])
+        hit = np.zeros((h, w), bool)
+        hit[view] = (
+            (gp != gq) & (gp != vor.outside) & (gq != vor.outside) & (dp + dq <= params.max_gap_px * s)
+        )
+        flat = np.flatnonzero(hit)
+        p_list.append(flat)
+        q_list.append(flat + off)
     p, q = np.concatenate(p_list), np.concatenate(q_list)
     lp, lq = g.ravel()[p].astype(np.int64), g.ravel()[q].astype(np.int64)
     keep = ~((lp == vor.tray) & (lq == vor.tray))
     p, q, lp, lq = p[keep], q[keep], lp[keep], lq[keep]
-    sp, sq = vor.nearest[p], vor.nearest[q]
+    sp, sq = vor.nearest_at(p), vor.nearest_at(q)
     xs, ys = surface.x.ravel(), surface.y.ravel()
     xp, yp, xq, yq = (c.astype(np.float64) for c in (xs[sp], ys[sp], xs[sq], ys[sq]))
     limit = params.extrapolate_px * s * surface.gsd
@@ -285,7 +304,7 @@ def reclaim(surface: Surface, seg: Segmentation, vor: Voronoi, params: LookParam
     labels = seg.labels.copy()
     if len(idx) == 0:
         return labels
-    seeds = vor.nearest[idx]
+    seeds = vor.nearest_at(idx)
     tx, ty = surface.x.ravel()[idx].astype(np.float64), surface.y.ravel()[idx].astype(np.float64)
     pred = _extrapolate(surface, seeds, tx, ty, np.inf)
     ok = np.abs(surface.z.ravel()[idx] - pred) <= params.reclaim_tol_m

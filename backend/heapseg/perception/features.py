@@ -72,6 +72,9 @@ class _Fits(NamedTuple):
     curvature: NDArray[np.float64]  # (n,)
 
 
+_UPPER6 = np.triu_indices(6)
+
+
 def _fit_all(
     pts: NDArray[np.float64],
     counts: NDArray[np.intp],
@@ -118,8 +121,12 @@ def _fit_all(
     sc = np.sqrt(np.add.reduceat(d2[fit], fit_starts) / cnt) + 1e-9
     x, y, z = (q[fit] / sc[g][:, None]).T
     design = np.stack([x * x, x * y, y * y, x, y, np.ones_like(x)], axis=1)  # (m, 6)
-    ata = np.add.reduceat((design[:, :, None] * design[:, None, :]).reshape(-1, 36), fit_starts, axis=0)
-    ata = ata.reshape(n, 6, 6)
+    # Only the 21 products of the upper triangle (the matrix is symmetric, and d_i d_j == d_j d_i exactly).
+    iu, ju = _UPPER6
+    upper = np.add.reduceat(design[:, iu] * design[:, ju], fit_starts, axis=0)
+    ata = np.empty((n, 6, 6))
+    ata[:, iu, ju] = upper
+    ata[:, ju, iu] = upper
     atb = np.add.reduceat(design * z[:, None], fit_starts, axis=0)
     ata += np.eye(6) * (1e-9 * np.trace(ata, axis1=1, axis2=2) + 1e-12)[:, None, None]
     coef = np.linalg.solve(ata, atb[..., None])[..., 0]
@@ -247,7 +254,7 @@ def _lattice_mask(shape: tuple[int, int], stride: int) -> NDArray[np.bool_]:
 
 def _lattice(labels: Labels, stride: NDArray[np.intp]) -> NDArray[np.bool_]:
     """Each region's pixels on its own square lattice (stride[label]; 0 = not measured)."""
-    per_pixel = stride[labels]
+    per_pixel = np.take(stride, labels)
     out = np.zeros(labels.shape, bool)
     for k in np.unique(stride[stride > 0]).tolist():
         out |= (per_pixel == k) & _lattice_mask(labels.shape, k)

@@ -76,5 +76,6 @@ def perceive(image: RangeImage, params: LookParams = DEFAULT_PARAMS) -> LookResu
     kept = np.zeros(seg.count + 1, np.int32)
     for r in regions:
         kept[r.id] = r.id
-    labels = kept[labels]
+    if len(regions) < seg.count:  # some regions were too small to measure: clear them
+        labels = np.take(kept, labels)
     return LookResult(scene_state(graph), regions, graph, labels, (time.perf_counter() - t0) * 1e3)

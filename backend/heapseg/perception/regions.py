@@ -131,9 +131,15 @@ def segment(surface: Surface, params: LookParams) -> Segmentation:
     )
     edges = objects & (steep | steps | crease)
     core = (objects & ~edges).astype(np.uint8)
-    count, labels, stats, _ = cv2.connectedComponentsWithStats(core, connectivity=4, ltype=cv2.CV_32S)
-    keep = stats[:, cv2.CC_STAT_AREA] >= params.min_region_px * s * s
+    # Labels alone, then areas by bincount: OpenCV's statistics pass costs more than both together here.
+    count, cc = cv2.connectedComponents(core, connectivity=4, ltype=cv2.CV_32S)
+    labels: Labels = np.asarray(cc, np.int32)
+    keep = np.bincount(labels.ravel(), minlength=count) >= params.min_region_px * s * s
     keep[0] = False
+    kept = int(keep.sum())
+    # Nothing too small: the labels are already 1..count - 1. Else renumber (np.take beats fancy indexing).
+    if kept == count - 1:
+        return Segmentation(labels, kept, edges)
     remap = np.zeros(count, np.int32)
-    remap[keep] = np.arange(1, int(keep.sum()) + 1, dtype=np.int32)
-    return Segmentation(remap[labels], int(keep.sum()), edges | (objects & ~keep[labels]))
+    remap[keep] = np.arange(1, kept + 1, dtype=np.int32)
+    return Segmentation(np.take(remap, labels), kept, edges | (objects & ~np.take(keep, labels)))
