@@ -49,7 +49,4 @@ class ActionContext:
 
     def base_force(self) -> NDArray[np.float64]:
         """The wrist force of the hand and its tool alone (the tare for weighing a held object)."""
-        base = self.robot.bare_force.copy()
-        if self.robot.tool != "gripper":
-            base[2] += self.robot.tool_weight
-        return base
+        return self.robot.base_force()

@@ -71,10 +71,8 @@ def place_in_bin(ctx: ActionContext) -> str:
 
 def _over_bin(ctx: ActionContext) -> bool:
     """The wrist is inside the bin's plan, below the travel height (on the way down into it)."""
-    cx, cy = ctx.cell.config.bin_centre
-    sx, sy, _ = (s / 2 for s in ctx.cell.config.bin_size)
     w = ctx.robot.wrist_pos()
-    return abs(w[0] - cx) < sx and abs(w[1] - cy) < sy and w[2] < ctx.rc.travel_z - 0.02
+    return ctx.cell.config.in_bin_plan(float(w[0]), float(w[1])) and w[2] < ctx.rc.travel_z - 0.02
 
 
 def handlers() -> dict:

@@ -115,6 +115,11 @@ class CellConfig:
     sensor: SensorConfig = field(default_factory=SensorConfig)
     robot: RobotConfig = field(default_factory=RobotConfig)
 
+    def in_bin_plan(self, x: float, y: float) -> bool:
+        """Whether (x, y) lies inside the release bin's footprint."""
+        cx, cy = self.bin_centre
+        return abs(x - cx) < self.bin_size[0] / 2 and abs(y - cy) < self.bin_size[1] / 2
+
     @property
     def inner_half(self) -> tuple[float, float]:
         """Half sizes of the tray floor inside its walls."""

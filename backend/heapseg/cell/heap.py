@@ -152,7 +152,6 @@ def pour(
     spread: float,
     rng: np.random.Generator,
     wave_size: int = 4,
-    settle_each: bool = True,
 ) -> SettleReport:
     """Pour `entries` in waves onto the tray; objects that leave it are dropped again."""
     wall = time.perf_counter()
@@ -168,8 +167,6 @@ def pour(
         for e in wave:
             place(m, d, e)
             poured.append(e)
-        if not settle_each and first + wave_size < len(entries):
-            continue
         for attempt in range(6):
             seconds, at_rest = settle(m, d, [ids[e.id] for e in poured])
             sim += seconds

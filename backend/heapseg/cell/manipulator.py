@@ -140,6 +140,13 @@ class Robot:
         """Finger position sensor: the jaws closed on a tool handle."""
         return abs(self.opening() - HANDLE_WIDTH) < 0.004
 
+    def base_force(self) -> NDArray[np.float64]:
+        """The wrist force of the hand and its tool alone (the tare for weighing a held object)."""
+        base = self.bare_force.copy()
+        if self.tool != "gripper":
+            base[2] += self.tool_weight
+        return base
+
     def readings(self, tare: NDArray[np.float64] | None = None) -> Readings:
         """The sensor readings in the vocabulary's names; `weight` is the load relative to `tare`."""
         f, t = self.wrench()

@@ -55,19 +55,14 @@ class Executor:
 
     def readings(self) -> dict[str, float]:
         robot = self.cell.robot
-        base = robot.bare_force.copy()
-        if robot.tool != "gripper":
-            base[2] += robot.tool_weight
-        return {k: float(v) for k, v in robot.readings(base).items()}
+        return {k: float(v) for k, v in robot.readings(robot.base_force()).items()}
 
     def binned_objects(self) -> list[int]:
         """Simulation truth, for the summary only: ids of the objects lying in the release bin."""
-        cx, cy = self.cell.config.bin_centre
-        sx, sy, _ = (s / 2 for s in self.cell.config.bin_size)
         out = []
         for e, b in zip(self.cell.objects, self.cell.body_ids, strict=True):
             x, y, z = self.cell.d.xpos[b]
-            if abs(x - cx) < sx and abs(y - cy) < sy and z < 0.0:
+            if self.cell.config.in_bin_plan(float(x), float(y)) and z < 0.0:
                 out.append(e.id)
         return out
 
