@@ -12,14 +12,22 @@ from heapseg.actions.params import ActionParams
 from heapseg.control.model import ActionRequest, frozen_map
 
 if TYPE_CHECKING:
+    from heapseg.actions.observer import ActionObserver
     from heapseg.cell.cell import Cell
 
 
 class ActionContext:
     """Mutable scratch state of one action. Only sensor readings and the robot's own commands go in it."""
 
-    def __init__(self, cell: Cell, params: ActionParams, request: ActionRequest | None = None) -> None:
+    def __init__(
+        self,
+        cell: Cell,
+        params: ActionParams,
+        request: ActionRequest | None = None,
+        observer: ActionObserver | None = None,
+    ) -> None:
         self.cell = cell
+        self.observer = observer
         self.m, self.d = cell.m, cell.d
         self.robot = cell.robot
         self.rc = cell.config.robot
@@ -44,7 +52,10 @@ class ActionContext:
     def record(self, primitive: str, result: str) -> str:
         """Append a step record with the current readings; return `result`."""
         readings = self.robot.readings(self.base_force())
-        self.steps.append(StepRecord(primitive, self.state, float(self.d.time), result, frozen_map(readings)))
+        record = StepRecord(primitive, self.state, float(self.d.time), result, frozen_map(readings))
+        self.steps.append(record)
+        if self.observer is not None:
+            self.observer.primitive_done(self.request.kind if self.request else "", record)
         return result
 
     def base_force(self) -> NDArray[np.float64]:

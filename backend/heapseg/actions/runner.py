@@ -8,6 +8,7 @@ from typing import Any
 from heapseg.actions import pick, place, push, scene, toolchange
 from heapseg.actions.automaton import ActionAutomaton, Final, run
 from heapseg.actions.context import ActionContext
+from heapseg.actions.observer import ActionObserver
 from heapseg.actions.outcome import ActionOutcome
 from heapseg.actions.params import ActionParams
 from heapseg.cell.cell import Cell
@@ -44,13 +45,19 @@ class ActionRunner:
     >>> outcome = runner.execute(request, region)   # region: the target's RegionInfo, if any
     """
 
-    def __init__(self, cell: Cell, params: Mapping[str, Any] | ActionParams | None = None) -> None:
+    def __init__(
+        self,
+        cell: Cell,
+        params: Mapping[str, Any] | ActionParams | None = None,
+        observer: ActionObserver | None = None,
+    ) -> None:
         self.cell = cell
         self.params = params if isinstance(params, ActionParams) else ActionParams.from_params(params)
         self.holding: str | None = None
+        self.observer = observer
 
     def execute(self, request: ActionRequest, region: RegionInfo | None = None) -> ActionOutcome:
-        ctx = ActionContext(self.cell, self.params, request)
+        ctx = ActionContext(self.cell, self.params, request, self.observer)
         ctx.holding = self.holding
         if region is not None:
             ctx.plan.update(

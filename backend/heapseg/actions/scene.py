@@ -97,6 +97,8 @@ def shake_handlers() -> dict[str, Callable[[ActionContext], str]]:
             ctx.d.ctrl[ax[0]] = ramp * amp * math.sin(phase)
             ctx.d.ctrl[ax[1]] = ramp * amp * math.sin(phase + math.pi / 2) * 0.6
             mujoco.mj_step(ctx.m, ctx.d)
+            if ctx.observer is not None:
+                ctx.observer.stepped(ctx.d)
         ctx.d.ctrl[ax[0]] = ctx.d.ctrl[ax[1]] = 0.0
         ctx.measured.update(amplitude=amp, frequency=float(freq), duration=float(ctx.d.time - t0))
         return ctx.record("shake", "done")

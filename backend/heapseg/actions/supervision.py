@@ -30,6 +30,8 @@ OVERLOAD_STEPS = 3
 def tick(ctx: ActionContext) -> str | None:
     """Per-step supervision; returns 'damaged' when the force/torque sensor was overloaded."""
     robot, rc = ctx.robot, ctx.rc
+    if ctx.observer is not None:
+        ctx.observer.stepped(ctx.d)
     if robot.tools.vacuum_on:
         robot.vacuum = robot.tools.update_vacuum()
     f, t = robot.wrench()

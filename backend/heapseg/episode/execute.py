@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from heapseg.actions.observer import ActionObserver
 from heapseg.actions.outcome import ActionOutcome
 from heapseg.actions.runner import ActionRunner
 from heapseg.cell.cell import Cell
@@ -37,8 +38,12 @@ class Executor:
 
     def set_params(self, params: Mapping[str, Any]) -> None:
         holding = self.runner.holding
-        self.runner = ActionRunner(self.cell, params)
+        self.runner = ActionRunner(self.cell, params, self.runner.observer)
         self.runner.holding = holding
+
+    def observe(self, observer: ActionObserver | None) -> None:
+        """Let `observer` watch every action from now on (None: nobody)."""
+        self.runner.observer = observer
 
     def execute(self, request: ActionRequest, look: LookResult | None) -> ActionOutcome:
         region = self._region(request, look)

@@ -2,7 +2,9 @@
 
 Everything that touches the simulation runs on the session's worker thread (MuJoCo's renderer is bound
 to the thread that made it); requests queue commands and wait for their result. A second thread pumps
-poses to the 3D view and live range images while an action runs.
+poses to the 3D view and live range images while an action runs, from a copy of the state the worker
+makes between physics steps (`StateMirror`). "Step one primitive" holds the worker inside the action
+(`PrimitiveGate`); the controls then release or abandon it directly, since the worker cannot take commands.
 """
 
 from __future__ import annotations
@@ -22,6 +24,8 @@ from typing import Any
 import numpy as np
 
 from heapseg import __version__
+from heapseg.actions.observer import ActionAborted
+from heapseg.actions.outcome import StepRecord
 from heapseg.control import Strategy, load_strategy
 from heapseg.control.model import ActionRequest
 from heapseg.control.resolve import edge_point
@@ -32,9 +36,11 @@ from heapseg.scene.spec import SceneSpec
 from heapseg.server import messages as M
 from heapseg.server import views
 from heapseg.server.hub import Hub
+from heapseg.server.mirror import StateMirror
 from heapseg.server.settings import Settings
+from heapseg.server.stepping import Held, PrimitiveGate
 
-POSE_HZ = 40.0
+POSE_HZ = 60.0
 """Rate at which the live pump offers poses to the 3D view while an action runs."""
 
 
@@ -108,7 +114,11 @@ class Session:
         self._worker = threading.Thread(target=self._work, name="heapseg-session", daemon=True)
         self._pump = threading.Thread(target=self._pump_loop, name="heapseg-live", daemon=True)
         self._pump_sensor: Any = None
-        self._pump_cell: Any = None
+        self._pump_model: Any = None
+        self._mirror: StateMirror | None = None
+        self.gate = PrimitiveGate(self._on_hold)
+        self._held_step: Future[Any] | None = None
+        """The command running the step whose action the gate holds."""
         self._rng = np.random.default_rng(12345)
         self._worker.start()
         self.call(self._new_episode)
@@ -117,10 +127,21 @@ class Session:
     # ------------------------------------------------------------ the worker
 
     def call(self, fn: Callable[[], Any], timeout: float = 120.0) -> Any:
-        """Run `fn` on the worker thread, return its result (or raise its exception)."""
+        """Run `fn` on the worker thread, return its result (or raise its exception). A held action is
+        abandoned first: the worker is inside it and `fn` may change the state under it."""
+        self._abandon_held()
+        return self.submit(fn).result(timeout)
+
+    def submit(self, fn: Callable[[], Any]) -> Future[Any]:
         fut: Future[Any] = Future()
         self._commands.put((fn, fut))
-        return fut.result(timeout)
+        return fut
+
+    def _abandon_held(self) -> None:
+        fut = self._held_step
+        if fut is not None and self.gate.abort():
+            with contextlib.suppress(Exception):
+                fut.result(30)
 
     def _work(self) -> None:
         name_os_thread("heapseg-session")
@@ -144,6 +165,9 @@ class Session:
             return
         try:
             point = self._step()
+        except ActionAborted:
+            self.running = False
+            return
         except Exception as exc:
             self.running = False
             traceback.print_exc()
@@ -186,6 +210,8 @@ class Session:
         if self.ep is not None:
             self.ep.close()
         self.ep = Episode(self.scene, self.strategy, seed=self.seed)
+        self._mirror = StateMirror(self.ep.cell.m, POSE_HZ)
+        self.ep.executor.observe(_Observer(self._mirror, self.gate))
         self.history = []
         self.cursor = 0
         self._record(None)
@@ -207,6 +233,12 @@ class Session:
         try:
             before = ep.engine.strategy
             rec = ep.manual(manual) if manual is not None else ep.step()
+        except ActionAborted:
+            ep.restore(self.history[self.cursor].snapshot)  # back to the point before the action
+            self._restored = self.cursor
+            self._log(M.LogEntry(self.cursor, "info", "action abandoned mid-way: back to this step", "", ""))
+            self._publish_point(self.history[self.cursor])
+            raise
         finally:
             with self._image_lock:  # no live image of this action is published after this point's image
                 self._busy.clear()
@@ -300,6 +332,7 @@ class Session:
 
     def current_frame(self) -> M.Frame:
         p = self.history[self.cursor]
+        held = self.gate.held
         return replace(
             p.frame,
             running=self.running,
@@ -307,6 +340,7 @@ class Session:
             speed=self.speed,
             server_time=time.time(),
             breakpoints=self.breakpoints.as_dict(),
+            held=_held_view(held) if held is not None else None,
         )
 
     def _publish_frame(self) -> None:
@@ -332,33 +366,35 @@ class Session:
 
     def _pump_loop(self) -> None:
         name_os_thread("heapseg-live")
-        period = 1.0 / POSE_HZ
         image_period = 1.0 / max(self.settings.live_hz, 1e-3)
         next_image = 0.0
         while not self._stop.is_set():
-            t = time.monotonic()
-            ep = self.ep
-            if ep is not None and self._busy.is_set() and self.viewer is not None:
+            mirror, ep = self._mirror, self.ep
+            d = mirror.take(timeout=0.1) if mirror is not None else None
+            if d is None or ep is None or not self._busy.is_set():
+                continue
+            if self.viewer is not None:
                 with contextlib.suppress(Exception):
-                    self.viewer.update(ep.cell.d)  # sends nothing when nothing moved
-            if ep is not None and self._busy.is_set() and t >= next_image:
+                    self.viewer.update(d)  # sends nothing when nothing moved
+            t = time.monotonic()
+            if t >= next_image or self.gate.held is not None:
                 next_image = t + image_period
-                self._live_image(ep)
-            time.sleep(max(0.0, period - (time.monotonic() - t)))
+                self._live_image(ep, mirror.m, d)  # type: ignore[union-attr]
         if self._pump_sensor is not None:
             self._pump_sensor.close()
 
-    def _live_image(self, ep: Any) -> None:
-        """A range image mid-action, from the pump's own sensor (own GL context, own noise generator)."""
+    def _live_image(self, ep: Any, m: Any, d: Any) -> None:
+        """A range image mid-action, from the pump's own sensor (own GL context, own noise generator) and
+        its own copy of the state."""
         from heapseg.cell.sensor import RangeSensor
 
         try:
-            if self._pump_cell is not ep.cell:
+            if self._pump_model is not m:
                 if self._pump_sensor is not None:
                     self._pump_sensor.close()
-                self._pump_sensor = RangeSensor(ep.cell.m, ep.cell.config)
-                self._pump_cell = ep.cell
-            image = self._pump_sensor.capture(ep.cell.d, self._rng)
+                self._pump_sensor = RangeSensor(m, ep.cell.config)
+                self._pump_model = m
+            image = self._pump_sensor.capture(d, self._rng)
             msg = views.range_image(len(self.history) - 1, image, ep.look, live=True)
             payload = views.encode_binary(msg)
             with self._image_lock:
@@ -389,6 +425,12 @@ class Session:
     # ------------------------------------------------------------ controls (from requests)
 
     def run(self) -> None:
+        if self.gate.held is not None:  # run on from inside the held action
+            self.running = True
+            self.gate.release(hold_again=False)
+            self._publish_frame()
+            return
+
         def go() -> None:
             if self.ep.done and self.cursor == len(self.history) - 1:
                 raise SessionError("the run is over: reset, or scrub back and resume from an earlier step")
@@ -403,9 +445,19 @@ class Session:
             self.running = False
             self._publish_frame()
 
+        if self.gate.held is not None:  # already stopped, inside the action
+            stop()
+            return
         self.call(stop)
 
     def step(self) -> M.Frame:
+        """One transition; when an action is held, the rest of it."""
+        fut = self._held_step
+        if fut is not None and self.gate.held is not None:
+            self.gate.release(hold_again=False)
+            fut.result(120)
+            return self.current_frame()
+
         def one() -> M.Frame:
             self.running = False
             self._restore_cursor()
@@ -416,6 +468,44 @@ class Session:
 
         result: M.Frame = self.call(one)
         return result
+
+    def step_primitive(self) -> M.Frame:
+        """Run the current (or next) action up to the end of its next primitive and hold it there; the
+        frame's `held` says where. When the action ends first, the step is complete as with `step`."""
+        fut = self._held_step
+        if fut is not None and self.gate.held is not None:
+            count = self.gate.release(hold_again=True)
+        else:
+            count = self.gate.release(hold_again=False)  # no hold: just the current count
+
+            def one() -> M.Frame:
+                self.running = False
+                self._restore_cursor()
+                if self.ep.done:
+                    raise SessionError("the run is over: reset, or scrub back to an earlier step")
+                self.gate.arm()
+                try:
+                    self._step()
+                except ActionAborted:
+                    pass
+                finally:
+                    self.gate.arm(False)
+                    self._held_step = None
+                return self.current_frame()
+
+            self._abandon_held()
+            fut = self._held_step = self.submit(one)
+            fut.add_done_callback(lambda _: self.gate.wake())
+        self.gate.wait_hold(count, fut.done, 120)
+        if fut.done():
+            fut.result()  # raises what the step raised
+        return self.current_frame()
+
+    def _on_hold(self, held: Held) -> None:
+        """On the worker, when the gate holds an action: show where (poses, a live image, the frame)."""
+        if self._mirror is not None:
+            self._mirror.offer(self.ep.cell.d, force=True)
+        self._publish_frame()
 
     def _restore_cursor(self) -> None:
         """Make the episode's state the one the timeline shows (a fork happens at the next step)."""
@@ -443,7 +533,7 @@ class Session:
         if not (math.isfinite(speed) and 0.05 <= speed <= 1000):
             raise SessionError("speed must be between 0.05 and 1000")
         self.speed = speed
-        self.call(self._publish_frame)
+        self._publish_frame()
 
     def reset(self, seed: int | None = None, scene: str | None = None) -> M.Frame:
         new_scene = self.scene
@@ -496,7 +586,7 @@ class Session:
         if unknown:
             raise SessionError(f"unknown states {unknown}")
         self.breakpoints = Breakpoints(set(states), set(transitions), scene_change)
-        self.call(self._publish_frame)
+        self._publish_frame()
 
     def select(self, sel: M.Selection) -> None:
         self.selection = sel
@@ -541,6 +631,25 @@ class Session:
             "breakpoints": self.breakpoints.as_dict(),
             "selection": M.to_dict(self.selection),
         }
+
+
+class _Observer:
+    """What the session watches in every action: steps (for the mirror) and primitives (for the gate)."""
+
+    def __init__(self, mirror: StateMirror, gate: PrimitiveGate) -> None:
+        self.mirror, self.gate = mirror, gate
+
+    def stepped(self, d: Any) -> None:
+        self.mirror.offer(d)
+
+    def primitive_done(self, action: str, record: StepRecord) -> None:
+        self.gate.primitive_done(action, record)
+
+
+def _held_view(held: Held) -> M.HeldView:
+    r = held.record
+    readings = views.finite(dict(r.readings))
+    return M.HeldView(held.action, r.state, r.primitive, r.result, float(r.time), readings)
 
 
 def manual_request(kind: str, region: int, look: Any, strategy: Strategy) -> ActionRequest:
