@@ -11,7 +11,7 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any, Literal
 
-PROTOCOL_VERSION = 2
+PROTOCOL_VERSION = 3
 """Bumped whenever a message changes; the client sends its version in `client_hello`."""
 
 
@@ -41,6 +41,19 @@ class ObjectView:
     name: str
     kind: str
     in_tray: bool
+
+
+@dataclass(frozen=True)
+class HeldView:
+    """An action held mid-way by "step one primitive": the primitive that just ran and what it read."""
+
+    action: str
+    state: str
+    """The action automaton's state the primitive ran in."""
+    primitive: str
+    result: str
+    sim_time: float
+    readings: dict[str, float]
 
 
 @dataclass(frozen=True)
@@ -93,6 +106,8 @@ class Frame:
     """time.time() on the server when the transition of this step fired (0: step 0). The page measures the
     delay from here to painting the highlight, with a clock offset it measures by `ping`/`pong`."""
     breakpoints: dict[str, list[str]]
+    held: HeldView | None = None
+    """Set while an action is held after a primitive (the step and its Look are the point before it)."""
     type: Literal["frame"] = "frame"
 
 
@@ -214,7 +229,7 @@ SERVER_MESSAGES: tuple[type, ...] = (
     Pong,
 )
 CLIENT_MESSAGES: tuple[type, ...] = (ClientHello, Selection, Ping, Ack)
-PARTS: tuple[type, ...] = (RegionView, AlternativeView, ObjectView)
+PARTS: tuple[type, ...] = (RegionView, AlternativeView, ObjectView, HeldView)
 BINARY: tuple[type, ...] = (RangeImageMsg,)
 
 

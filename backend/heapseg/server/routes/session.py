@@ -1,4 +1,5 @@
-"""/api/session: run, pause, step, speed, reset, seek (the timeline), breakpoints, manual actions, lease."""
+"""/api/session: run, pause, step (a transition or one primitive), speed, reset, seek (the timeline),
+breakpoints, manual actions, lease."""
 
 from __future__ import annotations
 
@@ -124,6 +125,14 @@ def step(session: SessionDep, client: ClientId = None) -> dict[str, Any]:
     """One automaton transition (from the step the timeline shows: a fork when that is in the past)."""
     _control(session, client)
     return _frame(_do(session.step))
+
+
+@router.post("/step_primitive")
+def step_primitive(session: SessionDep, client: ClientId = None) -> dict[str, Any]:
+    """Run the action to the end of its next primitive and hold it there (the frame's `held` says where);
+    step finishes the action, run goes on, anything else abandons it and returns to the step before."""
+    _control(session, client)
+    return _frame(_do(session.step_primitive))
 
 
 @router.post("/speed")
