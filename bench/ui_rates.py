@@ -84,6 +84,20 @@ def post(base: str, path: str, body: dict[str, object] | None = None) -> None:
     urllib.request.urlopen(req, timeout=120).read()
 
 
+def wait_until_serving(base: str, server: subprocess.Popen[bytes], seconds: float = 180.0) -> None:
+    """Until the server answers (building a 30-object heap takes a while on a loaded machine)."""
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        if server.poll() is not None:
+            raise SystemExit(f"heapseg serve exited with status {server.returncode} before serving")
+        try:
+            urllib.request.urlopen(base + "/api/config", timeout=2).read()
+            return
+        except OSError:
+            time.sleep(0.2)
+    raise SystemExit(f"heapseg serve did not answer on {base} within {seconds:.0f} s")
+
+
 def run_phase(base: str, pid: int, clients: int, seconds: float) -> dict[str, Any]:
     """`clients` tabs: CPU while idle, then rates and CPU while running."""
     post(base, "/api/session/lease", {"client_id": "bench", "force": True})
@@ -160,12 +174,7 @@ def main() -> int:
         )
         base = f"http://127.0.0.1:{args.port}"
         try:
-            for _ in range(300):
-                try:
-                    urllib.request.urlopen(base + "/api/config", timeout=1).read()
-                    break
-                except OSError:
-                    time.sleep(0.1)
+            wait_until_serving(base, server)
             phases = {n: run_phase(base, server.pid, n, args.seconds) for n in (0, 1, 3)}
         finally:
             server.terminate()

@@ -201,3 +201,19 @@ test("a manual push while paused changes the scene", async () => {
   await shot(page, "e2e-7-pushed");
   assert.ok(moved > 300, `range image pixels that changed by more than 2 mm: ${moved} (outcome ${f.pathological})`);
 });
+
+test("step one primitive holds the action between primitives; Step finishes it", async () => {
+  await reset();
+  await page.click("#btn-step");
+  await waitFor(async () => (await body("step")) === "1", 20000, "a first step");
+  await page.click("#btn-step-primitive");
+  await waitFor(async () => (await body("held")) !== "", 20000, "held after a primitive");
+  const first = await body("held");
+  assert.match(await page.textContent("#timeline-label"), /held in \w+: /);
+  assert.equal(await body("step"), "1", "nothing recorded while held");
+  await page.click("#btn-step-primitive");
+  await waitFor(async () => (await body("held")) !== first || (await body("step")) === "2", 20000, "the next primitive");
+  await shot(page, "e2e-8-held");
+  await page.click("#btn-step");
+  await waitFor(async () => (await body("step")) === "2" && (await body("held")) === "", 20000, "the action finished");
+});

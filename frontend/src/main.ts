@@ -7,6 +7,7 @@ import { Charts } from "./charts";
 import { DigraphView } from "./digraph";
 import { StrategyEditor } from "./editor";
 import { RangeView } from "./rangeimage";
+import { saveQuality, savedQuality, viewerUrl, type Quality } from "./view3d";
 import { PROTOCOL_VERSION, type Frame, type LogEntry, type RangeImageMsg, type ServerMessage } from "./generated/messages";
 
 const $ = <T extends HTMLElement = HTMLElement>(id: string): T => {
@@ -84,14 +85,20 @@ function onFrame(f: Frame): void {
   ss.textContent = f.scene_state === "none" ? "–" : f.scene_state;
   ss.className = `big-state ${f.scene_state}`;
   $("automaton-state").textContent = `${f.automaton_state}${f.done ? ` — ${f.end_reason}` : ""}`;
-  digraph.update(f, state.selectedRegion);
   automaton.update(f);
-  if (Object.keys(f.sensors).length) charts.push(f.sensors, !$("tab-sensors").hidden);
+  // The digraph (cytoscape, ~25 ms for 30 regions in software) follows in the next animation frame, so
+  // the automaton's highlight and the step are painted first; a newer frame by then supersedes it.
+  requestAnimationFrame(() => { if (state.frame === f) digraph.update(f, state.selectedRegion); });
+  const readings = f.held?.readings ?? f.sensors;
+  if (Object.keys(readings).length) charts.push(readings, !$("tab-sensors").hidden);
   const tl = $<HTMLInputElement>("timeline");
   tl.max = String(f.history - 1);
   if (!scrubbing) tl.value = String(f.step);
   const past = f.step < f.history - 1;
-  $("timeline-label").textContent = `step ${f.step} / ${f.history - 1}${f.running ? " · running" : past ? " · looking back: Step or Run forks here" : ""}`;
+  const held = f.held ? ` · held in ${f.held.action}: ${f.held.state} · ${f.held.primitive} → ${f.held.result}` +
+    " (Step primitive: the next one · Step: finish the action · anything else abandons it)" : "";
+  $("timeline-label").textContent = `step ${f.step} / ${f.history - 1}${f.running ? " · running" : held || (past ? " · looking back: Step or Run forks here" : "")}`;
+  document.body.dataset.held = f.held ? `${f.held.state}:${f.held.primitive}@${f.held.sim_time.toFixed(3)}` : "";
   $<HTMLButtonElement>("btn-run").disabled = f.running;
   $<HTMLButtonElement>("btn-pause").disabled = !f.running;
   document.body.dataset.running = String(f.running);
@@ -237,6 +244,7 @@ function wire(): void {
   $("btn-run").onclick = () => void control("run");
   $("btn-pause").onclick = () => void control("pause");
   $("btn-step").onclick = () => void control("step");
+  $("btn-step-primitive").onclick = () => void control("step_primitive");
   $("btn-take").onclick = () => void api("POST", "/api/session/lease", { client_id: clientId, force: true });
   const speed = $<HTMLInputElement>("speed");
   speed.onchange = () => void control("speed", { speed: Math.round(10 ** Number(speed.value) * 100) / 100 });
@@ -332,7 +340,15 @@ async function start(): Promise<void> {
   wire();
   connect();
   setInterval(ping, 5000);
-  $<HTMLIFrameElement>("viser").src = "/viser/";
+  const quality = $<HTMLSelectElement>("view3d-quality");
+  const load3d = (): void => {
+    const { url, mode } = viewerUrl("/viser/", quality.value as Quality);
+    $("view3d-mode").textContent = quality.value === "auto" ? ` ${mode}` : "";
+    $<HTMLIFrameElement>("viser").src = url;
+  };
+  quality.value = savedQuality();
+  quality.onchange = () => { saveQuality(quality.value as Quality); load3d(); };
+  load3d();
   await listScenes();
 }
 

@@ -39,6 +39,11 @@ def start_viser(settings: Settings, session_ref: dict[str, Any]) -> tuple[Any, A
         control_width="small", show_logo=False, show_share_button=False, dark_mode=False
     )
     server.gui.main_panel.minimize()  # viser's own panel starts as a bar: the workbench has the controls
+    # Light that software WebGL renders cheaply: no cascaded shadow maps (three extra passes a frame) and
+    # no image-based lighting; a hemisphere light fills in what the environment map lit.
+    server.scene.configure_default_lights(cast_shadow=False)
+    server.scene.configure_environment_map(None)
+    server.scene.add_light_hemisphere("/light/fill", intensity=1.2)
     server.initial_camera.position = (0.0, -0.62, 0.62)
     server.initial_camera.look_at = (0.0, 0.0, 0.0)
 
@@ -66,9 +71,11 @@ EMBED_STYLE = (
 
 @functools.cache
 def embedded_viser_index(path: Path) -> str:
-    """viser's page for the iframe, with its notifications hidden."""
+    """viser's page for the iframe, with its notifications hidden and its frame rate capped on request
+    (`embed/viser-embed.js`, which must run before viser's own scripts)."""
     html = path.read_text(encoding="utf-8")
-    return html.replace("</head>", EMBED_STYLE + "</head>", 1)
+    script = (Path(__file__).parent / "embed" / "viser-embed.js").read_text(encoding="utf-8")
+    return html.replace("<head>", "<head>" + EMBED_STYLE + "<script>" + script + "</script>", 1)
 
 
 def create_app(settings: Settings) -> FastAPI:
