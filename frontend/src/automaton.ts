@@ -1,4 +1,6 @@
 // The automaton diagram (layered by dagre): the active state and the transition just fired are classes.
+// Readable at a glance: transitions between the same two states share one edge, and the outcomes that end
+// in a pathological state (every action can fail) are drawn only when asked for, or when one just fired.
 import cytoscape from "cytoscape";
 import dagre from "cytoscape-dagre";
 import type { AlternativeView, Frame } from "./generated/messages";
@@ -17,8 +19,10 @@ export class AutomatonView {
   active = "";
   fired = -1;
   anyTransitions = new Set<number>();
+  private showPathological = false;
 
   constructor(el: HTMLElement, private decision: HTMLElement) {
+    new ResizeObserver(() => { this.cy.resize(); this.cy.fit(undefined, 10); }).observe(el);
     this.cy = cytoscape({
       container: el,
       boxSelectionEnabled: false,
@@ -35,8 +39,10 @@ export class AutomatonView {
           "border-width": 1, "border-style": "dashed", "border-color": "#8892a6" } },
         { selector: "edge.any", style: { "line-style": "dashed", label: "data(label)", "font-size": 8, color: "#6b7385",
           "text-background-color": "#fff", "text-background-opacity": 1 } },
-        { selector: "edge.fired", style: { width: 4, "line-color": "#ff8a00", "target-arrow-color": "#ff8a00",
-          label: "data(action)", "font-size": 10, color: "#c25400", "z-index": 10 } },
+        { selector: "edge.patho", style: { display: "none" } },
+        { selector: "edge.patho.shown", style: { display: "element", "line-color": "#efc4b8", "target-arrow-color": "#efc4b8" } },
+        { selector: "edge.fired", style: { display: "element", width: 4, "line-color": "#ff8a00", "target-arrow-color": "#ff8a00",
+          label: "data(firedAction)", "font-size": 10, color: "#c25400", "z-index": 10 } },
       ],
     });
   }
@@ -61,19 +67,40 @@ export class AutomatonView {
     if (anyWide.size) {
       cy.add({ group: "nodes", data: { id: ANY, kind: "any", colour: "#ffffff" }, classes: "any" });
     }
-    const seen = new Set<string>();
+    const kind = new Map(d.states.map((s) => [s.name, s.kind]));
+    const merged = new Map<string, { source: string; target: string; actions: Map<number, string> }>();
     for (const e of d.edges) {
       const source = anyWide.has(e.transition) ? ANY : e.source;
-      const id = source === ANY ? `any:${what(e)}` : `t${e.transition}:${source}>${e.target}`;
-      if (seen.has(id)) continue;
-      seen.add(id);
-      cy.add({ group: "edges", classes: source === ANY ? "any" : "",
-        data: { id, source, target: e.target, transition: e.transition, action: e.action,
-          label: source === ANY ? `#${e.transition} ${e.action}` : "" } });
+      const id = source === ANY ? `any:${what(e)}` : `${source}>${e.target}`;
+      const m = merged.get(id) ?? { source, target: e.target, actions: new Map<number, string>() };
+      m.actions.set(e.transition, e.action);
+      merged.set(id, m);
     }
-    cy.layout({ name: "dagre", rankDir: "TB", nodeSep: 12, rankSep: 40, edgeSep: 4 } as cytoscape.LayoutOptions).run();
+    for (const [id, m] of merged) {
+      const classes = [m.source === ANY ? "any" : "", kind.get(m.target) === "pathological" ? "patho" : ""];
+      const first = [...m.actions][0]!;
+      cy.add({ group: "edges", classes: classes.join(" ").trim(),
+        data: { id, source: m.source, target: m.target, transitions: [...m.actions.keys()], firedAction: "",
+          actions: Object.fromEntries(m.actions), label: m.source === ANY ? `#${first[0]} ${first[1]}` : "" } });
+    }
+    cy.edges(".patho").toggleClass("shown", this.showPathological);
+    // Lay out the scene states (what a strategy is about) by dagre; the pathological states go in rows
+    // beneath, where their recovery edges rise into the graph.
+    const patho = cy.nodes().filter((n) => n.data("kind") === "pathological");
+    const main = cy.elements().not(patho).not(patho.connectedEdges());
+    main.layout({ name: "dagre", rankDir: "TB", nodeSep: 16, rankSep: 36, edgeSep: 4 } as cytoscape.LayoutOptions).run();
+    const bb = main.boundingBox({});
+    const cols = 3, dx = 175, dy = 30;
+    const x0 = (bb.x1 + bb.x2) / 2 - ((Math.min(cols, patho.length) - 1) * dx) / 2;
+    patho.forEach((n, i) => { n.position({ x: x0 + (i % cols) * dx, y: bb.y2 + 56 + Math.floor(i / cols) * dy }); });
     cy.fit(undefined, 10);
     this.highlight(this.active, -1, "");
+  }
+
+  /** Draw the outcomes that end in a pathological state (hidden by default: they are most of the edges). */
+  setShowPathological(show: boolean): void {
+    this.showPathological = show;
+    this.cy.edges(".patho").toggleClass("shown", show);
   }
 
   highlight(state: string, fired: number, before: string): void {
@@ -82,9 +109,10 @@ export class AutomatonView {
     this.cy.batch(() => {
       this.cy.nodes().forEach((n) => { n.toggleClass("active", n.id() === state); });
       this.cy.edges().forEach((e) => {
-        const t = Number(e.data("transition"));
-        const from = this.anyTransitions.has(t) ? ANY : before;
-        e.toggleClass("fired", t === fired && e.data("source") === from && e.data("target") === state);
+        const from = this.anyTransitions.has(fired) ? ANY : before;
+        const lit = (e.data("transitions") as number[]).includes(fired) && e.data("source") === from && e.data("target") === state;
+        e.toggleClass("fired", lit);
+        e.data("firedAction", lit ? `#${fired} ${(e.data("actions") as Record<number, string>)[fired]}` : "");
       });
     });
   }

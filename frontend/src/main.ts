@@ -291,6 +291,7 @@ function wire(): void {
       if (b.dataset.tab === "sensors") charts.redraw();
     };
   });
+  $<HTMLInputElement>("show-patho").onchange = (e) => automaton.setShowPathological((e.target as HTMLInputElement).checked);
   $("btn-validate").onclick = () => void editor.validate();
   $("btn-apply").onclick = () => void editor.apply();
   $("btn-save-strategy").onclick = () => void editor.save().catch((e: Error) => say(e.message, true));
