@@ -83,3 +83,15 @@ def test_gripper_picks_a_tube_lying_off_the_hand_centre(on_flat: bool) -> None:
     assert out.measured["width"] == pytest.approx(0.05, abs=0.005)
     settle(c)
     assert in_bin(c, i)
+
+
+def test_a_stale_belief_of_holding_ends_as_a_loss_not_a_crash() -> None:
+    """The robot believes it still holds an object (an earlier action did not let go); the move above the
+    target finds the hand empty: a lost object, classified from the sensors."""
+    c = cell(ObjectSpec("parcel", (0.10, 0.06, 0.05), (0.05, 0.02), mass=0.3))
+    runner = ActionRunner(c, {})
+    runner.holding = "gripper"
+    out = pick(runner, c)
+    assert out.event == "dropped"
+    assert out.pathological in ("lost_object_above_workspace", "lost_object_away_from_workspace")
+    assert runner.holding is None

@@ -201,7 +201,10 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
     def above(ctx: ActionContext) -> str:
         x, y, z = _target(ctx)
         yaw = ctx.request.yaw_deg if ctx.request and ctx.request.yaw_deg is not None else 0.0
-        return p.move_to(ctx, np.array([x, y, z + ctx.robot.tip_offset + 0.03]), yaw if gripper else 0.0)
+        # Still holding something from an action that did not let go (the robot's belief): losing it on
+        # the way is a loss like any other, not a crash.
+        goal = np.array([x, y, z + ctx.robot.tip_offset + 0.03])
+        return _loss(ctx, p.move_to(ctx, goal, yaw if gripper else 0.0))
 
     def descend(ctx: ActionContext) -> str:
         _x, _y, z = _target(ctx)
