@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from heapseg.control import Engine, EngineError, Observation, load_strategy
+from heapseg.control.vocabulary import DEFAULT_PUSH_DISTANCE
 
 from ._world import box, flat, obs, run, strategy
 
@@ -377,3 +378,22 @@ def test_each_strategy_clears_a_scripted_heap(name: str) -> None:
         e.advance(d, current.scene or "EMPTY", current)
     assert e.state == "STOPPED" and e.scene == "EMPTY"
     assert e.previous_scene in ("DISPERSED", "OVERLAPPED")
+
+
+def test_manual_requests_are_made_as_the_strategy_makes_its_own() -> None:
+    s = load_strategy(ROOT / "strategies/strategy-1.yaml")
+    e = Engine(s)
+    world = obs("OVERLAPPED", [flat(1, 0.1, 0.1, 0.01), box(2, 0.0, -0.1, yaw_deg=20.0)], [(1, 2)])
+    sheet, parcel = world.regions
+    pick_flat = e.manual_request("pick", world, sheet)
+    assert (pick_flat.tool, pick_flat.point, pick_flat.target_region) == ("suction", (0.1, 0.1, 0.01), 1)
+    pick_box = e.manual_request("pick", world, parcel)
+    assert (pick_box.tool, pick_box.yaw_deg) == ("gripper", 20.0)
+    push_box = e.manual_request("push", world, parcel)
+    assert push_box.tool == "push_tool" and push_box.point != parcel.centroid  # rule 10: at the edge
+    assert push_box.distance == s.params.get("push_distance", DEFAULT_PUSH_DISTANCE)
+    shake = e.manual_request("shake", world, None)
+    assert shake.amplitude == s.params["shake_amplitude"]
+    assert all("manual" in r.notes for r in (pick_flat, pick_box, push_box, shake))
+    with pytest.raises(ValueError, match="target region"):
+        e.manual_request("pick", world, None)

@@ -33,11 +33,12 @@ from heapseg.control.model import (
     Alternative,
     Decision,
     Observation,
+    RegionInfo,
     Strategy,
     Transition,
     frozen_map,
 )
-from heapseg.control.resolve import Context, LastAction, resolve
+from heapseg.control.resolve import Context, LastAction, request_for, resolve
 from heapseg.control.vocabulary import COUNTERS
 
 _MANIPULATIONS = ("pick", "push", "get_tool", "release_tool")
@@ -124,6 +125,11 @@ class Engine:
 
     def _context(self) -> Context:
         return Context(self.state, self.counters["repeats"], self._last, self._failed_pick, self._last_tool)
+
+    def manual_request(self, action: str, obs: Observation, region: RegionInfo | None) -> ActionRequest:
+        """A user's `action` (on `region` for pick and push) made as this strategy makes its own: tools by
+        rules 9 and 10, contact points, its parameters; marked manual."""
+        return request_for(action, {}, self.strategy, obs, self._context(), region, ("manual",))
 
     def decide(self, obs: Observation) -> Decision:
         """Choose among the current state's transitions; `obs` is the latest observation."""

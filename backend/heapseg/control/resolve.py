@@ -12,8 +12,9 @@ Geometry: the heap centroid is the mean of the region centroids; ``outward`` pus
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import networkx as nx
 
@@ -186,8 +187,15 @@ def choose_target(
     return ordered[0], notes, ""
 
 
-def _tool(t: Transition, strategy: Strategy, region: RegionInfo, ctx: Context, notes: list[str]) -> str:
-    tool = str(t.args.get("tool", "auto"))
+def _tool(
+    action: str,
+    args: Mapping[str, Any],
+    strategy: Strategy,
+    region: RegionInfo,
+    ctx: Context,
+    notes: list[str],
+) -> str:
+    tool = str(args.get("tool", "auto"))
     if tool != "auto":
         return tool
     flat = region.shape == "flat"
@@ -195,7 +203,7 @@ def _tool(t: Transition, strategy: Strategy, region: RegionInfo, ctx: Context, n
         notes.append("rule 9: flat by suction at the visible centroid")
         return "suction"
     if not flat and (rule10 := strategy.rule("boxes_tubes_gripper_edges")):
-        if t.action == "push":
+        if action == "push":
             notes.append("rule 10: pushed at the edge")
             return "push_tool"
         if min(region.size[0], region.size[1]) > float(rule10.params["max_opening"]):
@@ -208,11 +216,11 @@ def _tool(t: Transition, strategy: Strategy, region: RegionInfo, ctx: Context, n
             return "suction"
         notes.append("rule 10: box/tube by the gripper")
         return "gripper"
-    return "push_tool" if t.action == "push" else "gripper"
+    return "push_tool" if action == "push" else "gripper"
 
 
-def _number(t: Transition, strategy: Strategy, arg: str, param: str, default: float) -> float:
-    value = t.args.get(arg, strategy.params.get(param, default))
+def _number(args: Mapping[str, Any], strategy: Strategy, arg: str, param: str, default: float) -> float:
+    value = args.get(arg, strategy.params.get(param, default))
     return float(value) if isinstance(value, int | float) else default
 
 
@@ -220,23 +228,43 @@ def resolve(
     t: Transition, strategy: Strategy, obs: Observation, ctx: Context
 ) -> tuple[ActionRequest | None, str]:
     """The request for `t` in this situation, or (None, why it cannot be done)."""
-    if t.action in ("look", "stop", "release_tool"):
-        return ActionRequest(t.action), ""
-    if t.action == "shake":
+    if t.action in ("pick", "push"):
+        region, notes, why = choose_target(t, strategy, obs, ctx)
+        if region is None:
+            return None, why
+        return request_for(t.action, t.args, strategy, obs, ctx, region, notes), ""
+    return request_for(t.action, t.args, strategy, obs, ctx), ""
+
+
+def request_for(
+    action: str,
+    args: Mapping[str, Any],
+    strategy: Strategy,
+    obs: Observation,
+    ctx: Context,
+    region: RegionInfo | None = None,
+    notes: Sequence[str] = (),
+) -> ActionRequest:
+    """The request for `action` with `args` (a transition's, or a user's), on `region` for pick and push:
+    the tool by rules 9 and 10, the contact point, the strategy's defaults for what `args` leaves out."""
+    if action in ("look", "stop", "release_tool"):
+        return ActionRequest(action, notes=tuple(notes))
+    if action == "shake":
         return ActionRequest(
             "shake",
-            amplitude=_number(t, strategy, "amplitude", "shake_amplitude", DEFAULT_SHAKE["amplitude"]),
-            frequency=_number(t, strategy, "frequency", "shake_frequency", DEFAULT_SHAKE["frequency"]),
-            duration=_number(t, strategy, "duration", "shake_duration", DEFAULT_SHAKE["duration"]),
-        ), ""
-    if t.action == "get_tool":
-        tool = str(t.args.get("tool", "auto"))
-        return ActionRequest("get_tool", tool=(ctx.last_tool or "gripper") if tool == "auto" else tool), ""
-    region, notes, why = choose_target(t, strategy, obs, ctx)
+            amplitude=_number(args, strategy, "amplitude", "shake_amplitude", DEFAULT_SHAKE["amplitude"]),
+            frequency=_number(args, strategy, "frequency", "shake_frequency", DEFAULT_SHAKE["frequency"]),
+            duration=_number(args, strategy, "duration", "shake_duration", DEFAULT_SHAKE["duration"]),
+            notes=tuple(notes),
+        )
+    if action == "get_tool":
+        tool = str(args.get("tool", "auto"))
+        return ActionRequest("get_tool", tool=(ctx.last_tool or "gripper") if tool == "auto" else tool)
     if region is None:
-        return None, why
-    tool = _tool(t, strategy, region, ctx, notes)
-    if t.action == "pick":
+        raise ValueError(f"{action} needs a target region")
+    notes = list(notes)
+    tool = _tool(action, args, strategy, region, ctx, notes)
+    if action == "pick":
         return ActionRequest(
             "pick",
             tool=tool,
@@ -245,8 +273,8 @@ def resolve(
             point=region.centroid,
             yaw_deg=region.yaw_deg if tool == "gripper" else None,
             notes=tuple(notes),
-        ), ""
-    direction = push_direction(region, obs.regions, str(t.args.get("direction", "outward")))
+        )
+    direction = push_direction(region, obs.regions, str(args.get("direction", "outward")))
     at_centroid = tool == "suction" or not strategy.rule("boxes_tubes_gripper_edges")
     point = region.centroid if at_centroid else edge_point(region, direction)
     return ActionRequest(
@@ -256,6 +284,6 @@ def resolve(
         target_centroid=region.centroid,
         point=point,
         direction=direction,
-        distance=_number(t, strategy, "distance", "push_distance", DEFAULT_PUSH_DISTANCE),
+        distance=_number(args, strategy, "distance", "push_distance", DEFAULT_PUSH_DISTANCE),
         notes=tuple(notes),
-    ), ""
+    )

@@ -28,8 +28,6 @@ from heapseg.actions.observer import ActionAborted
 from heapseg.actions.outcome import StepRecord
 from heapseg.control import Strategy, load_strategy
 from heapseg.control.model import ActionRequest
-from heapseg.control.resolve import edge_point
-from heapseg.episode.observe import region_infos
 from heapseg.errors import HeapsegError
 from heapseg.scene import load_scene
 from heapseg.scene.spec import SceneSpec
@@ -574,7 +572,7 @@ class Session:
             look = self.ep.look
             if look is None:
                 raise SessionError("no Look yet: step once first")
-            request = manual_request(kind, region, look, self.ep.engine.strategy)
+            request = manual_request(kind, region, self.ep)
             self._step(manual=request)
             return self.current_frame()
 
@@ -652,53 +650,18 @@ def _held_view(held: Held) -> M.HeldView:
     return M.HeldView(held.action, r.state, r.primitive, r.result, float(r.time), readings)
 
 
-def manual_request(kind: str, region: int, look: Any, strategy: Strategy) -> ActionRequest:
-    """The request for a user's pick, push or shake of `region` (shake: the whole tray)."""
-    params: dict[str, Any] = dict(strategy.params)
-    if kind == "shake":
-        return ActionRequest(
-            "shake",
-            amplitude=float(params.get("shake_amplitude", 0.01)),
-            frequency=float(params.get("shake_frequency", 6.0)),
-            duration=float(params.get("shake_duration", 1.5)),
-            notes=("manual",),
-        )
-    try:
-        r = look.region(region)
-    except StopIteration:
-        raise SessionError(f"no region {region} in the current Look") from None
-    c = (float(r.centroid[0]), float(r.centroid[1]), float(r.centroid[2]))
-    if kind == "pick":
-        tool = "suction" if r.shape.value == "flat" else "gripper"
-        return ActionRequest(
-            "pick",
-            tool=tool,
-            target_region=r.id,
-            target_centroid=c,
-            point=c,
-            yaw_deg=float(r.yaw_deg),
-            notes=("manual",),
-        )
-    if kind == "push":
-        # outward from the tray centre; the contact per rules 9 and 10, as the engine resolves it
-        norm = math.hypot(c[0], c[1])
-        direction = (c[0] / norm, c[1] / norm) if norm > 1e-6 else (1.0, 0.0)
-        info = next(i for i in region_infos(look) if i.id == r.id)
-        flat = info.shape == "flat"
-        return ActionRequest(
-            "push",
-            tool="suction" if flat else "push_tool",
-            target_region=r.id,
-            target_centroid=c,
-            point=c if flat else edge_point(info, direction),
-            direction=direction,
-            distance=float(params.get("push_distance", 0.05)),
-            notes=(
-                "manual",
-                "rule 9: flat by suction at the visible centroid" if flat else "rule 10: pushed at the edge",
-            ),
-        )
-    raise SessionError(f"unknown manual action {kind!r} (pick, push or shake)")
+def manual_request(kind: str, region: int, ep: Any) -> ActionRequest:
+    """The request for a user's pick, push or shake of `region` (shake: the whole tray), made by the
+    episode's engine as its strategy makes its own requests."""
+    if kind not in ("pick", "push", "shake"):
+        raise SessionError(f"unknown manual action {kind!r} (pick, push or shake)")
+    info = None
+    if kind != "shake":
+        info = next((r for r in ep.obs.regions if r.id == region), None)
+        if info is None:
+            raise SessionError(f"no region {region} in the current Look")
+    request: ActionRequest = ep.engine.manual_request(kind, ep.obs, info)
+    return request
 
 
 def scene_document(cell: Any, name: str) -> str:
