@@ -11,7 +11,7 @@ speed:
   does not depend on the tabs, so what a client costs is not lost in the simulation's noise.
 
 Targets: poses >= 30 Hz, range images >= 10 Hz, highlight delay median <= 100 ms. Needs the built frontend
-and Chromium (`make bench` sees to both). Usage: .venv/bin/python bench/ui_rates.py [--seconds 8]
+and Chromium (`make bench` sees to both). Usage: .venv/bin/python bench/ui_rates.py [--seconds 20]
 [--root DIR]: DIR runs another tree's server and page (a copy of backend/, scenes/, strategies/ and
 frontend/dist/), measured by this tree's bench, for before/after figures.
 """
@@ -148,7 +148,7 @@ def per_client(phases: dict[int, dict[str, Any]], mode: str, kind: str, n: int) 
 
 def main() -> int:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--seconds", type=float, default=8.0)
+    ap.add_argument("--seconds", type=float, default=20.0, help="each window (a step takes ~1-3 s here)")
     ap.add_argument("--port", type=int, default=8795)
     ap.add_argument("--root", type=Path, default=None, help="another tree's server and page to measure")
     args = ap.parse_args()
@@ -183,7 +183,11 @@ def main() -> int:
     pose = min(one["pose_hz"])
     image = min(one["image_hz"])
     hl = one["highlight_ms"][0]
-    print(f"ui_rates ({args.root or 'this tree'}; 30-object heap, Chromium headless, software WebGL)")
+    mode = one.get("view3d") or "full"
+    print(
+        f"ui_rates ({args.root or 'this tree'}; 30-object heap, Chromium headless, software WebGL; "
+        f"3D view: {mode}, {args.seconds:.0f} s windows)"
+    )
     print(f"  pose updates reaching the 3D view: {pose:.1f} Hz (target >= 30)")
     print(f"  range images painted per second:   {image:.1f} Hz (target >= 10)")
     print(

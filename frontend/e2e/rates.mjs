@@ -100,8 +100,10 @@ const q = (xs, p) => {
   const s = [...xs].sort((a, b) => a - b);
   return s.length ? s[Math.min(s.length - 1, Math.floor(p * s.length))] * 1000 : NaN;
 };
+const view3d = await pages[0].evaluate(() => document.getElementById("view3d-mode")?.textContent?.trim() || "");
 console.log("DONE " + JSON.stringify({
   seconds: dt,
+  view3d,
   pose_hz: v1.map((v, i) => (v - v0[i]) / dt),
   image_hz: i1.map((v, i) => (v - i0[i]) / dt),
   highlight_ms: hl.map((h) => ({ median: q(h.samples, 0.5), p95: q(h.samples, 0.95), n: h.samples.length,

@@ -217,3 +217,20 @@ test("step one primitive holds the action between primitives; Step finishes it",
   await page.click("#btn-step");
   await waitFor(async () => (await body("step")) === "2" && (await body("held")) === "", 20000, "the action finished");
 });
+
+test("contact and force overlays switch on and off in the 3D view", async () => {
+  await reset();
+  await page.click("#btn-step");
+  await waitFor(async () => (await body("step")) === "1", 20000, "a Look");
+  await page.check("#show-contacts");
+  await page.check("#show-forces");
+  await waitFor(async () => {
+    const o = (await api("/api/debug/viewer")).overlays;
+    return o.contacts > 0 && o.forces > 0;
+  }, 10000, "contacts and forces drawn");
+  await page.waitForTimeout(800);
+  await shot(page, "e2e-9-overlays");
+  await page.uncheck("#show-contacts");
+  await page.uncheck("#show-forces");
+  await waitFor(async () => Object.keys((await api("/api/debug/viewer")).overlays).length === 0, 10000, "overlays off");
+});

@@ -291,6 +291,11 @@ function wire(): void {
       if (b.dataset.tab === "sensors") charts.redraw();
     };
   });
+  const overlays = (): void => void api("POST", "/api/session/overlays", {
+    contacts: $<HTMLInputElement>("show-contacts").checked, forces: $<HTMLInputElement>("show-forces").checked,
+  }).catch((e: Error) => say(e.message, true));
+  $("show-contacts").onchange = overlays;
+  $("show-forces").onchange = overlays;
   $<HTMLInputElement>("show-patho").onchange = (e) => automaton.setShowPathological((e.target as HTMLInputElement).checked);
   $("btn-validate").onclick = () => void editor.validate();
   $("btn-apply").onclick = () => void editor.apply();

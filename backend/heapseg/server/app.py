@@ -136,12 +136,13 @@ def create_app(settings: Settings) -> FastAPI:
         """What the 3D view shows selected, pose updates made, frames forwarded to browsers' 3D views."""
         frames = request.app.state.viser_frames
         if viewer is None:
-            return {"selected": 0, "instances": [], "updates": 0, "proxied_frames": frames}
+            return {"selected": 0, "instances": [], "updates": 0, "proxied_frames": frames, "overlays": {}}
         return {
             "selected": viewer.selected,
             "instances": viewer.selected_instances(),
             "updates": viewer.updates,
             "proxied_frames": frames,
+            "overlays": viewer.overlay_counts(),
         }
 
     root = viser_root()

@@ -1,5 +1,6 @@
 """The 3D view: the cell in viser, one batched mesh per geom shape (box, cylinder, sphere), instances posed
-from the simulation each update. Clicking an object instance selects it."""
+from the simulation each update. Clicking an object instance selects it. Overlays, when switched on: the
+contact points (red dots) and the contact forces (orange segments, 2 cm per newton)."""
 
 from __future__ import annotations
 
@@ -14,8 +15,11 @@ import trimesh
 from numpy.typing import NDArray
 
 from heapseg.cell.model import GROUP_FIXTURE
+from heapseg.server.overlays import contacts
 
 SELECTED = np.array([255, 214, 0], np.uint8)
+CONTACT_COLOUR = np.array([220, 30, 30], np.uint8)
+FORCE_COLOUR = np.array([255, 140, 0], np.uint8)
 _SHAPES = {
     int(mujoco.mjtGeom.mjGEOM_BOX): "box",
     int(mujoco.mjtGeom.mjGEOM_PLANE): "box",
@@ -62,12 +66,20 @@ class Scene3D:
         self.updates = 0
         self._sent: list[tuple[NDArray[np.float32], NDArray[np.float32]]] = []
         self._lock = threading.Lock()  # the session's worker and its live pump both update
+        self.m: mujoco.MjModel | None = None
+        self.show_contacts = False
+        self.show_forces = False
+        self._overlay: dict[str, Any] = {}
         server.scene.set_up_direction("+z")
 
     def build(self, m: mujoco.MjModel, d: mujoco.MjData, geom_object: NDArray[np.int32]) -> None:
         """(Re)create the batched meshes for model `m`."""
         for b in self.batches:
             b.handle.remove()
+        for h in self._overlay.values():
+            h.remove()
+        self._overlay = {}
+        self.m = m
         self.batches = []
         self._sent = []
         self.geom_object = geom_object
@@ -147,9 +159,58 @@ class Scene3D:
             for b, (pos, quat) in zip(self.batches, poses, strict=True):
                 b.handle.batched_positions = pos
                 b.handle.batched_wxyzs = quat
+            self._draw_overlays(d)
         self._sent = poses
         self.updates += 1
         return True
+
+    def set_overlays(self, show_contacts: bool, show_forces: bool, d: mujoco.MjData | None = None) -> None:
+        """Switch the overlays; drawn now from `d` when given (a state nobody is stepping), else at the
+        next update."""
+        with self._lock:
+            self.show_contacts, self.show_forces = show_contacts, show_forces
+            for key in [k for k, on in (("contacts", show_contacts), ("forces", show_forces)) if not on]:
+                if key in self._overlay:
+                    self._overlay.pop(key).remove()
+            if d is not None:
+                with self.server.atomic():
+                    self._draw_overlays(d)
+
+    def _draw_overlays(self, d: mujoco.MjData) -> None:
+        if not (self.show_contacts or self.show_forces) or self.m is None:
+            return
+        c = contacts(self.m, d)
+        if self.show_contacts:
+            self._show("contacts", c.points, CONTACT_COLOUR)
+        if self.show_forces:
+            self._show("forces", c.segments, FORCE_COLOUR)
+
+    def _show(self, key: str, items: NDArray[np.float32], colour: NDArray[np.uint8]) -> None:
+        """Points (N, 3) or segments (N, 2, 3); hidden when there are none (viser wants at least one)."""
+        handle = self._overlay.get(key)
+        if len(items) == 0:
+            if handle is not None:
+                handle.visible = False
+            return
+        colours = np.broadcast_to(colour, (*items.shape[:-1], 3)).copy()
+        if handle is None:
+            if key == "contacts":
+                handle = self.server.scene.add_point_cloud(
+                    "/overlay/contacts", items, colours, point_size=0.01, point_shape="circle"
+                )
+            else:
+                handle = self.server.scene.add_line_segments(
+                    "/overlay/forces", items, colours, thickness=0.003
+                )
+            self._overlay[key] = handle
+        else:
+            handle.points = items
+            handle.colors = colours
+            handle.visible = True
+
+    def overlay_counts(self) -> dict[str, int]:
+        """How many contact points and force segments are drawn (for tests)."""
+        return {k: len(h.points) if h.visible else 0 for k, h in self._overlay.items()}
 
     def select(self, object_id: int) -> None:
         if object_id == self.selected:

@@ -586,6 +586,16 @@ class Session:
         self.breakpoints = Breakpoints(set(states), set(transitions), scene_change)
         self._publish_frame()
 
+    def set_overlays(self, show_contacts: bool, show_forces: bool) -> None:
+        viewer = self.viewer
+        if viewer is None:
+            raise SessionError("this server has no 3D view (started without viser)")
+        if self.gate.held is not None:  # the worker is parked inside the action: its state holds still
+            viewer.set_overlays(show_contacts, show_forces, self.ep.cell.d)
+            return
+        viewer.set_overlays(show_contacts, show_forces)
+        self.submit(lambda: viewer.set_overlays(show_contacts, show_forces, self.ep.cell.d))
+
     def select(self, sel: M.Selection) -> None:
         self.selection = sel
         if self.viewer is not None:

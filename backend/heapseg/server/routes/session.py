@@ -48,6 +48,11 @@ class BreakpointsBody(Strict):
     scene_change: bool = False
 
 
+class OverlaysBody(Strict):
+    contacts: bool = False
+    forces: bool = False
+
+
 class SelectBody(Strict):
     object_id: int = 0
     region_id: int = 0
@@ -169,6 +174,13 @@ def breakpoints(session: SessionDep, body: BreakpointsBody, client: ClientId = N
     _control(session, client)
     _do(session.set_breakpoints, body.states, body.transitions, body.scene_change)
     return session.status()
+
+
+@router.post("/overlays")
+def overlays(session: SessionDep, body: OverlaysBody) -> dict[str, bool]:
+    """Switch the 3D view's overlays: contact points, contact forces (every tab sees the same view)."""
+    _do(session.set_overlays, body.contacts, body.forces)
+    return {"contacts": body.contacts, "forces": body.forces}
 
 
 @router.post("/select")
