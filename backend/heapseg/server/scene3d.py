@@ -14,7 +14,7 @@ import numpy as np
 import trimesh
 from numpy.typing import NDArray
 
-from heapseg.cell.model import GROUP_FIXTURE
+from heapseg.cell.model import CAMERA, GROUP_FIXTURE
 from heapseg.server.overlays import contacts
 
 SELECTED = np.array([255, 214, 0], np.uint8)
@@ -70,6 +70,7 @@ class Scene3D:
         self.show_contacts = False
         self.show_forces = False
         self._overlay: dict[str, Any] = {}
+        self._frustum: Any = None
         server.scene.set_up_direction("+z")
 
     def build(self, m: mujoco.MjModel, d: mujoco.MjData, geom_object: NDArray[np.int32]) -> None:
@@ -108,6 +109,32 @@ class Scene3D:
             handle.on_click(self._clicked(batch))
             self.batches.append(batch)
         self._paint()
+        self._add_frustum(m, d)
+
+    def _add_frustum(self, m: mujoco.MjModel, d: mujoco.MjData) -> None:
+        """The range sensor's view volume, down to the tray floor (z = 0)."""
+        if self._frustum is not None:
+            self._frustum.remove()
+        cam = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, CAMERA)
+        if cam < 0:
+            return
+        width, height = (int(v) for v in m.cam_resolution[cam])
+        # MuJoCo's camera looks along its -z with y up; viser's frustums follow OpenCV (+z ahead, y down).
+        rot = d.cam_xmat[cam].reshape(3, 3) @ np.diag([1.0, -1.0, -1.0])
+        quat = np.empty(4)
+        mujoco.mju_mat2Quat(quat, rot.reshape(-1))
+        self._frustum = self.server.scene.add_camera_frustum(
+            "/sensor/view",
+            fov=float(np.radians(m.cam_fovy[cam])),
+            aspect=width / max(height, 1),
+            scale=float(d.cam_xpos[cam][2]),
+            thickness=0.002,
+            color=(40, 90, 200),
+            wxyz=quat,
+            position=np.asarray(d.cam_xpos[cam], float),
+            cast_shadow=False,
+            receive_shadow=False,
+        )
 
     @staticmethod
     def _scales(m: mujoco.MjModel, geoms: NDArray[np.int64]) -> NDArray[np.float32]:
