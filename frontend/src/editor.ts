@@ -69,9 +69,9 @@ export class StrategyEditor {
 
   async apply(): Promise<void> {
     try {
-      await api("POST", "/api/strategies/apply", { text: this.text, name: this.name });
+      const r = await api<{ applied?: string }>("POST", "/api/strategies/apply", { text: this.text, name: this.name });
       this.view.dispatch(setDiagnostics(this.view.state, []));
-      this.say("applied: the session switches to it at the next Look", "ok");
+      this.say(`applied: ${r.applied ?? "the session switches to it at the next Look"}`, "ok");
     } catch (e) {
       if (e instanceof ApiError && e.status === 422) this.show(e.detail as Report);
       else this.say(String((e as Error).message), "error");

@@ -78,8 +78,16 @@ function select(objectId: number, regionId: number, send = true): void {
 function onFrame(f: Frame): void {
   const first = state.frame === null;
   if (state.frame && (f.step < state.frame.step || f.scene !== state.frame.scene || f.seed !== state.frame.seed)) range.rewind();
+  const newLook = !first && (f.step !== state.frame!.step || f.scene !== state.frame!.scene || f.seed !== state.frame!.seed);
   state.frame = f;
   state.stats.lastFrameAt = performance.now();
+  // Region ids are per Look: after a new one, the selection follows its object (or is cleared), so that a
+  // manual pick or push acts on what the user selected, not on whatever has that id now.
+  if (newLook && (state.selectedObject || state.selectedRegion)) {
+    const r = state.selectedObject ? f.regions.find((x) => x.object_id === state.selectedObject) : undefined;
+    state.selectedRegion = r?.id ?? 0;
+    range.select(state.selectedRegion);
+  }
   $("scene-label").textContent = `${f.scene} · seed ${f.seed} · ${f.strategy}`;
   const ss = $("scene-state");
   ss.textContent = f.scene_state === "none" ? "–" : f.scene_state;
@@ -95,16 +103,18 @@ function onFrame(f: Frame): void {
   tl.max = String(f.history - 1);
   if (!scrubbing) tl.value = String(f.step);
   const past = f.step < f.history - 1;
-  const held = f.held ? ` · held in ${f.held.action}: ${f.held.state} · ${f.held.primitive} → ${f.held.result}` +
-    " (Step primitive: the next one · Step: finish the action · anything else abandons it)" : "";
-  $("timeline-label").textContent = `step ${f.step} / ${f.history - 1}${f.running ? " · running" : held || (past ? " · looking back: Step or Run forks here" : "")}`;
+  $("timeline-label").textContent = `step ${f.step} / ${f.history - 1}${f.running ? " · running" : f.held ? " · held mid-action"
+    : f.done && !past ? " · the run is over: Reset, or scrub back and fork" : past ? " · looking back: Step or Run forks here" : ""}`;
+  $("held").textContent = f.held ? `Held inside ${f.held.action}: state ${f.held.state}, primitive ${f.held.primitive} → ${f.held.result}` +
+    " — Step primitive: the next one · Step: finish the action · Run: go on · anything else abandons it" : "";
   document.body.dataset.held = f.held ? `${f.held.state}:${f.held.primitive}@${f.held.sim_time.toFixed(3)}` : "";
-  $<HTMLButtonElement>("btn-run").disabled = f.running;
+  $<HTMLButtonElement>("btn-run").disabled = f.running || (f.done && !past);
+  $<HTMLButtonElement>("btn-step").disabled = $<HTMLButtonElement>("btn-step-primitive").disabled = f.done && !past;
   $<HTMLButtonElement>("btn-pause").disabled = !f.running;
   document.body.dataset.running = String(f.running);
   document.body.dataset.automatonState = f.automaton_state;
   document.body.dataset.step = String(f.step);
-  $("speed-label").textContent = `${f.speed.toPrecision(2)}×`;
+  $("speed-label").textContent = `${f.speed >= 10 ? Math.round(f.speed) : Number(f.speed.toPrecision(2))}×`;
   markCurrentLog();
   if (first) {
     const stem = f.strategy_path.split("/").pop()!.replace(/\.yaml$/, "");
@@ -206,8 +216,9 @@ function leaseChanged(controller: string | null): void {
 function renderLease(): void {
   const mine = state.controller === clientId;
   const el = $("lease");
-  el.textContent = state.controller === null ? "no tab controls yet: the first control you use takes it"
-    : mine ? "this tab controls the session" : `watching: tab ${state.controller} controls`;
+  el.textContent = state.controller === null ? "free: your first control takes it"
+    : mine ? "you control" : `watching (${state.controller} controls)`;
+  el.title = "One tab controls the session at a time; the others watch.";
   el.className = `lease ${state.controller === null ? "free" : mine ? "mine" : "other"}`;
   $("btn-take").hidden = mine || state.controller === null;
   document.body.dataset.lease = state.controller === null ? "free" : mine ? "mine" : "other";
@@ -247,7 +258,7 @@ function wire(): void {
   $("btn-step-primitive").onclick = () => void control("step_primitive");
   $("btn-take").onclick = () => void api("POST", "/api/session/lease", { client_id: clientId, force: true });
   const speed = $<HTMLInputElement>("speed");
-  speed.onchange = () => void control("speed", { speed: Math.round(10 ** Number(speed.value) * 100) / 100 });
+  speed.onchange = () => void control("speed", { speed: Math.max(0.05, Math.round(10 ** Number(speed.value) * 100) / 100) });
   const resetTo = (): Promise<void> => control("reset", { seed: Number($<HTMLInputElement>("seed").value) || 0,
     scene: $<HTMLSelectElement>("scene-select").value || null });
   $("btn-reset").onclick = () => void resetTo();

@@ -43,7 +43,14 @@ export class RangeView {
     this.frames += 1;
     this.lastLive = msg.live;
     this.step = msg.step;
-    if (msg.width === 0) return true;
+    if (msg.width === 0) {  // no Look yet (a reset): do not leave the previous heap's image up
+      this.w = this.h = 0;
+      this.depth = new Uint16Array(0);
+      this.labels = new Uint16Array(0);
+      this.ctx.clearRect(0, 0, this.canvas.width, this.canvas.height);
+      this.info.innerHTML = `<span class="pill look">no Look yet</span> <span class="muted">Step or Run to look</span>`;
+      return true;
+    }
     this.w = msg.width;
     this.h = msg.height;
     this.depth = new Uint16Array(msg.depth.slice().buffer);

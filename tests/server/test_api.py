@@ -118,3 +118,18 @@ def test_save_scene_replays(client: TestClient, folders) -> None:  # type: ignor
     scene = load_scene(str(folders[0] / "saved-heap.yaml"))
     assert len(scene.objects) == 4 and all(len(o.position) == 3 for o in scene.objects)
     assert not scene.settle and "rpy" in r["text"]
+
+
+def test_an_applied_strategy_survives_a_reset_before_the_next_look(client: TestClient) -> None:
+    client.post("/api/session/reset", json={}, headers=H)
+    text = client.get("/api/strategies/strategy-2").json()["text"]
+    r = client.post("/api/strategies/apply", json={"text": text, "name": "strategy-2"}, headers=H)
+    assert r.status_code == 200 and "next Look" in r.json()["applied"]
+    client.post("/api/session/reset", json={}, headers=H)  # before any Look
+    assert client.get("/api/session").json()["strategy"] == "strategy-2"
+    f = client.post("/api/session/step", headers=H).json()
+    assert f["strategy"] == "strategy-2"
+    back = client.get("/api/strategies/strategy-1").json()["text"]
+    client.post("/api/strategies/apply", json={"text": back, "name": "strategy-1"}, headers=H)
+    client.post("/api/session/reset", json={}, headers=H)
+    assert client.get("/api/session").json()["strategy"] == "strategy-1"

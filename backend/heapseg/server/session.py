@@ -552,17 +552,25 @@ class Session:
         result: M.Frame = self.call(go)
         return result
 
-    def apply_strategy(self, strategy: Strategy, path: Path | None) -> None:
-        def go() -> None:
+    def apply_strategy(self, strategy: Strategy, path: Path | None) -> str:
+        """Swap `strategy` in at the episode's next Look, and for every reset from now on; says when."""
+
+        def go() -> str:
             self._restore_cursor()
             self.ep.set_strategy(strategy)
+            self.strategy = strategy  # a reset before that Look starts with it too
             if path is not None:
                 self.strategy_path = path
-            self._log(
-                M.LogEntry(self.cursor, "info", f"strategy {strategy.name} applied at the next Look", "", "")
+            when = (
+                "the run is over: it takes effect at Reset (or scrub back and fork)"
+                if self.ep.done
+                else "the session switches to it at the next Look"
             )
+            self._log(M.LogEntry(self.cursor, "info", f"strategy {strategy.name} applied: {when}", "", ""))
+            return when
 
-        self.call(go)
+        result: str = self.call(go)
+        return result
 
     def manual(self, kind: str, region: int) -> M.Frame:
         def go() -> M.Frame:

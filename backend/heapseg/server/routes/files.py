@@ -77,8 +77,8 @@ def apply(
     if strategy is None or not report["ok"]:
         raise HTTPException(422, report)
     path = settings.strategies_dir / f"{body.name}.yaml"
-    session.apply_strategy(strategy, path if path.is_file() else None)
-    return report
+    when = session.apply_strategy(strategy, path if path.is_file() else None)
+    return {**report, "applied": when}
 
 
 @strategies.post("/save")
