@@ -71,11 +71,16 @@ transitions:
     args: {tool: auto, target: topmost}
     priority: 10
     note: pick the top-most object (rule 2), tool per rules 9 and 10
-  - from: [AMBIGUOUS, UNSTABLE]
+  - from: AMBIGUOUS
     action: shake
     when: counters.shakes < rules.ambiguous_global_then_local.max_shakes
     priority: 20
-    note: shake the heap first (rules 5 and 6)
+    note: shake the heap first (rule 5)
+  - from: UNSTABLE
+    action: shake
+    when: counters.shakes < rules.unstable_global.max_shakes
+    priority: 20
+    note: shake the heap first (rule 6)
   - from: [AMBIGUOUS, UNSTABLE]
     action: pick
     args: {tool: auto, target: topmost}
