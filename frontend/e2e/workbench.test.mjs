@@ -209,7 +209,7 @@ test("step one primitive holds the action between primitives; Step finishes it",
   await page.click("#btn-step-primitive");
   await waitFor(async () => (await body("held")) !== "", 20000, "held after a primitive");
   const first = await body("held");
-  assert.match(await page.textContent("#timeline-label"), /held in \w+: /);
+  assert.match(await page.textContent("#held"), /Held inside \w+: state \w+, primitive \w+/);
   assert.equal(await body("step"), "1", "nothing recorded while held");
   await page.click("#btn-step-primitive");
   await waitFor(async () => (await body("held")) !== first || (await body("step")) === "2", 20000, "the next primitive");

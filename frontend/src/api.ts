@@ -6,8 +6,20 @@ export function setClientId(id: string): void {
 
 export class ApiError extends Error {
   constructor(public status: number, public detail: unknown) {
-    super(typeof detail === "string" ? detail : JSON.stringify(detail));
+    super(describe(detail));
   }
+}
+
+/** A request validation error (FastAPI's list of {loc, msg}) as "field: message"; anything else as is. */
+function describe(detail: unknown): string {
+  if (typeof detail === "string") return detail;
+  if (Array.isArray(detail)) {
+    return detail.map((d: { loc?: unknown[]; msg?: string; input?: unknown }) => {
+      const where = (d.loc ?? []).filter((x) => x !== "body").join(".");
+      return `${where ? `${where}: ` : ""}${d.msg ?? "invalid"}${d.input !== undefined ? ` (got ${JSON.stringify(d.input)})` : ""}`;
+    }).join("; ");
+  }
+  return JSON.stringify(detail);
 }
 
 export async function api<T = unknown>(method: string, path: string, body?: unknown): Promise<T> {

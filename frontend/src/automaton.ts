@@ -81,7 +81,7 @@ export class AutomatonView {
       const first = [...m.actions][0]!;
       cy.add({ group: "edges", classes: classes.join(" ").trim(),
         data: { id, source: m.source, target: m.target, transitions: [...m.actions.keys()], firedAction: "",
-          actions: Object.fromEntries(m.actions), label: m.source === ANY ? `#${first[0]} ${first[1]}` : "" } });
+          actions: Object.fromEntries(m.actions), label: m.source === ANY ? `t${first[0]} ${first[1]}` : "" } });
     }
     cy.edges(".patho").toggleClass("shown", this.showPathological);
     // Lay out the scene states (what a strategy is about) by dagre; the pathological states go in rows
@@ -112,7 +112,7 @@ export class AutomatonView {
         const from = this.anyTransitions.has(fired) ? ANY : before;
         const lit = (e.data("transitions") as number[]).includes(fired) && e.data("source") === from && e.data("target") === state;
         e.toggleClass("fired", lit);
-        e.data("firedAction", lit ? `#${fired} ${(e.data("actions") as Record<number, string>)[fired]}` : "");
+        e.data("firedAction", lit ? `t${fired} ${(e.data("actions") as Record<number, string>)[fired]}` : "");
       });
     });
   }
@@ -122,14 +122,18 @@ export class AutomatonView {
     const guards = Object.entries(f.guard_values).map(([k, v]) => `${k} = ${v}`).join(", ");
     const alt = (a: AlternativeView): string => {
       const cls = a.transition === f.fired_transition ? "fired" : a.enabled ? "enabled" : "disabled";
-      return `<li class="alt ${cls}">#${a.transition} ${esc(a.label)}${a.reason ? ` <span class="muted">— ${esc(a.reason)}</span>` : ""}</li>`;
+      return `<li class="alt ${cls}">t${a.transition} ${esc(a.label)}${a.reason ? ` <span class="muted">— ${esc(a.reason)}</span>` : ""}</li>`;
     };
-    this.decision.innerHTML = f.state_before
-      ? `<div><b>${esc(f.state_before)}</b> → <b>${esc(f.automaton_state)}</b> by #${f.fired_transition}` +
+    // Transitions are "t<index>" (the strategy's order, as in breakpoints); steps are "step N".
+    const by = f.fired_transition >= 0 ? `by transition t${f.fired_transition}` : "by a manual action";
+    const held = f.held ? `<div class="status error">now held inside ${esc(f.held.action)} (${esc(f.held.state)} · ` +
+      `${esc(f.held.primitive)} → ${esc(f.held.result)}); below: the transition that started it</div>` : "";
+    this.decision.innerHTML = held + (f.state_before
+      ? `<div><b>${esc(f.state_before)}</b> → <b>${esc(f.automaton_state)}</b> ${by} (step ${f.step})` +
         `${f.pathological ? ` <span class="status error">(${esc(f.pathological)})</span>` : ""}</div>` +
         `<div class="muted">${esc(f.why)}${guards ? ` · guard read: ${esc(guards)}` : ""}</div>` +
         `<ul style="margin:2px 0;padding-left:16px">${f.alternatives.map(alt).join("")}</ul>`
-      : `<div class="muted">before the first step</div>`;
+      : `<div class="muted">before the first step</div>`);
   }
 }
 

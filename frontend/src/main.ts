@@ -170,9 +170,11 @@ function onPong(t: number, serverTime: number): void {
 
 function renderLog(): void {
   const ol = $("log");
+  const box = ol.parentElement!;  // the tab scrolls, not the list: follow the newest entry unless scrolled up
+  const atEnd = box.scrollHeight - box.scrollTop - box.clientHeight < 40;
   ol.innerHTML = state.log.map((e) => `<li class="${e.kind}" data-step="${e.step}"><a href="#step-${e.step}" data-step="${e.step}">` +
-    `<span class="muted">#${e.step}</span> ${esc(e.text)}</a></li>`).join("");
-  ol.scrollTop = ol.scrollHeight;
+    `<span class="muted">step ${e.step}</span> ${esc(e.text)}</a></li>`).join("");
+  if (atEnd) box.scrollTop = box.scrollHeight;
   markCurrentLog();
 }
 
@@ -194,7 +196,10 @@ function dispatch(m: ServerMessage): void {
       break;
     case "frame": pending.frame = m; state.stats.frames += 1; schedule(); break;
     case "diagram": automaton.load(m.diagram as unknown as Diagram); if (state.frame) automaton.update(state.frame); break;
-    case "log": state.log.push(m); pending.log = true; schedule(); break;
+    case "log":
+      state.log.push(m);
+      if (m.kind === "breakpoint") say(m.text);  // the run stopped: say why where the user looks
+      pending.log = true; schedule(); break;
     case "log_reset": state.log = m.entries; pending.log = true; schedule(); break;
     case "lease": leaseChanged(m.controller); break;
     case "selection": if (m.source !== clientId) select(m.object_id, m.region_id, false); break;
@@ -241,13 +246,16 @@ function connect(): void {
   };
 }
 
-async function control(path: string, body: unknown = {}): Promise<void> {
+/** POST a control; false (and the reason shown) when the server refused it. */
+async function control(path: string, body: unknown = {}): Promise<boolean> {
   try {
     await api("POST", `/api/session/${path}`, body);
     say("");
+    return true;
   } catch (e) {
     if (e instanceof ApiError && e.status === 409) say(`${e.message} — use “Take control”`, true);
     else say((e as Error).message, true);
+    return false;
   }
 }
 
@@ -259,7 +267,7 @@ function wire(): void {
   $("btn-take").onclick = () => void api("POST", "/api/session/lease", { client_id: clientId, force: true });
   const speed = $<HTMLInputElement>("speed");
   speed.onchange = () => void control("speed", { speed: Math.max(0.05, Math.round(10 ** Number(speed.value) * 100) / 100) });
-  const resetTo = (): Promise<void> => control("reset", { seed: Number($<HTMLInputElement>("seed").value) || 0,
+  const resetTo = (): Promise<boolean> => control("reset", { seed: Number($<HTMLInputElement>("seed").value) || 0,
     scene: $<HTMLSelectElement>("scene-select").value || null });
   $("btn-reset").onclick = () => void resetTo();
   $<HTMLSelectElement>("scene-select").onchange = () => void resetTo();  // choosing a scene loads it
@@ -314,8 +322,11 @@ function wire(): void {
   $("btn-revert").onclick = () => void editor.open(editor.name);
   $("btn-breakpoints").onclick = () => {
     const list = (id: string): string[] => $<HTMLInputElement>(id).value.split(",").map((s) => s.trim()).filter(Boolean);
-    void control("breakpoints", { states: list("bp-states"), transitions: list("bp-transitions").map(Number),
-      scene_change: $<HTMLInputElement>("bp-scene").checked });
+    const transitions = list("bp-transitions").map((t) => t.replace(/^t/i, ""));
+    const bad = transitions.filter((t) => !/^\d+$/.test(t));
+    if (bad.length) { say(`breakpoints: ${bad.join(", ")} is not a transition number (t5 or 5)`, true); return; }
+    void control("breakpoints", { states: list("bp-states"), transitions: transitions.map(Number),
+      scene_change: $<HTMLInputElement>("bp-scene").checked }).then((ok) => { if (ok) say("breakpoints set"); });
   };
   document.querySelectorAll<HTMLButtonElement>("[data-manual]").forEach((b) => {
     b.onclick = async () => {

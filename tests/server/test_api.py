@@ -133,3 +133,13 @@ def test_an_applied_strategy_survives_a_reset_before_the_next_look(client: TestC
     client.post("/api/strategies/apply", json={"text": back, "name": "strategy-1"}, headers=H)
     client.post("/api/session/reset", json={}, headers=H)
     assert client.get("/api/session").json()["strategy"] == "strategy-1"
+
+
+def test_breakpoints_on_unknown_states_or_transitions_are_refused(client: TestClient) -> None:
+    r = client.post("/api/session/breakpoints", json={"transitions": [9999]}, headers=H)
+    assert r.status_code == 400 and "no transition t9999" in r.json()["detail"]
+    r = client.post("/api/session/breakpoints", json={"states": ["NOWHERE"]}, headers=H)
+    assert r.status_code == 400 and "NOWHERE" in r.json()["detail"]
+    ok = client.post("/api/session/breakpoints", json={"transitions": [1], "states": ["EMPTY"]}, headers=H)
+    assert ok.status_code == 200
+    client.post("/api/session/breakpoints", json={}, headers=H)

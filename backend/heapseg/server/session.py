@@ -588,9 +588,17 @@ class Session:
         return result
 
     def set_breakpoints(self, states: list[str], transitions: list[int], scene_change: bool) -> None:
-        unknown = [s for s in states if s not in self.ep.engine.strategy.states]
+        strategy = self.ep.engine.strategy
+        unknown = [s for s in states if s not in strategy.states]
         if unknown:
             raise SessionError(f"unknown states {unknown}")
+        indices = {t.index for t in strategy.transitions}
+        missing = sorted(t for t in transitions if t not in indices)
+        if missing:
+            raise SessionError(
+                f"no transition {', '.join(f't{t}' for t in missing)} in {strategy.name} "
+                f"(t0..t{max(indices, default=0)})"
+            )
         self.breakpoints = Breakpoints(set(states), set(transitions), scene_change)
         self._publish_frame()
 
