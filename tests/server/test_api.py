@@ -16,7 +16,10 @@ def test_status_and_docs(client: TestClient) -> None:
     s = client.get("/api/session").json()
     assert s["scene"] == "overlapped" and s["strategy"] == "strategy-1"
     assert client.get("/openapi.json").json()["paths"]["/api/session/step"]
-    assert client.get("/docs").status_code == 200
+    docs = client.get("/docs")
+    assert docs.status_code == 200 and "cdn." not in docs.text  # works offline: Swagger is served here
+    js = [w.split('"')[1] for w in docs.text.split("src=")[1:] if w.startswith('"')]
+    assert js and all(client.get(u).status_code == 200 for u in js)
 
 
 def test_run_to_empty_then_scrub_back_and_fork(client: TestClient) -> None:

@@ -10,6 +10,7 @@ from typing import Any
 
 from fastapi import Depends, FastAPI, HTTPException, Request, Response
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse
+from fastapi_offline import FastAPIOffline
 from pydantic import BaseModel
 
 from heapseg import __version__
@@ -96,7 +97,9 @@ def create_app(settings: Settings) -> FastAPI:
         if viser_server is not None:
             viser_server.stop()
 
-    app = FastAPI(
+    # The API docs (/docs) with Swagger's files served from here, not from a CDN: the workbench must work
+    # on a machine without internet access.
+    app = FastAPIOffline(
         title="Heapseg workbench",
         version=__version__,
         lifespan=lifespan,
