@@ -66,6 +66,9 @@ EMBED_STYLE = (
     "<style>/* heapseg: the workbench shows status itself; viser's toasts (e.g. 'Software WebGL"
     " rendering detected') would cover the embedded 3D view */"
     " .mantine-Notifications-root { display: none !important; }"
+    " /* and viser's own control panel (connection, scene tree): the workbench has the controls, and in a"
+    " narrow iframe viser opens it as a sheet over half the view */"
+    " .mantine-Paper-root { display: none !important; }"
     "</style>"
 )
 
