@@ -55,7 +55,8 @@ export class StrategyEditor {
       const warn = report.checks.filter((c) => c.warning && !c.ok).length;
       this.say(`valid: ${report.checks.length} checks hold${warn ? `, ${warn} warnings` : ""}`, "ok");
     } else {
-      this.say(report.errors.map((e) => (e.line ? `line ${e.line}: ` : "") + `${e.where} — ${e.message}`).join("\n"), "error");
+      this.say(report.errors.map((e) => (e.line && !e.where.startsWith("line ") ? `line ${e.line}: ` : "") +
+        `${e.where} — ${e.message}`).join("\n"), "error");
     }
     if (report.params) this.fillForm(report.params);
   }
