@@ -3,9 +3,12 @@ import { basicSetup, EditorView } from "codemirror";
 import { yaml } from "@codemirror/lang-yaml";
 import { lintGutter, setDiagnostics, type Diagnostic } from "@codemirror/lint";
 import { api, ApiError } from "./api";
+import { esc } from "./automaton";
 
 interface ErrorItem { line: number | null; where: string; message: string }
-interface Report { ok: boolean; loaded: boolean; errors: ErrorItem[]; checks: { name: string; ok: boolean; warning: boolean; summary: string }[]; params?: Record<string, unknown> }
+interface Report { ok: boolean; loaded: boolean; errors: ErrorItem[]; checks: { name: string; ok: boolean; warning: boolean; summary: string }[]; params?: Record<string, unknown>;
+  /** What each known parameter means, unit first ("N, wrist force above which ..."). */
+  param_help?: Record<string, string> }
 
 export class StrategyEditor {
   view: EditorView;
@@ -58,13 +61,13 @@ export class StrategyEditor {
       this.say(report.errors.map((e) => (e.line && !e.where.startsWith("line ") ? `line ${e.line}: ` : "") +
         `${e.where} — ${e.message}`).join("\n"), "error");
     }
-    if (report.params) this.fillForm(report.params);
+    if (report.params) this.fillForm(report.params, report.param_help ?? {});
   }
 
   async validate(verbose = true): Promise<Report> {
     const report = await api<Report>("POST", "/api/strategies/validate", { text: this.text, name: this.name });
     if (verbose || !report.ok) this.show(report);
-    else if (report.params) this.fillForm(report.params);
+    else if (report.params) this.fillForm(report.params, report.param_help ?? {});
     return report;
   }
 
@@ -96,9 +99,11 @@ export class StrategyEditor {
     this.say(`saved strategies/${name}.yaml`, "ok");
   }
 
-  private fillForm(params: Record<string, unknown>): void {
+  private fillForm(params: Record<string, unknown>, help: Record<string, string>): void {
     const rows = Object.entries(params).filter(([, v]) => typeof v === "number");
-    this.form.innerHTML = rows.map(([k, v]) => `<label for="p-${k}">${k}</label><input id="p-${k}" name="${k}" type="number" step="any" value="${v}" />`).join("");
+    const unit = (k: string): string => { const h = help[k] ?? ""; const u = h.split(",")[0]!; return h.includes(",") && u.length <= 4 ? ` (${u})` : ""; };
+    this.form.innerHTML = rows.map(([k, v]) => `<label for="p-${k}" title="${esc(help[k] ?? "a parameter of this file's guards")}">${k}${unit(k)}</label>` +
+      `<input id="p-${k}" name="${k}" type="number" step="any" value="${v}" />`).join("");
     this.form.querySelectorAll("input").forEach((input) => {
       input.addEventListener("change", () => this.setParam(input.name, input.value));
     });

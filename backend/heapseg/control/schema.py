@@ -15,6 +15,7 @@ from heapseg.control.rules import RULES
 from heapseg.control.vocabulary import (
     ACTIONS,
     COUNTERS,
+    KNOWN_PARAMS,
     KINDS,
     PUSH_DIRECTIONS,
     REGION_FUNCTIONS,
@@ -53,6 +54,13 @@ def _guard_vocabulary() -> str:
         "and, or, not, parentheses."
     )
     return "\n".join(lines)
+
+
+def _param_schema(name: str, doc: str) -> dict[str, Any]:
+    """The runner's parameters: budgets are counts (0 or more), the physical ones are positive."""
+    if name.startswith("max_"):
+        return {"type": "integer", "minimum": 0, "description": doc}
+    return {"type": "number", "exclusiveMinimum": 0, "description": doc}
 
 
 def _rule_schema(name: str) -> dict[str, Any]:
@@ -153,6 +161,7 @@ def strategy_schema() -> dict[str, Any]:
             "params": {
                 "type": "object",
                 "propertyNames": {"pattern": "^[a-z][a-z0-9_]*$"},
+                "properties": {name: _param_schema(name, doc) for name, doc in KNOWN_PARAMS.items()},
                 "additionalProperties": {"type": ["number", "string", "boolean"]},
             },
             "rules": {

@@ -10,6 +10,7 @@ from typing import Any
 
 from heapseg.control import parse_strategy, verify
 from heapseg.control.model import Strategy
+from heapseg.control.vocabulary import KNOWN_PARAMS
 from heapseg.errors import HeapsegError, StrategyError
 
 NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
@@ -88,4 +89,5 @@ def validate(text: str, path: str) -> tuple[Strategy | None, dict[str, Any]]:
         "checks": checks,
         "name": strategy.name,
         "params": {k: v for k, v in strategy.params.items()},
+        "param_help": {k: KNOWN_PARAMS[k] for k in strategy.params if k in KNOWN_PARAMS},
     }
