@@ -1,4 +1,10 @@
-// Sensor readings as small live charts (one canvas per sensor, the last 120 values).
+// Sensor readings as small live charts (one canvas per sensor, the last 120 readings: one per step, or per
+// primitive while an action is held), each with its unit and the range it spans.
+const UNITS: Record<string, string> = {
+  wrist_force: "N", wrist_torque: "N m", jaw_force_left: "N", jaw_force_right: "N", opening: "m",
+  vacuum: "kPa", weight: "N",
+};
+
 export class Charts {
   private series = new Map<string, number[]>();
   private canvases = new Map<string, HTMLCanvasElement>();
@@ -34,10 +40,12 @@ export class Charts {
       this.canvases.set(name, c);
     }
     const label = c.parentElement!.querySelector(".name")!;
-    label.textContent = `${name}: ${s[s.length - 1]!.toPrecision(4)}`;
+    const lo = Math.min(...s), hi = Math.max(...s), span = hi - lo || 1;
+    const unit = UNITS[name] ? ` ${UNITS[name]}` : "";
+    const fmt = (v: number): string => (Math.abs(v) < 5e-4 ? "0" : Number(v.toPrecision(3)).toString());
+    label.textContent = `${name}: ${fmt(s[s.length - 1]!)}${unit}  (last ${s.length}: ${fmt(lo)} … ${fmt(hi)})`;
     const g = c.getContext("2d")!;
     g.clearRect(0, 0, c.width, c.height);
-    const lo = Math.min(...s), hi = Math.max(...s), span = hi - lo || 1;
     g.strokeStyle = "#3b6fd6";
     g.lineWidth = 1.5;
     g.beginPath();

@@ -9,6 +9,7 @@ export class DigraphView {
   private key = "";
 
   constructor(el: HTMLElement, onPick: (region: number, object: number) => void) {
+    new ResizeObserver(() => { this.cy.resize(); if (this.cy.nodes().length) this.cy.fit(undefined, 24); }).observe(el);
     this.cy = cytoscape({
       container: el,
       userPanningEnabled: true,

@@ -93,6 +93,7 @@ function onFrame(f: Frame): void {
   ss.textContent = f.scene_state === "none" ? "–" : f.scene_state;
   ss.className = `big-state ${f.scene_state}`;
   $("automaton-state").textContent = `${f.automaton_state}${f.done ? ` — ${f.end_reason}` : ""}`;
+  $("automaton-state").title = $("automaton-state").textContent ?? "";
   automaton.update(f);
   // The digraph (cytoscape, ~25 ms for 30 regions in software) follows in the next animation frame, so
   // the automaton's highlight and the step are painted first; a newer frame by then supersedes it.

@@ -103,10 +103,10 @@ export class RangeView {
         const l = labels[i]!;
         const edge = (u + 1 < w && labels[i + 1] !== l) || (v + 1 < h && labels[i + w] !== l);
         if (edge) { px[o] = px[o + 1] = px[o + 2] = 0; continue; }
+        // The selected region is striped white: any tint would match some colour of the map.
+        if (this.selected && l === this.selected && (u + v) % 6 < 2) { px[o] = px[o + 1] = px[o + 2] = 255; continue; }
         const k = Math.min(LUT_N - 1, Math.max(0, Math.round(((hi - d) / span) * (LUT_N - 1)))) * 3;
-        let r = LUT[k]!, g = LUT[k + 1]!, b = LUT[k + 2]!;
-        if (this.selected && l === this.selected) { r = (r + 255 * 2) / 3; g = (g + 214 * 2) / 3; b = b / 3; }
-        px[o] = r; px[o + 1] = g; px[o + 2] = b;
+        px[o] = LUT[k]!; px[o + 1] = LUT[k + 1]!; px[o + 2] = LUT[k + 2]!;
       }
     }
     this.ctx.putImageData(img, 0, 0);
@@ -130,7 +130,9 @@ export class RangeView {
     this.tip.hidden = false;
     this.tip.textContent = `(${p.u}, ${p.v}) depth ${d ? (d / 10).toFixed(1) + " mm" : "no return"} · region ${r || "–"}`;
     const host = this.canvas.parentElement!.getBoundingClientRect();
-    this.tip.style.left = `${e.clientX - host.left + 12}px`;
-    this.tip.style.top = `${e.clientY - host.top + 12}px`;
+    const x = e.clientX - host.left, y = e.clientY - host.top;
+    const right = x + 12 + this.tip.offsetWidth > host.width;  // keep the tip inside the panel
+    this.tip.style.left = `${right ? x - 12 - this.tip.offsetWidth : x + 12}px`;
+    this.tip.style.top = `${y + 12}px`;
   }
 }
