@@ -121,6 +121,16 @@ def test_save_scene_replays(client: TestClient, folders) -> None:  # type: ignor
     scene = load_scene(str(folders[0] / "saved-heap.yaml"))
     assert len(scene.objects) == 4 and all(len(o.position) == 3 for o in scene.objects)
     assert not scene.settle and "rpy" in r["text"]
+    mode = (folders[0] / "saved-heap.yaml").stat().st_mode & 0o777
+    assert mode == 0o666 & ~_umask(), oct(mode)  # the mode of any new file, not mkstemp's 0600
+
+
+def _umask() -> int:
+    import os
+
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def test_an_applied_strategy_survives_a_reset_before_the_next_look(client: TestClient) -> None:
