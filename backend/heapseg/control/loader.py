@@ -78,7 +78,7 @@ class _Marks:
         return StrategyError(self.path, self.where(at), message)
 
 
-def _names(source: Any) -> list[str]:
+def _named_states(source: Any) -> list[str]:
     """State names a transition's `from` lists explicitly (selectors such as "@any" name none)."""
     items = source if isinstance(source, list) else [source]
     return [x for x in items if isinstance(x, str) and not x.startswith("@")]
@@ -211,7 +211,7 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
             raise marks.error(
                 ["initial"], f"the initial state must have kind 'start', {initial} is pathological"
             )
-        named = {n for t in data["transitions"] for n in _names(t.get("from"))}
+        named = {n for t in data["transitions"] for n in _named_states(t.get("from"))}
         if initial not in named:  # most likely a typo: the run would have nowhere to go from it
             near = difflib.get_close_matches(initial, sorted(named | set(states)), n=1)
             hint = f" (did you mean {near[0]}?)" if near else ""

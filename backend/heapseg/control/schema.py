@@ -15,8 +15,8 @@ from heapseg.control.rules import RULES
 from heapseg.control.vocabulary import (
     ACTIONS,
     COUNTERS,
-    KNOWN_PARAMS,
     KINDS,
+    KNOWN_PARAMS,
     PUSH_DIRECTIONS,
     REGION_FUNCTIONS,
     SCALAR_INPUTS,
