@@ -148,6 +148,15 @@ def test_classify_a_surface_larger_than_any_parcel_face_is_flat_only_in_a_heap()
     assert classify(0.0, 0.1, 0.05, p, 0.14, in_heap=True) is Shape.BOX
 
 
+def test_classify_a_surface_lower_than_any_parcel_is_flat_only_in_a_heap() -> None:
+    """A plate fragment deep in the heap steps 3 cm down past its raised edge, but stands only 2 cm high."""
+    p = LookParams()
+    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=True, top=0.02) is Shape.FLAT
+    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=False, top=0.02) is Shape.BOX  # alone: as seen
+    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=True, top=0.035) is Shape.BOX
+    assert classify(60.0, 0.03, 0.03, p, 0.05, in_heap=True, top=0.02) is Shape.TUBE
+
+
 def test_a_plate_too_large_for_a_parcel_standing_high_on_the_heap_is_flat() -> None:
     """It stands 2.4 cm above the box peeking out from under it, but no parcel face is 22 x 15 cm."""
     objs = [

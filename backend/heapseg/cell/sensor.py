@@ -7,8 +7,10 @@ from __future__ import annotations
 
 import threading
 from concurrent.futures import ThreadPoolExecutor
+from functools import lru_cache
 from typing import Any
 
+import cv2
 import mujoco
 import numpy as np
 from numpy.typing import NDArray
@@ -18,6 +20,67 @@ from heapseg.cell.model import CAMERA, GROUP_OBJECT, GROUP_TRAY
 from heapseg.perception.image import CameraModel, RangeImage, Workspace
 
 MAX_RANGE = 3.0
+
+
+def _sensor_option() -> mujoco.MjvOption:
+    """Scene option showing only what the range sensor sees: the tray and the objects."""
+    option = mujoco.MjvOption()
+    option.geomgroup[:] = 0
+    option.geomgroup[GROUP_TRAY] = option.geomgroup[GROUP_OBJECT] = 1
+    return option
+
+
+class _DepthRenderer:
+    """Depth along the optical axis by OpenGL, straight into float32.
+
+    `mujoco.Renderer` does the same (flat ID colours: no lighting, several times cheaper on a software
+    rasteriser) but converts the depth buffer in float64 and flips it in separate copies; here the reversed-Z
+    buffer is read into a kept array and linearised, flipped and cut at `MAX_RANGE` in one float32 pass
+    (errors under a micrometre at a metre, a thousandth of the range noise).
+    """
+
+    def __init__(self, m: mujoco.MjModel, width: int, height: int) -> None:
+        if width > m.vis.global_.offwidth or height > m.vis.global_.offheight:
+            raise ValueError(f"{width}x{height} exceeds the model's offscreen framebuffer")
+        self.m = m
+        self._gl = mujoco.GLContext(width, height)
+        self._gl.make_current()
+        self._context = mujoco.MjrContext(m, mujoco.mjtFontScale.mjFONTSCALE_150.value)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._context)
+        self._context.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
+        self._scene = mujoco.MjvScene(m, maxgeom=10000)
+        self._scene.flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = True
+        self._scene.flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = True
+        self._option = _sensor_option()
+        self._camera = mujoco.MjvCamera()
+        self._camera.type = mujoco.mjtCamera.mjCAMERA_FIXED
+        self._camera.fixedcamid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, CAMERA)
+        self._rect = mujoco.MjrRect(0, 0, width, height)
+        self._buffer = np.empty((height, width), np.float32)
+        # Reversed Z (glFrustum in float32, as OpenGL has it): depth = d / (buffer + c).
+        near = np.float32(m.vis.map.znear * m.stat.extent)
+        far = np.float32(m.vis.map.zfar * m.stat.extent)
+        self._c = np.float32(0.5) * (far + near) / (far - near) - np.float32(0.5)
+        self._d = far * near / (far - near)
+        self._far_buffer = self._d / np.float32(MAX_RANGE) - self._c
+        """Buffer values at or under this are `MAX_RANGE` or farther."""
+
+    def render(self, d: mujoco.MjData) -> NDArray[np.float32]:
+        mujoco.mjv_updateScene(
+            self.m, d, self._option, None, self._camera, mujoco.mjtCatBit.mjCAT_ALL.value, self._scene
+        )
+        self._gl.make_current()
+        mujoco.mjr_render(self._rect, self._scene, self._context)
+        mujoco.mjr_readPixels(None, self._buffer, self._rect, self._context)
+        raw = self._buffer[::-1]  # OpenGL's rows run bottom-up
+        depth = np.zeros(raw.shape, np.float32)
+        np.divide(self._d, raw + self._c, out=depth, where=raw > self._far_buffer)
+        return depth
+
+    def close(self) -> None:
+        self._gl.make_current()
+        self._context.free()
+        self._gl.free()
 
 
 class RangeSensor:
@@ -34,7 +97,7 @@ class RangeSensor:
         self._axis_cos = self._directions @ self.camera.optical_axis()
         self._groups = np.zeros(6, dtype=np.uint8)
         self._groups[GROUP_TRAY] = self._groups[GROUP_OBJECT] = 1
-        self._renderer: Any = None
+        self._depth: _DepthRenderer | None = None
         self._seg_renderer: Any = None
         self._pool: ThreadPoolExecutor | None = None
         self._lock = threading.Lock()
@@ -44,12 +107,7 @@ class RangeSensor:
         if wanted == "raycast":
             return "raycast"
         try:
-            renderer = mujoco.Renderer(self.m, self.config.height_px, self.config.width)
-            renderer.enable_depth_rendering()
-            self._scene_option = mujoco.MjvOption()
-            self._scene_option.geomgroup[:] = 0
-            self._scene_option.geomgroup[GROUP_TRAY] = self._scene_option.geomgroup[GROUP_OBJECT] = 1
-            self._renderer = renderer
+            self._depth = _DepthRenderer(self.m, self.config.width, self.config.height_px)
             return "render"
         except Exception:
             if wanted == "render":
@@ -57,10 +115,10 @@ class RangeSensor:
             return "raycast"
 
     def close(self) -> None:
-        for r in (self._renderer, self._seg_renderer):
+        for r in (self._depth, self._seg_renderer):
             if r is not None:
                 r.close()
-        self._renderer = self._seg_renderer = None
+        self._depth = self._seg_renderer = None
         if self._pool is not None:
             self._pool.shutdown()
             self._pool = None
@@ -68,11 +126,8 @@ class RangeSensor:
     def clean(self, d: mujoco.MjData) -> NDArray[np.float32]:
         """Noise-free depth along the optical axis, (height, width); 0 where nothing is in range."""
         with self._lock:
-            if self.backend == "render":
-                self._renderer.update_scene(d, camera=CAMERA, scene_option=self._scene_option)
-                depth = np.asarray(self._renderer.render(), dtype=np.float32)
-                depth[depth >= MAX_RANGE] = 0.0
-                return depth
+            if self._depth is not None:
+                return self._depth.render(d)
             dist, _ = self._cast(d)
             depth = np.where(dist >= 0, dist * self._axis_cos, 0.0).astype(np.float32)
             return depth.reshape(self.config.height_px, self.config.width)
@@ -84,7 +139,7 @@ class RangeSensor:
                 if self._seg_renderer is None:
                     self._seg_renderer = mujoco.Renderer(self.m, self.config.height_px, self.config.width)
                     self._seg_renderer.enable_segmentation_rendering()
-                self._seg_renderer.update_scene(d, camera=CAMERA, scene_option=self._scene_option)
+                self._seg_renderer.update_scene(d, camera=CAMERA, scene_option=_sensor_option())
                 seg = np.asarray(self._seg_renderer.render())
                 ids, types = seg[..., 0], seg[..., 1]
                 is_geom = (types == int(mujoco.mjtObj.mjOBJ_GEOM)) & (ids >= 0)
@@ -125,10 +180,29 @@ class RangeSensor:
 
 def _smaller_step(z: NDArray[np.float32], axis: int) -> NDArray[np.float32]:
     """Per pixel, the forward or the backward depth difference along `axis`, whichever is smaller: it does not
-    straddle an occluding edge, so the pixels beside an edge keep the slope of their own surface."""
-    fwd = np.diff(z, axis=axis, append=np.take(z, [-1], axis=axis))
-    bwd = np.diff(z, axis=axis, prepend=np.take(z, [0], axis=axis))
-    return np.where(np.abs(fwd) < np.abs(bwd), fwd, bwd)
+    straddle an occluding edge, so the pixels beside an edge keep the slope of their own surface.
+
+    Both are the one difference array, shifted; on the image border one of them is 0, so the result is too.
+    Which one is smaller is as random as the noise, and OpenCV's masked copy is many times faster than
+    numpy's `where` on such a mask (no branch per pixel).
+    """
+    step = np.diff(z, axis=axis)
+    size = np.abs(step)
+    inner = np.s_[:, 1:-1] if axis == 1 else np.s_[1:-1]
+    fwd, bwd = (step[:, 1:], step[:, :-1]) if axis == 1 else (step[1:], step[:-1])
+    smaller = (size[:, 1:] < size[:, :-1]) if axis == 1 else (size[1:] < size[:-1])
+    out = np.zeros(z.shape, np.float32)
+    out[inner] = cv2.copyTo(fwd, smaller.view(np.uint8), bwd.copy())
+    return out
+
+
+@lru_cache(maxsize=8)
+def _ray_slopes(camera: CameraModel) -> tuple[NDArray[np.float32], NDArray[np.float32], NDArray[np.float32]]:
+    """Per pixel the ray (u, v, 1) in the camera frame: u (1, width), v (height, 1) and 1 / |(u, v, 1)|."""
+    u = (np.arange(camera.width, dtype=np.float32) - np.float32(camera.cx)) / np.float32(camera.fx)
+    v = (np.arange(camera.height, dtype=np.float32) - np.float32(camera.cy)) / np.float32(camera.fy)
+    inv_norm = 1.0 / np.sqrt(u[None, :] ** 2 + v[:, None] ** 2 + 1.0)
+    return u[None, :], v[:, None], inv_norm.astype(np.float32)
 
 
 def incidence_cos(depth: NDArray[np.float32], camera: CameraModel) -> NDArray[np.float32]:
@@ -136,27 +210,38 @@ def incidence_cos(depth: NDArray[np.float32], camera: CameraModel) -> NDArray[np
 
     In the camera frame a surface z(u, v) has the normal (-dz/dx, -dz/dy, 1), with dz/dx = (dz/du) fx / z.
     """
-    z = depth
+    u, v, inv_norm_r = _ray_slopes(camera)
     with np.errstate(invalid="ignore", divide="ignore"):
-        gx = _smaller_step(z, 1) * np.float32(camera.fx) / z
-        gy = _smaller_step(z, 0) * np.float32(camera.fy) / z
-        u = (np.arange(camera.width, dtype=np.float32) - np.float32(camera.cx)) / np.float32(camera.fx)
-        v = (np.arange(camera.height, dtype=np.float32) - np.float32(camera.cy)) / np.float32(camera.fy)
-        dot = -gx * u[None, :] - gy * v[:, None] + 1.0
-        norm_n = np.sqrt(gx * gx + gy * gy + 1.0)
-        norm_r = np.sqrt(u[None, :] ** 2 + v[:, None] ** 2 + 1.0)
-        cos = np.abs(dot) / (norm_n * norm_r)
-    return np.where(z > 0, cos, np.float32(1.0)).astype(np.float32)
+        inv_z = np.float32(1.0) / depth
+        gx = _smaller_step(depth, 1) * inv_z
+        gx *= np.float32(camera.fx)
+        gy = _smaller_step(depth, 0) * inv_z
+        gy *= np.float32(camera.fy)
+        dot = np.float32(1.0) - gx * u - gy * v
+        gx *= gx
+        gy *= gy
+        gx += gy
+        gx += np.float32(1.0)
+        cos = np.asarray(np.abs(dot) * inv_norm_r / np.sqrt(gx), np.float32)
+    cos[~(depth > 0)] = 1.0
+    return cos
 
 
 def add_noise(
     depth: NDArray[np.float32], camera: CameraModel, s: SensorConfig, rng: np.random.Generator
 ) -> NDArray[np.float32]:
     """Gaussian range noise, dropouts that become certain towards grazing incidence, and random dropouts."""
-    valid = depth > 0
-    cos_start = np.cos(np.radians(s.dropout_start_deg))
-    cos_full = np.cos(np.radians(s.dropout_full_deg))
-    ramp = np.clip((cos_start - incidence_cos(depth, camera)) / (cos_start - cos_full), 0.0, 1.0)
-    dropped = rng.random(depth.shape, dtype=np.float32) < ramp + np.float32(s.dropout_random)
-    noisy = depth + rng.standard_normal(depth.shape, dtype=np.float32) * np.float32(s.noise_sigma)
-    return np.where(valid & ~dropped, noisy, np.float32(0.0)).astype(np.float32)
+    cos_start = np.float32(np.cos(np.radians(s.dropout_start_deg)))
+    cos_full = np.float32(np.cos(np.radians(s.dropout_full_deg)))
+    # dropped = uniform < ramp + p, ramp = clip((cos_start - cos) / (cos_start - cos_full), 0, 1)
+    ramp = cos_start - incidence_cos(depth, camera)
+    ramp *= np.float32(1.0) / (cos_start - cos_full)
+    np.clip(ramp, 0.0, 1.0, out=ramp)
+    ramp += np.float32(s.dropout_random)
+    keep = rng.random(depth.shape, dtype=np.float32) >= ramp
+    keep &= depth > 0
+    noisy = rng.standard_normal(depth.shape, dtype=np.float32)
+    noisy *= np.float32(s.noise_sigma)
+    noisy += depth
+    # Dropouts by OpenCV's masked copy (numpy's masked assignment branches per pixel).
+    return np.asarray(cv2.copyTo(noisy, keep.view(np.uint8), np.zeros_like(depth)), np.float32)

@@ -110,14 +110,14 @@ class BorderEvidence:
         fw = (up >= min_points) & (up / n >= min_fraction)
         bw = (down >= min_points) & (down / n >= min_fraction)
         return Steps(
-            np.r_[self.a[fw], self.b[bw]],
-            np.r_[self.b[fw], self.a[bw]],
-            np.r_[self.count[fw], self.count[bw]],
-            np.r_[frac_up[fw], frac_down[bw]],
-            np.r_[self.up_median[fw], self.down_median[bw]],
-            np.r_[self.up_mean[fw], self.down_mean[bw]],
-            np.r_[self.up_thin[fw], self.down_thin[bw]],
-            np.r_[self.up_thin_median[fw], self.down_thin_median[bw]],
+            np.concatenate((self.a[fw], self.b[bw])),
+            np.concatenate((self.b[fw], self.a[bw])),
+            np.concatenate((self.count[fw], self.count[bw])),
+            np.concatenate((frac_up[fw], frac_down[bw])),
+            np.concatenate((self.up_median[fw], self.down_median[bw])),
+            np.concatenate((self.up_mean[fw], self.down_mean[bw])),
+            np.concatenate((self.up_thin[fw], self.down_thin[bw])),
+            np.concatenate((self.up_thin_median[fw], self.down_thin_median[bw])),
         )
 
     def flush(self, min_points: int, max_fraction: float) -> tuple[I64, I64]:
@@ -160,8 +160,8 @@ def voronoi(surface: Surface, seg: Segmentation) -> Voronoi:
     seed = seg.labels.copy()
     seed[surface.tray] = tray
     seed[~surface.inside] = outside
-    src = (seed == 0).astype(np.uint8)
-    flat_seed = np.flatnonzero(src.ravel() == 0)
+    src = (seed == 0).view(np.uint8)
+    flat_seed = np.flatnonzero(seed)
     if len(flat_seed) == 0 or not src.any():
         number = np.arange(1, seed.size + 1, dtype=np.int32)
         pixel = np.arange(-1, seed.size, dtype=np.int64)
@@ -170,18 +170,21 @@ def voronoi(surface: Surface, seg: Segmentation) -> Voronoi:
     # DIST_LABEL_PIXEL numbers the seed pixels 1..k in raster order: look-up tables with an unused entry 0
     # map those numbers straight to pixels and labels (np.take, much faster than fancy indexing).
     flat_lab = lab.ravel()
-    grown = np.take(np.r_[0, seed.ravel()[flat_seed]].astype(seed.dtype), flat_lab).reshape(seed.shape)
-    return Voronoi(seed, flat_lab, np.r_[0, flat_seed], grown, dist, tray, outside)
+    pixel = np.concatenate(([0], flat_seed))
+    grown = np.take(np.take(seed.ravel(), pixel).astype(seed.dtype), flat_lab).reshape(seed.shape)
+    return Voronoi(seed, flat_lab, pixel, grown, dist, tray, outside)
 
 
 def _extrapolate(surface: Surface, seeds: I64, tx: F64, ty: F64, limit: float) -> F64:
     """Height of each seed's tangent plane at (tx, ty), followed at most `limit` metres."""
-    x, y, z = (c.ravel()[seeds].astype(np.float64) for c in (surface.x, surface.y, surface.z))
-    gx, gy = surface.grad_x.ravel(), surface.grad_y.ravel()
+    x, y, z, gx, gy = (
+        np.take(c.ravel(), seeds).astype(np.float64)
+        for c in (surface.x, surface.y, surface.z, surface.grad_x, surface.grad_y)
+    )
     dx, dy = tx - x, ty - y
     length = np.hypot(dx, dy)
     k = np.where(length > limit, limit / np.maximum(length, 1e-12), 1.0)
-    return np.asarray(z + k * (gx[seeds] * dx + gy[seeds] * dy), dtype=np.float64)
+    return np.asarray(z + k * (gx * dx + gy * dy), dtype=np.float64)
 
 
 def border_evidence(surface: Surface, vor: Voronoi, params: LookParams) -> BorderEvidence:
@@ -189,22 +192,21 @@ def border_evidence(surface: Surface, vor: Voronoi, params: LookParams) -> Borde
     s = surface.scale
     g, d = vor.grown, vor.dist
     h, w = g.shape
-    p_list, q_list = [], []
+    p_list = []
     # Each pair test fills a full-size mask (the last column or row stays False), so np.flatnonzero gives
-    # flat indices directly, in the same raster order as np.nonzero and several times faster.
-    for gp, gq, dp, dq, view, off in (
-        (g[:, :-1], g[:, 1:], d[:, :-1], d[:, 1:], np.s_[:, :-1], 1),
-        (g[:-1], g[1:], d[:-1], d[1:], np.s_[:-1], w),
-    ):
+    # flat indices directly, in the same raster order as np.nonzero and several times faster. Only the few
+    # pixels where the grown label changes are tested further.
+    for gp, gq, view in ((g[:, :-1], g[:, 1:], np.s_[:, :-1]), (g[:-1], g[1:], np.s_[:-1])):
         hit = np.zeros((h, w), bool)
-        hit[view] = (
-            (gp != gq) & (gp != vor.outside) & (gq != vor.outside) & (dp + dq <= params.max_gap_px * s)
-        )
-        flat = np.flatnonzero(hit)
-        p_list.append(flat)
-        q_list.append(flat + off)
-    p, q = np.concatenate(p_list), np.concatenate(q_list)
-    lp, lq = g.ravel()[p].astype(np.int64), g.ravel()[q].astype(np.int64)
+        np.not_equal(gp, gq, out=hit[view])
+        p_list.append(np.flatnonzero(hit))
+    p = np.concatenate(p_list)
+    q = p + np.repeat(np.array([1, w]), [len(f) for f in p_list])
+    flat_g, flat_d = g.ravel(), d.ravel()
+    lp, lq = np.take(flat_g, p), np.take(flat_g, q)
+    near = (lp != vor.outside) & (lq != vor.outside)
+    near &= np.take(flat_d, p) + np.take(flat_d, q) <= params.max_gap_px * s
+    p, q, lp, lq = p[near], q[near], lp[near].astype(np.int64), lq[near].astype(np.int64)
     keep = ~((lp == vor.tray) & (lq == vor.tray))
     p, q, lp, lq = p[keep], q[keep], lp[keep], lq[keep]
     sp, sq = vor.nearest_at(p), vor.nearest_at(q)
@@ -237,10 +239,13 @@ def _aggregate(
         z = np.zeros(0)
         return BorderEvidence(e, e, e, e, e, z, z, z, z, e, e, e, e, e, z, z, tray)
     key = a * (tray + 2) + b
-    order = np.lexsort((step, key))
+    # np.lexsort((step, key)) in two stable passes, the second a radix sort of the small keys: faster.
+    by_step = np.argsort(step, kind="stable")
+    small = key.astype(np.uint16) if (tray + 2) ** 2 < 2**16 else key
+    order = by_step[np.argsort(small[by_step], kind="stable")]
     key, step, trough = key[order], step[order], trough[order]
-    starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
-    ends = np.r_[starts[1:], len(key)]
+    starts = np.flatnonzero(np.concatenate(([True], key[1:] != key[:-1])))
+    ends = np.append(starts[1:], len(key))
     group = np.repeat(np.arange(len(starts)), ends - starts)
     up = np.bincount(group, step > t, minlength=len(starts)).astype(np.int64)
     down = np.bincount(group, step < -t, minlength=len(starts)).astype(np.int64)
@@ -293,14 +298,12 @@ def reclaim(surface: Surface, seg: Segmentation, vor: Voronoi, params: LookParam
     """
     s = surface.scale
     g = vor.grown
-    cand = (
-        (vor.seed_label == 0)
-        & (g > 0)
-        & (g <= seg.count)
-        & surface.valid
-        & (vor.dist <= params.reclaim_px * s)
-    )
-    idx = np.flatnonzero(cand.ravel())
+    # The non-seed pixels (edges, walls, dropouts) are few: test them by flat index.
+    idx = np.flatnonzero(vor.seed_label == 0)
+    lab = np.take(g.ravel(), idx)
+    near = (lab > 0) & (lab <= seg.count) & np.take(surface.valid.ravel(), idx)
+    near &= np.take(vor.dist.ravel(), idx) <= params.reclaim_px * s
+    idx = idx[near]
     labels = seg.labels.copy()
     if len(idx) == 0:
         return labels

@@ -8,14 +8,10 @@ cycles, and the AMBIGUOUS state.
 
 from __future__ import annotations
 
-from dataclasses import fields
-
 import networkx as nx
 
 from heapseg.perception.borders import Steps
 from heapseg.perception.features import Region
-
-_FIELDS = fields(Region)
 
 
 def on_top_of(regions: tuple[Region, ...], steps: Steps, pixel_m: float = 0.0) -> nx.DiGraph:
@@ -26,19 +22,29 @@ def on_top_of(regions: tuple[Region, ...], steps: Steps, pixel_m: float = 0.0) -
     `mean_step`. Relations with the tray (or with dropped regions) are not edges.
     """
     graph = nx.DiGraph()
-    for r in regions:
-        graph.add_node(r.id, **{f.name: getattr(r, f.name) for f in _FIELDS}, region=r)
-    for u, v, border, frac, med, mean in zip(
-        steps.upper.tolist(),
-        steps.lower.tolist(),
-        steps.border.tolist(),
-        steps.fraction.tolist(),
-        steps.median_step.tolist(),
-        steps.mean_step.tolist(),
-        strict=True,
-    ):
-        if u in graph and v in graph:
-            graph.add_edge(
-                u, v, border=border, border_m=border * pixel_m, fraction=frac, step=med, mean_step=mean
-            )
+    # In bulk, and the fields straight from each (frozen, slot-less) dataclass's instance dict.
+    graph.add_nodes_from((r.id, {**vars(r), "region": r}) for r in regions)
+    graph.add_edges_from(
+        (
+            u,
+            v,
+            {
+                "border": border,
+                "border_m": border * pixel_m,
+                "fraction": frac,
+                "step": med,
+                "mean_step": mean,
+            },
+        )
+        for u, v, border, frac, med, mean in zip(
+            steps.upper.tolist(),
+            steps.lower.tolist(),
+            steps.border.tolist(),
+            steps.fraction.tolist(),
+            steps.median_step.tolist(),
+            steps.mean_step.tolist(),
+            strict=True,
+        )
+        if u in graph and v in graph
+    )
     return graph

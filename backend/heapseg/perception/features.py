@@ -17,7 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import StrEnum
 from functools import lru_cache
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import cv2
 import numpy as np
@@ -72,7 +72,22 @@ class _Fits(NamedTuple):
     curvature: NDArray[np.float64]  # (n,)
 
 
-_UPPER6 = np.triu_indices(6)
+_DESIGN_POWERS = ((2, 0), (1, 1), (0, 2), (1, 0), (0, 1), (0, 0))
+"""(i, j) of the quadric design's columns x^i y^j."""
+_MOMENT_ROW = {
+    **{(2, 0): 0, (1, 1): 1, (0, 2): 2, (1, 0): 3, (0, 1): 4, (3, 0): 5, (2, 1): 6, (1, 2): 7, (0, 3): 8},
+    **{(4, 0): 9, (3, 1): 10, (2, 2): 11, (1, 3): 12, (0, 4): 13, (0, 0): 14},
+}
+"""Row of the moment sum x^i y^j in `_fit_all`'s moments (the point count last)."""
+_ATA_ROWS = np.array(
+    [[_MOMENT_ROW[(a + c, b + d)] for c, d in _DESIGN_POWERS] for a, b in _DESIGN_POWERS], np.intp
+)
+_UPPER3 = np.triu_indices(3)
+
+
+def _starts(counts: NDArray[Any]) -> NDArray[Any]:
+    """Start of each group of `counts` members in a grouped array (np.r_ is several times slower)."""
+    return np.concatenate(([0], np.cumsum(counts[:-1])))
 
 
 def _fit_all(
@@ -84,18 +99,20 @@ def _fit_all(
 ) -> _Fits:
     """Plane normals near the centroid and quadric curvatures of all regions at once, with no Python loop.
 
-    `pts` are grouped by region (`counts` each, all > 0). The normal is the smallest-eigenvalue eigenvector of
-    the covariance of the points within sqrt(near_r2) of the centroid in plan (of all points where fewer than
-    6 are that close, e.g. a bent region whose centroid lies outside it). The curvature is that of the quadric
-    z = a x^2 + b xy + c y^2 + d x + e y + f fitted to every k-th point (at most about `max_points`): with
-    gradient p = (d, e) and Hessian K = [[2a, b], [b, 2c]] the principal curvatures are the eigenvalues of
-    I^-1 II, with I = 1 + p p^T and II = K / sqrt(1 + |p|^2) (the surface taken as a graph over the tray).
+    `pts` (3, m) are grouped by region (`counts` each, all > 0). The normal is the smallest-eigenvalue
+    eigenvector of the covariance of the points within sqrt(near_r2) of the centroid in plan (of all points
+    where fewer than 6 are that close, e.g. a bent region whose centroid lies outside it). The curvature is
+    that of the quadric z = a x^2 + b xy + c y^2 + d x + e y + f fitted to every k-th point (at most about
+    `max_points`): with gradient p = (d, e), g = 1 + |p|^2 and Hessian K = [[2a, b], [b, 2c]] (the surface
+    taken as a graph over the tray), the principal curvatures are H +- sqrt(H^2 - G) with the Gaussian
+    curvature G = det K / g^2 and the mean curvature H = (tr K - p^T K p / g) / (2 sqrt(g)).
+    Arrays are one row per coordinate or product, so every sum is a contiguous `reduceat`.
     """
     n = len(counts)
-    starts = np.r_[0, np.cumsum(counts)[:-1]]
+    starts = _starts(counts)
     rep = np.repeat(np.arange(n), counts)
-    q = pts - centroid[rep]
-    d2 = q[:, 0] ** 2 + q[:, 1] ** 2
+    q = pts - np.take(np.ascontiguousarray(centroid.T), rep, axis=1)  # (3, m); np.take beats fancy indexing
+    d2 = q[0] * q[0] + q[1] * q[1]
     near = d2 <= near_r2[rep]
     few = np.bincount(rep[near], minlength=n) < 6
     k = np.maximum(1, counts // max_points)
@@ -104,41 +121,58 @@ def _fit_all(
 
     # Every region keeps at least its first point in `fit`, hence in `near`: no group below is empty, so
     # np.add.reduceat over each group's contiguous run is its sum.
-    qn = q[near]
-    near_starts = np.r_[0, np.cumsum(np.bincount(rep[near], minlength=n))[:-1]]
-    w = np.diff(np.r_[near_starts, len(qn)]).astype(np.float64)
-    mean = np.add.reduceat(qn, near_starts, axis=0) / w[:, None]
-    second = np.add.reduceat((qn[:, :, None] * qn[:, None, :]).reshape(-1, 9), near_starts, axis=0)
-    cov = second.reshape(n, 3, 3) / w[:, None, None] - mean[:, :, None] * mean[:, None, :]
+    qn = np.compress(near, q, axis=1)
+    w = np.bincount(rep[near], minlength=n).astype(np.float64)
+    near_starts = _starts(w).astype(np.intp)
+    i3, j3 = _UPPER3
+    sums = (
+        np.add.reduceat(
+            np.concatenate([qn, np.take(qn, i3, axis=0) * np.take(qn, j3, axis=0)]), near_starts, axis=1
+        )
+        / w
+    )  # (9, n)
+    mean, second = sums[:3], sums[3:]
+    cov = np.empty((n, 3, 3))
+    cov[:, i3, j3] = (second - mean[i3] * mean[j3]).T
+    cov[:, j3, i3] = cov[:, i3, j3]
     _, vecs = np.linalg.eigh(cov)
     normal = vecs[:, :, 0]
     normal = normal * np.where(normal[:, 2:3] < 0, -1.0, 1.0)
 
     g = rep[fit]
-    fit_starts = np.r_[0, np.cumsum(np.bincount(g, minlength=n))[:-1]]
-    cnt = np.diff(np.r_[fit_starts, len(g)]).astype(np.float64)
+    cnt = np.bincount(g, minlength=n).astype(np.float64)
+    fit_starts = _starts(cnt).astype(np.intp)
     # Per-region scale (about the region's radius) keeps the 6x6 normal equations well conditioned.
     sc = np.sqrt(np.add.reduceat(d2[fit], fit_starts) / cnt) + 1e-9
-    x, y, z = (q[fit] / sc[g][:, None]).T
-    design = np.stack([x * x, x * y, y * y, x, y, np.ones_like(x)], axis=1)  # (m, 6)
-    # Only the 21 products of the upper triangle (the matrix is symmetric, and d_i d_j == d_j d_i exactly).
-    iu, ju = _UPPER6
-    upper = np.add.reduceat(design[:, iu] * design[:, ju], fit_starts, axis=0)
-    ata = np.empty((n, 6, 6))
-    ata[:, iu, ju] = upper
-    ata[:, ju, iu] = upper
-    atb = np.add.reduceat(design * z[:, None], fit_starts, axis=0)
+    x, y, z = np.compress(fit, q, axis=1) / np.take(sc, g)
+    # The normal equations of the design [x^2, xy, y^2, x, y, 1] hold only the 15 moments sum x^i y^j,
+    # i + j <= 4, and the right-hand side sum z [x^2, xy, y^2, x, y, 1]: 20 products, one `reduceat`.
+    prod = np.empty((20, len(x)))
+    x2, xy, y2 = (np.multiply(u, v, out=prod[i]) for i, (u, v) in enumerate(((x, x), (x, y), (y, y))))
+    prod[3], prod[4] = x, y
+    for i, (u, v) in enumerate(
+        ((x2, x), (x2, y), (x, y2), (y2, y), (x2, x2), (x2, xy), (x2, y2), (xy, y2), (y2, y2))
+    ):
+        np.multiply(u, v, out=prod[5 + i])
+    np.multiply(prod[:5], z, out=prod[14:19])
+    prod[19] = z
+    sums = np.add.reduceat(prod, fit_starts, axis=1)
+    moments = np.concatenate([sums[:14], cnt[None]])  # rows as in _MOMENT_ROW
+    ata = np.ascontiguousarray(moments[_ATA_ROWS].transpose(2, 0, 1))  # (n, 6, 6)
     ata += np.eye(6) * (1e-9 * np.trace(ata, axis1=1, axis2=2) + 1e-12)[:, None, None]
+    atb = sums[14:].T
     coef = np.linalg.solve(ata, atb[..., None])[..., 0]
     # Back to metres: z/sc = A (x/sc)^2 + ... gives a = A / sc, the gradient unchanged.
-    a, b, c = coef[:, 0] / sc, coef[:, 1] / sc, coef[:, 2] / sc
-    p = coef[:, 3:5]
-    first = np.eye(2) + p[:, :, None] * p[:, None, :]
-    hess = np.stack([np.stack([2 * a, b], -1), np.stack([b, 2 * c], -1)], axis=1)
-    second = hess / np.sqrt(1.0 + (p * p).sum(-1))[:, None, None]
-    kappa = np.linalg.eigvals(np.linalg.solve(first, second))
-    curvature = np.where(cnt >= 12, np.abs(kappa).max(axis=1), 0.0)
-    return _Fits(centroid, normal, np.real(curvature))
+    kxx, kxy, kyy = 2.0 * coef[:, 0] / sc, coef[:, 1] / sc, 2.0 * coef[:, 2] / sc
+    px, py = coef[:, 3], coef[:, 4]
+    gg = 1.0 + px * px + py * py
+    gauss = (kxx * kyy - kxy * kxy) / (gg * gg)
+    mean_c = (kxx + kyy - (px * px * kxx + 2.0 * px * py * kxy + py * py * kyy) / gg) / (2.0 * np.sqrt(gg))
+    disc = mean_c * mean_c - gauss
+    # max |H +- sqrt(disc)|; a (rounding) negative disc makes a complex pair of modulus sqrt(G).
+    kappa = np.where(disc >= 0.0, np.abs(mean_c) + np.sqrt(np.abs(disc)), np.sqrt(np.abs(gauss)))
+    curvature = np.where(cnt >= 12, kappa, 0.0)
+    return _Fits(centroid, normal, curvature)
 
 
 def _yaw(angle_deg: float, w: float, h: float) -> float:
@@ -155,6 +189,7 @@ def classify(
     params: LookParams,
     length: float = 0.0,
     in_heap: bool = False,
+    top: float = np.inf,
 ) -> Shape:
     """The paper's generic shape from C, L, W and H.
 
@@ -177,7 +212,9 @@ def classify(
             return Shape.TUBE
     if height < params.flat_max_height_m:
         return Shape.FLAT
-    if in_heap and (length > params.box_max_length_m or width > params.box_max_width_m):
+    if in_heap and (
+        length > params.box_max_length_m or width > params.box_max_width_m or top < params.box_min_top_m
+    ):
         return Shape.FLAT
     return Shape.BOX
 
@@ -198,31 +235,30 @@ def surface_groups(
     (rare) way to call two box tops a flat.
     """
     n = len(ids)
-    parent = np.arange(n)
+    parent = list(range(n))
     index = {rid: k for k, rid in enumerate(ids)}
 
     def find(k: int) -> int:
         while parent[k] != k:
             parent[k] = parent[parent[k]]
-            k = int(parent[k])
+            k = parent[k]
         return k
 
     under: dict[int, list[int]] = {}
     for up, low in zip(steps.upper.tolist(), steps.lower.tolist(), strict=True):
         if up in index and low in index:
             under.setdefault(up, []).append(index[low])
-    cos_max = np.cos(np.radians(params.coplanar_deg))
-    for lows in under.values():
-        for i, a in enumerate(lows):
-            for b in lows[i + 1 :]:
-                if find(a) == find(b) or float(normal[a] @ normal[b]) < cos_max:
-                    continue
-                d = centroid[b] - centroid[a]
-                if (
-                    abs(float(normal[a] @ d)) <= params.coplanar_m
-                    and abs(float(normal[b] @ d)) <= params.coplanar_m
-                ):
-                    parent[find(a)] = find(b)
+    pairs = [(a, b) for lows in under.values() for i, a in enumerate(lows) for b in lows[i + 1 :]]
+    if pairs:
+        a, b = np.array(pairs).T
+        na, nb, d = normal[a], normal[b], centroid[b] - centroid[a]
+        ok = (
+            ((na * nb).sum(axis=1) >= np.cos(np.radians(params.coplanar_deg)))
+            & (np.abs((na * d).sum(axis=1)) <= params.coplanar_m)
+            & (np.abs((nb * d).sum(axis=1)) <= params.coplanar_m)
+        )
+        for i, j in zip(a[ok].tolist(), b[ok].tolist(), strict=True):
+            parent[find(i)] = find(j)
     return np.array([find(k) for k in range(n)], dtype=np.intp)
 
 
@@ -261,13 +297,13 @@ def _lattice(labels: Labels, stride: NDArray[np.intp]) -> NDArray[np.bool_]:
     return out
 
 
-def _group(labels: Labels, mask: NDArray[np.bool_]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
-    """Flat indices of the `mask` pixels grouped by label (a stable radix sort), and the count per label."""
-    flat = labels.ravel()
+def _group(labels: Labels, mask: NDArray[np.bool_], count: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Flat indices of the `mask` pixels grouped by label 0..count (a stable radix sort), and the count per
+    label."""
     idx = np.flatnonzero(mask.ravel())
-    lab = flat[idx]
-    key = lab.astype(np.uint8 if labels.max() < 256 else np.uint16)
-    return idx[np.argsort(key, kind="stable")], np.bincount(lab, minlength=int(labels.max()) + 1)
+    lab = np.take(labels.ravel(), idx)
+    key = lab.astype(np.uint8 if count < 256 else np.uint16)
+    return np.take(idx, np.argsort(key, kind="stable")), np.bincount(lab, minlength=count + 1)
 
 
 def _support_heights(
@@ -365,12 +401,12 @@ def measure_regions(
     counts = sizes[ids]
     stride = np.zeros(count + 1, np.intp)
     stride[ids] = np.clip(np.floor(np.sqrt(counts / _CENTROID_POINTS)), 1, 3).astype(np.intp)
-    sub, sub_sizes = _group(labels, _lattice(labels, stride))
+    sub, sub_sizes = _group(labels, _lattice(labels, stride), count)
     sub_counts = sub_sizes[ids]
-    pts = np.stack([c.ravel()[sub] for c in (surface.x, surface.y, surface.z)], axis=1).astype(np.float64)
-    sub_starts = np.r_[0, np.cumsum(sub_counts)]
+    pts = np.array([np.take(c.ravel(), sub) for c in (surface.x, surface.y, surface.z)], np.float64)  # (3, m)
+    sub_starts = np.concatenate(([0], np.cumsum(sub_counts)))
     # A lattice of stride s shifts the mean by at most (s - 1) / 2 pixels (1 pixel, 2 mm, at s = 3).
-    centroid = np.add.reduceat(pts, sub_starts[:-1], axis=0) / sub_counts[:, None]
+    centroid = (np.add.reduceat(pts, sub_starts[:-1], axis=1) / sub_counts).T
     # Footprint of a pixel at the region's height: shrinks linearly towards the camera.
     pix = (
         np.maximum(surface.z_camera - centroid[:, 2], 0.0)
@@ -381,8 +417,8 @@ def measure_regions(
     s2 = stride[ids].astype(np.float64) ** 2
     near_r2 = params.normal_fit_points * s2 * pix**2 / np.pi
     fits = _fit_all(pts, sub_counts, centroid, near_r2, params.max_fit_points)
-    border, bsizes = _group(labels, _boundary(labels))
-    bstarts = np.r_[0, np.cumsum(bsizes)]
+    border, bsizes = _group(labels, _boundary(labels), count)
+    bstarts = np.concatenate(([0], np.cumsum(bsizes)))
     w = labels.shape[1]
     br, bc = np.divmod(border, w)
     bx, by = surface.x.ravel()[border], surface.y.ravel()[border]
@@ -394,7 +430,7 @@ def measure_regions(
     mean_c = np.add.reduceat(sub_c, sub_starts[:-1]) / sub_counts
     # The 95th percentile of height per region (a partial sort of each region's lattice points).
     rank = (0.95 * (sub_counts - 1)).astype(np.intp)
-    z_all = pts[:, 2]
+    z_all = pts[2]
     top = np.array(
         [
             np.partition(z_all[a:b], k)[k]
@@ -415,21 +451,31 @@ def measure_regions(
         if up in index and low in index
         for r in (up, low)
     }
-    extent: dict[int, tuple[float, float, float, bool]] = {}
-    for gk in np.unique(group).tolist():
-        members = np.flatnonzero(group == gk)
+    tops = top - surface_z
+    extent: dict[int, tuple[float, float, float, bool, float]] = {}
+    members_of: dict[int, list[int]] = {}
+    for k, gk in enumerate(group.tolist()):
+        members_of.setdefault(gk, []).append(k)
+    for gk, members in members_of.items():
         if len(members) == 1:
-            (_, (rw, rh), _), k = rects[members[0]], int(members[0])
-            extent[gk] = (max(rw, rh) + pix[k], min(rw, rh) + pix[k], heights[k], ids[k] in in_heap)
+            (_, (rw, rh), _), k = rects[members[0]], members[0]
+            extent[gk] = (
+                max(rw, rh) + pix[k],
+                min(rw, rh) + pix[k],
+                heights[k],
+                ids[k] in in_heap,
+                float(tops[k]),
+            )
             continue
-        pts_g = np.concatenate([bxy[bstarts[ids[k]] : bstarts[ids[k] + 1]] for k in members.tolist()])
+        pts_g = np.concatenate([bxy[bstarts[ids[k]] : bstarts[ids[k] + 1]] for k in members])
         _, (rw, rh), _ = cv2.minAreaRect(pts_g)
         p = float(pix[members].mean())
         extent[gk] = (
             max(rw, rh) + p,
             min(rw, rh) + p,
-            min(heights[k] for k in members.tolist()),
-            any(ids[k] in in_heap for k in members.tolist()),
+            min(heights[k] for k in members),
+            any(ids[k] in in_heap for k in members),
+            float(tops[members].max()),
         )
     shapes: list[Shape] = []
     lengths: list[float] = []
@@ -438,8 +484,8 @@ def measure_regions(
         width = min(rw, rh) + pix[k]
         shape = classify(float(fits.curvature[k]), width, heights[k], params)
         if shape is not Shape.TUBE:
-            g_len, g_wid, g_h, g_heap = extent[int(group[k])]
-            shape = classify(0.0, g_wid, g_h, params, g_len, g_heap)
+            g_len, g_wid, g_h, g_heap, g_top = extent[int(group[k])]
+            shape = classify(0.0, g_wid, g_h, params, g_len, g_heap, g_top)
         shapes.append(shape)
         lengths.append(float(max(rw, rh) + pix[k]))
         widths.append(float(width))

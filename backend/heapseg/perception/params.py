@@ -80,6 +80,11 @@ class LookParams:
     rest_max_deg: float = 20.0
     """A thin step counts as a plate's thickness only over a surface within this angle of parallel to it
     (a plate lying on something follows it)."""
+    box_min_top_m: float = 0.025
+    """No parcel is thinner than 3 cm, so within a heap no box top stands lower than this above the tray (3 cm
+    less a margin for tilt and noise): a surface in the heap whose highest part (95th percentile) is lower is
+    a flat, whatever step it shows (a plate fragment deep in the heap measures the drop past its raised edge,
+    not its thickness)."""
     box_max_length_m: float = 0.152
     box_max_width_m: float = 0.112
     """No face of a parcel is longer or wider than these (the mail stream's parcels are at most 15 x 11 cm

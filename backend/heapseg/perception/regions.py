@@ -8,6 +8,7 @@ components; tiny ones are noise.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import cv2
 import numpy as np
@@ -41,8 +42,15 @@ def _line_kernel(dr: int, dc: int, taps: dict[int, float]) -> NDArray[np.float32
     return k
 
 
-def _correlate(z: F32, kernel: NDArray[np.float32]) -> F32:
-    return np.asarray(cv2.filter2D(z, cv2.CV_32F, kernel, borderType=cv2.BORDER_REPLICATE), np.float32)
+_STEP_TAPS = {-2: 0.25, 0: -1.25, 1: 1.25, 3: -0.25}
+"""jump = z[p + d] - z[p] less the planar prediction ((z[p] - z[p - 2d]) + (z[p + 3d] - z[p + d])) / 4."""
+
+
+@lru_cache(maxsize=16)
+def _kernels(dr: int, dc: int) -> tuple[NDArray[np.float32], NDArray[np.uint8]]:
+    """Along d: the step-residual kernel and the five-pixel line of the non-maximum suppression."""
+    line = (_line_kernel(dr, dc, {k: 1.0 for k in range(-2, 3)}) > 0).astype(np.uint8)
+    return _line_kernel(dr, dc, _STEP_TAPS), line
 
 
 def step_residual(z: F32, dr: int, dc: int) -> F32:
@@ -51,7 +59,8 @@ def step_residual(z: F32, dr: int, dc: int) -> F32:
     jump = z[p + d] - z[p]; the prediction is the mean slope either side over two steps,
     ((z[p] - z[p - 2d]) + (z[p + 3d] - z[p + d])) / 4: a linear filter (OpenCV's filter2D).
     """
-    return np.abs(_correlate(z, _line_kernel(dr, dc, {-2: 0.25, 0: -1.25, 1: 1.25, 3: -0.25})))
+    taps, _ = _kernels(dr, dc)
+    return np.abs(cv2.filter2D(z, cv2.CV_32F, taps, borderType=cv2.BORDER_REPLICATE))
 
 
 def _shifted(mask: Mask, dr: int, dc: int) -> Mask:
@@ -79,11 +88,17 @@ def depth_edges(z_level: F32, z_tilted: F32, level: Mask, threshold: float) -> M
     """
     out = np.zeros(z_level.shape, bool)
     t = np.float32(threshold)
+    use_level = level.view(np.uint8)
+    res, alt, local_max = (np.empty(z_level.shape, np.float32) for _ in range(3))
     for dr, dc in _DIRECTIONS:
-        res = np.where(level, step_residual(z_level, dr, dc), step_residual(z_tilted, dr, dc))
-        local_max = cv2.dilate(
-            res, (_line_kernel(dr, dc, {k: 1.0 for k in range(-2, 3)}) > 0).astype(np.uint8)
-        )
+        taps, line = _kernels(dr, dc)
+        # Into kept buffers, and the level pixels by OpenCV's masked copy: fresh image-sized temporaries
+        # and numpy's `where` cost more here than the filters.
+        cv2.filter2D(z_tilted, cv2.CV_32F, taps, dst=res, borderType=cv2.BORDER_REPLICATE)
+        cv2.filter2D(z_level, cv2.CV_32F, taps, dst=alt, borderType=cv2.BORDER_REPLICATE)
+        cv2.copyTo(alt, use_level, res)
+        np.abs(res, out=res)
+        cv2.dilate(res, line, dst=local_max)
         peak = (res > t) & (res >= local_max)
         out |= peak | _shifted(peak, dr, dc)
     return out
@@ -108,14 +123,18 @@ def crease_edges(normal: tuple[F32, F32, F32], usable: Mask, max_deg: float, ste
     h, w = nx.shape
     out = np.zeros((h, w), bool)
     s = step
-    if w > 2 * s:
-        a, b = np.s_[:, : w - 2 * s], np.s_[:, 2 * s :]
-        dot = nx[a] * nx[b] + ny[a] * ny[b] + nz[a] * nz[b]
-        out[:, s : w - s] |= (dot < c) & usable[a] & usable[b]
-    if h > 2 * s:
-        u, v = np.s_[: h - 2 * s], np.s_[2 * s :]
-        dot = nx[u] * nx[v] + ny[u] * ny[v] + nz[u] * nz[v]
-        out[s : h - s] |= (dot < c) & usable[u] & usable[v]
+    for a, b, mid, fits in (
+        (np.s_[:, : w - 2 * s], np.s_[:, 2 * s :], np.s_[:, s : w - s], w > 2 * s),
+        (np.s_[: h - 2 * s], np.s_[2 * s :], np.s_[s : h - s], h > 2 * s),
+    ):
+        if fits:
+            dot = nx[a] * nx[b]
+            dot += ny[a] * ny[b]
+            dot += nz[a] * nz[b]
+            crease = dot < c
+            crease &= usable[a]
+            crease &= usable[b]
+            out[mid] |= crease
     return out
 
 
@@ -142,4 +161,6 @@ def segment(surface: Surface, params: LookParams) -> Segmentation:
         return Segmentation(labels, kept, edges)
     remap = np.zeros(count, np.int32)
     remap[keep] = np.arange(1, kept + 1, dtype=np.int32)
-    return Segmentation(np.take(remap, labels), kept, edges | (objects & ~np.take(keep, labels)))
+    relabelled = np.take(remap, labels)
+    # The dropped components' pixels become edges (object pixels outside every core are edges already).
+    return Segmentation(relabelled, kept, edges | ((labels > 0) & (relabelled == 0)))

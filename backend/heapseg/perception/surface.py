@@ -77,14 +77,16 @@ def _in_rect(x: F32, y: F32, ws: Workspace) -> Mask:
 
 def _fill_dropouts(depth: F32) -> F32:
     """Isolated dropouts (most of their 8 neighbours valid) get the mean of their valid neighbours."""
-    valid = (depth > 0).astype(np.float32)
+    valid = depth > 0
     if valid.all():
         return depth
-    total = cv2.boxFilter(depth * valid, -1, (3, 3), normalize=False, borderType=cv2.BORDER_CONSTANT)
-    count = cv2.boxFilter(valid, -1, (3, 3), normalize=False, borderType=cv2.BORDER_CONSTANT)
-    fill = (valid == 0) & (count >= 5.0)
+    total, count = (
+        cv2.boxFilter(c, cv2.CV_32F, (3, 3), normalize=False, borderType=cv2.BORDER_CONSTANT)
+        for c in (depth * valid, valid.view(np.uint8))
+    )
+    fill = np.flatnonzero(~valid & (count >= 5.0))  # few: flat indices beat boolean masks
     out = depth.copy()
-    out[fill] = total[fill] / count[fill]
+    out.ravel()[fill] = total.ravel()[fill] / count.ravel()[fill]
     return out
 
 
@@ -114,21 +116,35 @@ def compute_surface(image: RangeImage, scale: int, smooth_range_m: float) -> Sur
     ksize = 3 if scale == 1 else min(7, 2 * scale + 1)
     du = [cv2.Sobel(c, cv2.CV_32F, 1, 0, ksize=ksize) for c in (x, y, z)]
     dv = [cv2.Sobel(c, cv2.CV_32F, 0, 1, ksize=ksize) for c in (x, y, z)]
-    nx = du[1] * dv[2] - du[2] * dv[1]
-    ny = du[2] * dv[0] - du[0] * dv[2]
-    nz = du[0] * dv[1] - du[1] * dv[0]
-    norm = np.sqrt(nx * nx + ny * ny + nz * nz) + np.float32(1e-20)
-    sign = np.where(nz < 0, np.float32(-1.0), np.float32(1.0)) / norm
-    nx, ny, nz = nx * sign, ny * sign, nz * sign
-    inside = np.where(valid, _in_rect(x, y, ws), _footprint_inside(cam, ws))
+    # The normal (du x dv), unit and upwards, with few image-sized temporaries (each costs page faults).
+    nx = du[1] * dv[2]
+    nx -= du[2] * dv[1]
+    ny = du[2] * dv[0]
+    ny -= du[0] * dv[2]
+    nz = du[0] * dv[1]
+    nz -= du[1] * dv[0]
+    norm = nx * nx
+    norm += ny * ny
+    norm += nz * nz
+    np.sqrt(norm, out=norm)
+    norm += np.float32(1e-20)
+    inv = np.divide(np.float32(1.0), norm, out=norm)
+    inv[nz < 0] *= np.float32(-1.0)
+    nx *= inv
+    ny *= inv
+    nz *= inv
+    inside = _in_rect(x, y, ws)
+    np.copyto(inside, _footprint_inside(cam, ws), where=~valid)
     tray = inside & valid & (np.abs(z - np.float32(ws.surface_z)) <= np.float32(ws.surface_tolerance))
     # Opening drops lone noisy "tray" pixels inside thin plates and lone "object" pixels on the tray.
     kernel = np.ones((3, 3), np.uint8)
-    tray = cv2.morphologyEx(tray.astype(np.uint8), cv2.MORPH_OPEN, kernel).astype(bool)
-    not_tray = cv2.morphologyEx((~tray).astype(np.uint8), cv2.MORPH_OPEN, kernel).astype(bool)
+    tray = cv2.morphologyEx(tray.view(np.uint8), cv2.MORPH_OPEN, kernel).view(bool)
+    not_tray = cv2.morphologyEx((~tray).view(np.uint8), cv2.MORPH_OPEN, kernel).view(bool)
     tray = ~not_tray & inside & valid
     nzc = np.maximum(nz, np.float32(0.2))
-    grad_x, grad_y = -nx / nzc, -ny / nzc
+    grad_x, grad_y = np.divide(nx, nzc), np.divide(ny, nzc)
+    np.negative(grad_x, out=grad_x)
+    np.negative(grad_y, out=grad_y)
     grad_x[tray], grad_y[tray] = 0.0, 0.0
     gsd = float((pz - ws.surface_z) / cam.fy) if cam.fy > 0 else 0.0
     return Surface(
