@@ -35,7 +35,7 @@ name: bench-30
 description: 30 objects for the UI benchmark.
 random: {count: 30, seed: 7}
 """
-SIM_THREADS = ("heapseg-session", "heapseg-live", "llvmpipe")
+SIM_THREADS = ("heapseg-session", "heapseg-live", "heapseg-noise", "llvmpipe")
 """Thread names (as /proc shows them) whose CPU is the simulation's, not the serving's: the session's
 worker, its live pump, and the software GL threads rendering their range images."""
 

@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 from heapseg.cell.config import CellConfig, SensorConfig
 from heapseg.cell.model import CAMERA, GROUP_OBJECT, GROUP_TRAY
 from heapseg.perception.image import CameraModel, RangeImage, Workspace
+from heapseg.threads import name_os_thread
 
 MAX_RANGE = 3.0
 
@@ -100,6 +101,7 @@ class RangeSensor:
         self._depth: _DepthRenderer | None = None
         self._seg_renderer: Any = None
         self._pool: ThreadPoolExecutor | None = None
+        self._noise_pool: ThreadPoolExecutor | None = None
         self._lock = threading.Lock()
         self.backend = self._choose_backend(s.backend)
 
@@ -119,9 +121,10 @@ class RangeSensor:
             if r is not None:
                 r.close()
         self._depth = self._seg_renderer = None
-        if self._pool is not None:
-            self._pool.shutdown()
-            self._pool = None
+        for pool in (self._pool, self._noise_pool):
+            if pool is not None:
+                pool.shutdown()
+        self._pool = self._noise_pool = None
 
     def clean(self, d: mujoco.MjData) -> NDArray[np.float32]:
         """Noise-free depth along the optical axis, (height, width); 0 where nothing is in range."""
@@ -151,9 +154,19 @@ class RangeSensor:
             return out.reshape(self.config.height_px, self.config.width)
 
     def capture(self, d: mujoco.MjData, rng: np.random.Generator) -> RangeImage:
-        """A noisy range image: Gaussian range noise, dropouts at grazing incidence and at random."""
-        depth = self.clean(d)
-        noisy = add_noise(depth, self.camera, self.config, rng)
+        """A noisy range image: Gaussian range noise, dropouts at grazing incidence and at random.
+
+        The noise's random numbers do not depend on the image: they are drawn on a second thread while
+        the depth renders (numpy draws without the GIL), the same numbers in the same order from `rng`."""
+        if self._noise_pool is None:
+            self._noise_pool = ThreadPoolExecutor(1, initializer=name_os_thread, initargs=("heapseg-noise",))
+        shape = (self.config.height_px, self.config.width)
+        draws = self._noise_pool.submit(noise_draws, rng, shape)
+        try:
+            depth = self.clean(d)
+        finally:
+            uniform, normal = draws.result()  # rng is free again before anything else may use it
+        noisy = add_noise(depth, self.camera, self.config, uniform, normal)
         return RangeImage(noisy, self.camera, self.workspace)
 
     def _cast(self, d: mujoco.MjData) -> tuple[NDArray[np.float64], NDArray[np.int32]]:
@@ -227,10 +240,22 @@ def incidence_cos(depth: NDArray[np.float32], camera: CameraModel) -> NDArray[np
     return cos
 
 
+def noise_draws(
+    rng: np.random.Generator, shape: tuple[int, int]
+) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+    """The random numbers `add_noise` uses: uniform (dropouts), then standard normal (range noise)."""
+    return rng.random(shape, dtype=np.float32), rng.standard_normal(shape, dtype=np.float32)
+
+
 def add_noise(
-    depth: NDArray[np.float32], camera: CameraModel, s: SensorConfig, rng: np.random.Generator
+    depth: NDArray[np.float32],
+    camera: CameraModel,
+    s: SensorConfig,
+    uniform: NDArray[np.float32],
+    normal: NDArray[np.float32],
 ) -> NDArray[np.float32]:
-    """Gaussian range noise, dropouts that become certain towards grazing incidence, and random dropouts."""
+    """Gaussian range noise, dropouts that become certain towards grazing incidence, and random dropouts,
+    from `noise_draws` (consumed: `normal` becomes the noisy depth)."""
     cos_start = np.float32(np.cos(np.radians(s.dropout_start_deg)))
     cos_full = np.float32(np.cos(np.radians(s.dropout_full_deg)))
     # dropped = uniform < ramp + p, ramp = clip((cos_start - cos) / (cos_start - cos_full), 0, 1)
@@ -238,9 +263,9 @@ def add_noise(
     ramp *= np.float32(1.0) / (cos_start - cos_full)
     np.clip(ramp, 0.0, 1.0, out=ramp)
     ramp += np.float32(s.dropout_random)
-    keep = rng.random(depth.shape, dtype=np.float32) >= ramp
+    keep = uniform >= ramp
     keep &= depth > 0
-    noisy = rng.standard_normal(depth.shape, dtype=np.float32)
+    noisy = normal
     noisy *= np.float32(s.noise_sigma)
     noisy += depth
     # Dropouts by OpenCV's masked copy (numpy's masked assignment branches per pixel).

@@ -37,19 +37,10 @@ from heapseg.server.hub import Hub
 from heapseg.server.mirror import StateMirror
 from heapseg.server.settings import Settings
 from heapseg.server.stepping import Held, PrimitiveGate
+from heapseg.threads import name_os_thread
 
 POSE_HZ = 60.0
 """Rate at which the live pump offers poses to the 3D view while an action runs."""
-
-
-def name_os_thread(name: str) -> None:
-    """Give the calling thread `name` in /proc (bench/ui_rates.py tells the simulation's CPU from the
-    serving's by it); nothing where prctl is missing."""
-    with contextlib.suppress(Exception):
-        import ctypes
-
-        libc = ctypes.CDLL(None)
-        libc.prctl(15, name.encode()[:15], 0, 0, 0)  # PR_SET_NAME
 
 
 class SessionError(HeapsegError):
