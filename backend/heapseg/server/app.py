@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import io
 from collections.abc import AsyncIterator
 from pathlib import Path
 from typing import Any
@@ -34,7 +35,10 @@ def start_viser(settings: Settings, session_ref: dict[str, Any]) -> tuple[Any, A
     from heapseg.server import messages as M
     from heapseg.server.scene3d import Scene3D
 
-    server = viser.ViserServer(host="127.0.0.1", port=settings.viser_port, verbose=False)
+    # viser prints a banner with its own (loopback, internal) URL even when not verbose: two URLs on the
+    # terminal, and the first is not the workbench. The workbench's URL is the one `heapseg serve` prints.
+    with contextlib.redirect_stdout(io.StringIO()):
+        server = viser.ViserServer(host="127.0.0.1", port=settings.viser_port, verbose=False)
     server.scene.set_up_direction("+z")
     server.gui.configure_theme(
         control_width="small", show_logo=False, show_share_button=False, dark_mode=False
