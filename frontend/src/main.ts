@@ -243,7 +243,10 @@ function connect(): void {
   ws.onmessage = (ev) => {
     state.stats.received += 1;
     if (typeof ev.data === "string") dispatch(JSON.parse(ev.data) as ServerMessage);
-    else { pending.image = ev.data as ArrayBuffer; schedule(); }  // decoded in the animation frame, newest only
+    else pending.image = ev.data as ArrayBuffer;  // decoded in the animation frame, newest only
+    // Every message is acknowledged from the next animation frame, those that paint nothing (pong, lease,
+    // diagram) too: else a window of them left the server waiting for an ack until its timeout (1 s).
+    schedule();
   };
 }
 
