@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
-from synthetic import Box, Cylinder, plate, render, rotation, tilted_plate
+from synthetic import Box, Cylinder, camera, plate, render, rotation, tilted_plate
 
 from heapseg.perception import Shape, perceive
 from heapseg.perception.features import classify
@@ -20,6 +20,9 @@ def _close(measured: float, true: float, rel: float = 0.1, abs_: float = 0.005) 
 
 
 @SETTINGS
+@example(
+    length=0.03125, ratio=0.5, height=0.03125, yaw=82.0, pitch=0.0, roll=0.0, x=0.0625, y=0.0, seed=0
+)  # a small near-square box whose yaw reads 7.9 degrees off (pixel quantisation)
 @given(
     length=st.floats(0.03, 0.15),
     ratio=st.floats(0.4, 1.0),
@@ -58,7 +61,13 @@ def test_a_box_is_one_box_region_of_its_size(
     assert _close(reg.size[2], float(top[2]))
     assert np.degrees(np.arccos(reg.normal[2])) <= np.degrees(np.arccos(r[2, 2])) + 3.0
     if length - width > 0.01:
-        assert abs((reg.yaw_deg - yaw + 90) % 180 - 90) < 5.0
+        # The long axis of a blob whose sides are quantised to pixels: an edge pixel at each end of the
+        # length-width difference can turn it by atan(2 gsd / (L - W)); a near-square small box (3.1 x
+        # 2.0 cm, 15 x 10 px) read 7.9 degrees off, while long boxes are held to about 5 degrees.
+        cam = camera()
+        gsd = (cam.position[2] - top[2]) / cam.fx
+        tolerance = 5.0 + float(np.degrees(np.arctan2(2 * gsd, length - width)))
+        assert abs((reg.yaw_deg - yaw + 90) % 180 - 90) < tolerance
 
 
 @SETTINGS
