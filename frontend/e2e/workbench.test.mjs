@@ -37,6 +37,7 @@ test("the page loads with every panel", async () => {
   await reset();
   await page.click("#btn-step");
   await waitFor(async () => (await body("step")) === "1", 20000, "first step");
+  await waitFor(() => page.evaluate(() => window.heapseg.digraph.cy.nodes().length >= 3), 10000, "the digraph");
   for (const id of ["#viser", "#range", "#digraph canvas", "#automaton canvas", "#log", "#timeline", "#bar"]) {
     assert.ok(await page.$(id), `${id} present`);
   }
@@ -127,6 +128,9 @@ test("clicking a digraph vertex highlights the object in 3D", async () => {
   await reset();
   await page.click("#btn-step");
   await waitFor(async () => (await body("step")) === "1", 20000, "a Look");
+  // The digraph is drawn one animation frame after the step's highlight.
+  await waitFor(() => page.evaluate(() => window.heapseg.digraph.cy.nodes().filter((x) => x.data("object") > 0).length > 0),
+    10000, "the digraph of the Look");
   const target = await page.evaluate(() => {
     const cy = window.heapseg.digraph.cy;
     const n = cy.nodes().filter((x) => x.data("object") > 0)[0];
@@ -174,6 +178,9 @@ test("a manual push while paused changes the scene", async () => {
   await reset();
   await page.click("#btn-step");
   await waitFor(async () => (await body("step")) === "1" && (await page.evaluate(() => !window.heapseg.range.lastLive)), 20000, "a Look");
+  // The digraph is drawn one animation frame after the step's highlight.
+  await waitFor(() => page.evaluate(() => window.heapseg.digraph.cy.nodes().filter((x) => x.data("object") > 0).length > 0),
+    10000, "the digraph of the Look");
   const target = await page.evaluate(() => {
     const cy = window.heapseg.digraph.cy;
     const n = cy.nodes().filter((x) => x.data("object") > 0)[0];
