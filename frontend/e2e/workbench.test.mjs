@@ -28,6 +28,20 @@ after(async () => {
   server?.proc.kill();
 });
 
+/** Where the first digraph vertex that shows an object is on the page, with its region and object. The
+ * digraph is drawn one animation frame after the step's highlight: wait for it. */
+async function objectVertex() {
+  await waitFor(() => page.evaluate(() => window.heapseg.digraph.cy.nodes().filter((x) => x.data("object") > 0).length > 0),
+    10000, "the digraph of the Look");
+  return page.evaluate(() => {
+    const cy = window.heapseg.digraph.cy;
+    const n = cy.nodes().filter((x) => x.data("object") > 0)[0];
+    const p = n.renderedPosition();
+    const box = cy.container().getBoundingClientRect();
+    return { x: box.left + p.x, y: box.top + p.y, region: n.data("region"), object: n.data("object") };
+  });
+}
+
 async function reset() {
   await page.click("#btn-reset");
   await waitFor(async () => (await body("step")) === "0", 20000, "reset");
@@ -128,16 +142,7 @@ test("clicking a digraph vertex highlights the object in 3D", async () => {
   await reset();
   await page.click("#btn-step");
   await waitFor(async () => (await body("step")) === "1", 20000, "a Look");
-  // The digraph is drawn one animation frame after the step's highlight.
-  await waitFor(() => page.evaluate(() => window.heapseg.digraph.cy.nodes().filter((x) => x.data("object") > 0).length > 0),
-    10000, "the digraph of the Look");
-  const target = await page.evaluate(() => {
-    const cy = window.heapseg.digraph.cy;
-    const n = cy.nodes().filter((x) => x.data("object") > 0)[0];
-    const p = n.renderedPosition();
-    const box = cy.container().getBoundingClientRect();
-    return { x: box.left + p.x, y: box.top + p.y, region: n.data("region"), object: n.data("object") };
-  });
+  const target = await objectVertex();
   await page.mouse.click(target.x, target.y);
   await waitFor(async () => (await api("/api/debug/viewer")).selected === target.object, 10000, "3D selection");
   const viewer = await api("/api/debug/viewer");
@@ -178,16 +183,7 @@ test("a manual push while paused changes the scene", async () => {
   await reset();
   await page.click("#btn-step");
   await waitFor(async () => (await body("step")) === "1" && (await page.evaluate(() => !window.heapseg.range.lastLive)), 20000, "a Look");
-  // The digraph is drawn one animation frame after the step's highlight.
-  await waitFor(() => page.evaluate(() => window.heapseg.digraph.cy.nodes().filter((x) => x.data("object") > 0).length > 0),
-    10000, "the digraph of the Look");
-  const target = await page.evaluate(() => {
-    const cy = window.heapseg.digraph.cy;
-    const n = cy.nodes().filter((x) => x.data("object") > 0)[0];
-    const p = n.renderedPosition();
-    const box = cy.container().getBoundingClientRect();
-    return { x: box.left + p.x, y: box.top + p.y, region: n.data("region") };
-  });
+  const target = await objectVertex();
   await page.mouse.click(target.x, target.y);
   await waitFor(() => page.evaluate((r) => window.heapseg.state.selectedRegion === r, target.region), 5000, "selection");
   await page.evaluate(() => { window.__depthBefore = Array.from(window.heapseg.range.depth); });

@@ -195,13 +195,13 @@ function dispatch(m: ServerMessage): void {
       ws?.send(JSON.stringify({ type: "client_hello", protocol: PROTOCOL_VERSION }));
       renderLease();
       break;
-    case "frame": pending.frame = m; state.stats.frames += 1; schedule(); break;
+    case "frame": pending.frame = m; state.stats.frames += 1; break;
     case "diagram": automaton.load(m.diagram as unknown as Diagram); if (state.frame) automaton.update(state.frame); break;
     case "log":
       state.log.push(m);
       if (m.kind === "breakpoint") say(m.text);  // the run stopped: say why where the user looks
-      pending.log = true; schedule(); break;
-    case "log_reset": state.log = m.entries; pending.log = true; schedule(); break;
+      pending.log = true; break;
+    case "log_reset": state.log = m.entries; pending.log = true; break;
     case "lease": leaseChanged(m.controller); break;
     case "selection": if (m.source !== clientId) select(m.object_id, m.region_id, false); break;
     case "error": say(m.message, true); break;
@@ -244,8 +244,9 @@ function connect(): void {
     state.stats.received += 1;
     if (typeof ev.data === "string") dispatch(JSON.parse(ev.data) as ServerMessage);
     else pending.image = ev.data as ArrayBuffer;  // decoded in the animation frame, newest only
-    // Every message is acknowledged from the next animation frame, those that paint nothing (pong, lease,
-    // diagram) too: else a window of them left the server waiting for an ack until its timeout (1 s).
+    // Every message is drawn (if it draws anything) and acknowledged from the next animation frame, those
+    // that paint nothing (pong, lease, diagram) too: else a window of them left the server waiting for an
+    // ack until its timeout (1 s).
     schedule();
   };
 }

@@ -12,12 +12,18 @@ XML = """<mujoco><option timestep="0.002"/><worldbody><geom type="plane" size="1
 </worldbody></mujoco>"""
 
 
-def test_a_resting_box_has_floor_contacts_carrying_its_weight() -> None:
+def _settled(steps: int) -> tuple[mujoco.MjModel, mujoco.MjData]:
+    """The box dropped on the floor after `steps` physics steps, with its contact forces computed."""
     m = mujoco.MjModel.from_xml_string(XML)
     d = mujoco.MjData(m)
-    for _ in range(500):
+    for _ in range(steps):
         mujoco.mj_step(m, d)
     mujoco.mj_forward(m, d)
+    return m, d
+
+
+def test_a_resting_box_has_floor_contacts_carrying_its_weight() -> None:
+    m, d = _settled(500)
     c = contacts(m, d)
     assert len(c.points) >= 4
     assert np.allclose(c.points[:, 2], 0.0, atol=2e-3)  # on the floor
@@ -33,9 +39,5 @@ def test_a_resting_box_has_floor_contacts_carrying_its_weight() -> None:
 
 
 def test_the_limit_caps_how_many_contacts_are_drawn() -> None:
-    m = mujoco.MjModel.from_xml_string(XML)
-    d = mujoco.MjData(m)
-    for _ in range(300):
-        mujoco.mj_step(m, d)
-    mujoco.mj_forward(m, d)
+    m, d = _settled(300)
     assert len(contacts(m, d, limit=2).points) == 2

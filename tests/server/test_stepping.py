@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 from fastapi.testclient import TestClient
@@ -59,8 +60,6 @@ def test_run_goes_on_from_a_held_action(client: TestClient) -> None:
     _post(client, "step")
     assert _post(client, "step_primitive")["held"] is not None
     _post(client, "run")
-    import time
-
     for _ in range(200):
         s = client.get("/api/session").json()
         if s["history"] >= 4 or not s["running"]:

@@ -9,8 +9,6 @@ import time
 
 import mujoco
 
-from heapseg.actions.outcome import StepRecord
-
 _FIELDS = ("qpos", "qvel", "act", "ctrl", "mocap_pos", "mocap_quat", "eq_active")
 
 
@@ -49,10 +47,3 @@ class StateMirror:
                 getattr(self._draw, name)[:] = getattr(self._buffer, name)
         mujoco.mj_forward(self.m, self._draw)
         return self._draw
-
-    # ActionObserver: the mirror alone does not care about primitives.
-    def stepped(self, d: mujoco.MjData) -> None:
-        self.offer(d)
-
-    def primitive_done(self, action: str, record: StepRecord) -> None:
-        return None

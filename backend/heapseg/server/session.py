@@ -359,8 +359,11 @@ class Session:
         next_image = 0.0
         while not self._stop.is_set():
             mirror, ep = self._mirror, self.ep
-            d = mirror.take(timeout=0.1) if mirror is not None else None
-            if d is None or ep is None or not self._busy.is_set():
+            if mirror is None or ep is None:
+                time.sleep(0.1)
+                continue
+            d = mirror.take(timeout=0.1)
+            if d is None or not self._busy.is_set():
                 continue
             if self.viewer is not None:
                 with contextlib.suppress(Exception):
@@ -368,7 +371,7 @@ class Session:
             t = time.monotonic()
             if t >= next_image or self.gate.held is not None:
                 next_image = t + image_period
-                self._live_image(ep, mirror.m, d)  # type: ignore[union-attr]
+                self._live_image(ep, mirror.m, d)
         if self._pump_sensor is not None:
             self._pump_sensor.close()
 
@@ -465,7 +468,7 @@ class Session:
         if fut is not None and self.gate.held is not None:
             count = self.gate.release(hold_again=True)
         else:
-            count = self.gate.release(hold_again=False)  # no hold: just the current count
+            count = self.gate.count
 
             def one() -> M.Frame:
                 self.running = False
@@ -482,7 +485,6 @@ class Session:
                     self._held_step = None
                 return self.current_frame()
 
-            self._abandon_held()
             fut = self._held_step = self.submit(one)
             fut.add_done_callback(lambda _: self.gate.wake())
         self.gate.wait_hold(count, fut.done, 120)

@@ -45,10 +45,10 @@ class PrimitiveGate:
             if not self._armed:
                 return
             self._count += 1
-            self.held = Held(action, record, self._count)
+            held = self.held = Held(action, record, self._count)
             self._go = self._abort = False
             self._cond.notify_all()
-        self._on_hold(self.held)
+        self._on_hold(held)
         with self._cond:
             while not self._go:
                 self._cond.wait()
@@ -56,6 +56,12 @@ class PrimitiveGate:
             aborted, self._abort = self._abort, False
         if aborted:
             raise ActionAborted(f"{action} abandoned after {record.primitive}")
+
+    @property
+    def count(self) -> int:
+        """Holds so far (`wait_hold` waits for a newer one)."""
+        with self._cond:
+            return self._count
 
     def release(self, hold_again: bool) -> int:
         """Let the held action go on, holding after its next primitive when `hold_again`; the hold count."""
