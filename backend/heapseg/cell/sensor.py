@@ -102,6 +102,7 @@ class RangeSensor:
         self._seg_renderer: Any = None
         self._pool: ThreadPoolExecutor | None = None
         self._noise_pool: ThreadPoolExecutor | None = None
+        self._option = _sensor_option()
         self._lock = threading.Lock()
         self.backend = self._choose_backend(s.backend)
 
@@ -142,7 +143,7 @@ class RangeSensor:
                 if self._seg_renderer is None:
                     self._seg_renderer = mujoco.Renderer(self.m, self.config.height_px, self.config.width)
                     self._seg_renderer.enable_segmentation_rendering()
-                self._seg_renderer.update_scene(d, camera=CAMERA, scene_option=_sensor_option())
+                self._seg_renderer.update_scene(d, camera=CAMERA, scene_option=self._option)
                 seg = np.asarray(self._seg_renderer.render())
                 ids, types = seg[..., 0], seg[..., 1]
                 is_geom = (types == int(mujoco.mjtObj.mjOBJ_GEOM)) & (ids >= 0)
