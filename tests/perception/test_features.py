@@ -145,8 +145,8 @@ def test_classify_thresholds() -> None:
 
 def test_classify_curvature_threshold_grows_as_the_region_narrows() -> None:
     p = LookParams()
-    assert classify(30.0, 0.017, 0.03, p) is Shape.TUBE  # needs 12 * (24 / 17)^2 = 24 1/m
-    assert classify(20.0, 0.017, 0.03, p) is Shape.BOX
+    assert classify(32.0, 0.014, 0.03, p) is Shape.TUBE  # needs 10 * (24 / 14)^2 = 29 1/m
+    assert classify(27.0, 0.014, 0.03, p) is Shape.BOX
     assert classify(100.0, 0.011, 0.03, p) is Shape.BOX  # under six pixels: never a tube
 
 
@@ -221,3 +221,26 @@ def test_a_plate_propped_on_a_box_with_its_low_edge_on_the_tray_is_flat() -> Non
     res = perceive(render(objs, noise=NOISE))
     plate_region = max(res.regions, key=lambda r: r.pixels)
     assert plate_region.normal[2] < 0.99 and plate_region.shape is Shape.FLAT
+
+
+def test_a_plate_propped_with_its_low_edge_on_a_lower_box_is_flat() -> None:
+    """It lies 32 degrees steeper than the box top its low edge rests on, and touches the tray nowhere."""
+    objs = [
+        Box.resting(-0.08, 0, (0.06, 0.14, 0.03)),
+        Box.resting(0.07, 0, (0.06, 0.14, 0.10)),
+        tilted_plate((-0.07, 0.0), (0.04, 0.0), 0.03, 0.10, 0.08, 0.004, overhang=0.01),
+    ]
+    res = perceive(render(objs, noise=NOISE))
+    tilted = [r for r in res.regions if r.normal[2] < 0.95]
+    assert len(tilted) == 1 and tilted[0].shape is Shape.FLAT
+    assert sorted(r.shape.value for r in res.regions) == ["box", "box", "flat"]
+
+
+def test_a_tipped_box_whose_face_falls_to_a_neighbour_within_a_plate_thickness_stays_a_box() -> None:
+    """Its 40 degree face ends 8 mm above the box beside it, on its low side, like a propped plate's edge;
+    but the face meets the box's other face at the ridge, which no plate has."""
+    tipped = Box.posed((0.0, 0.0, 0.045), (0.08, 0.08, 0.05), rotation(0, 40, 0))
+    res = perceive(render([tipped, Box.resting(0.07, 0.0, (0.06, 0.12, 0.028))], noise=NOISE))
+    faces = [r for r in res.regions if r.normal[2] < 0.95]
+    assert len(faces) == 2
+    assert all(r.shape is Shape.BOX for r in res.regions)

@@ -86,6 +86,9 @@ class BorderEvidence:
     up_thin_median: F64
     down_thin_median: F64
     """Median of those thin steps (metres, positive; 0 where there are none)."""
+    a_z: F64
+    b_z: F64
+    """Mean height of a's and of b's side of the border (the seed pixels the steps are measured from)."""
     tray: int
 
     def __len__(self) -> int:
@@ -118,6 +121,7 @@ class BorderEvidence:
             np.concatenate((self.up_mean[fw], self.down_mean[bw])),
             np.concatenate((self.up_thin[fw], self.down_thin[bw])),
             np.concatenate((self.up_thin_median[fw], self.down_thin_median[bw])),
+            np.concatenate((self.a_z[fw], self.b_z[bw])),
         )
 
     def flush(self, min_points: int, max_fraction: float) -> tuple[I64, I64]:
@@ -152,6 +156,8 @@ class Steps(NamedTuple):
     """Of those points, the ones where the step is thinner than a plate (`LookParams.flat_max_height_m`)."""
     thin_median: F64
     """Median of those thin steps, metres (0 where there are none)."""
+    upper_z: F64
+    """Mean height of the upper's side of the border (the seed pixels the steps are measured from), metres."""
 
 
 def voronoi(surface: Surface, seg: Segmentation) -> Voronoi:
@@ -220,30 +226,32 @@ def border_evidence(surface: Surface, vor: Voronoi, params: LookParams) -> Borde
     swap = lp > lq
     a, b = np.where(swap, lq, lp), np.where(swap, lp, lq)
     step = np.where(swap, -step, step)
+    zp, zq = surface.z.ravel()[sp], surface.z.ravel()[sq]
+    z_a, z_b = np.where(swap, zq, zp), np.where(swap, zp, zq)
     # Side by side: the gap between the two surfaces (the two border pixels, half-way between the seeds)
     # dips below both by more than `side_gap_m`. Where one surface lies over the other, the gap shows one of
     # the two (the upper's edge, or the lower going on under it), never something deeper than both.
     zs, valid = surface.z.ravel(), surface.valid.ravel()
     floor = np.minimum(zs[sp], zs[sq]) - params.side_gap_m
     trough = (valid[p] & (zs[p] < floor)) | (valid[q] & (zs[q] < floor))
-    return _aggregate(a, b, step, trough, params.on_top_step_m, params.flat_max_height_m, vor.tray)
+    return _aggregate(a, b, step, trough, z_a, z_b, params.on_top_step_m, params.flat_max_height_m, vor.tray)
 
 
 def _aggregate(
-    a: I64, b: I64, step: F64, trough: NDArray[np.bool_], t: float, thin: float, tray: int
+    a: I64, b: I64, step: F64, trough: NDArray[np.bool_], z_a: F64, z_b: F64, t: float, thin: float, tray: int
 ) -> BorderEvidence:
     """Per (a, b) group: counts, medians and means of the steps beyond +-t (and of those under `thin`), by one
     sort and no loop."""
     if len(a) == 0:
         e = np.zeros(0, np.int64)
         z = np.zeros(0)
-        return BorderEvidence(e, e, e, e, e, z, z, z, z, e, e, e, e, e, z, z, tray)
+        return BorderEvidence(e, e, e, e, e, z, z, z, z, e, e, e, e, e, z, z, z, z, tray)
     key = a * (tray + 2) + b
     # np.lexsort((step, key)) in two stable passes, the second a radix sort of the small keys: faster.
     by_step = np.argsort(step, kind="stable")
     small = key.astype(np.uint16) if (tray + 2) ** 2 < 2**16 else key
     order = by_step[np.argsort(small[by_step], kind="stable")]
-    key, step, trough = key[order], step[order], trough[order]
+    key, step, trough, z_a, z_b = key[order], step[order], trough[order], z_a[order], z_b[order]
     starts = np.flatnonzero(np.concatenate(([True], key[1:] != key[:-1])))
     ends = np.append(starts[1:], len(key))
     group = np.repeat(np.arange(len(starts)), ends - starts)
@@ -286,6 +294,8 @@ def _aggregate(
         down_thin,
         up_thin_med,
         down_thin_med,
+        np.bincount(group, z_a, minlength=n_g) / (ends - starts),
+        np.bincount(group, z_b, minlength=n_g) / (ends - starts),
         tray,
     )
 

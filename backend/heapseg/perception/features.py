@@ -307,28 +307,36 @@ def _group(labels: Labels, mask: NDArray[np.bool_], count: int) -> tuple[NDArray
 
 
 def _support_heights(
-    ids: NDArray[np.intp], fits: _Fits, steps: Steps, params: LookParams, tray_thin_px: int = 4
+    ids: NDArray[np.intp],
+    fits: _Fits,
+    steps: Steps,
+    params: LookParams,
+    tray_thin_px: int = 4,
+    creased: frozenset[int] = frozenset(),
 ) -> dict[int, float]:
     """H per region: the smallest median step down to a neighbour it may stand on.
 
     A step of a plate's thickness (under `flat_max_height_m`) is evidence of a plate only where the plate
     could rest on the lower surface: that surface goes on under it, so it is nearly parallel (within
-    `rest_max_deg`) and not strongly curved. Otherwise the thin step is something leaning against the
-    region's wall or meeting it at a crease (a tube beside a box, a box's own side face, a plate propped on
-    its top edge) and says nothing about the region's thickness. A thin step down to the tray always counts:
-    nothing leans on the tray from beside a region, so it is a plate's edge lying on it, even a propped one;
-    and it counts over `tray_thin_px` border points already, not only as the median: a plate propped up on
-    the heap touches the tray along its low edge only, and stands high over it elsewhere.
+    `rest_max_deg`) and not strongly curved; or the plate is propped up with its low edge on it (see
+    `rest_edge_drop_m`: the border is on the region's low side, and the region is not one of the `creased`
+    regions, which meet another face of their object at a crease). Otherwise the thin step is something
+    leaning against the region's wall or meeting it at a crease (a tube beside a box, a box's own side face,
+    a plate propped on its top edge) and says nothing about the region's thickness. A thin step down to the
+    tray always counts: nothing leans on the tray from beside a region, so it is a plate's edge lying on it,
+    even a propped one; and it counts over `tray_thin_px` border points already, not only as the median: a
+    plate propped up on the heap touches the tray along its low edge only, and stands high over it elsewhere.
     """
     index = {rid: k for k, rid in enumerate(ids.tolist())}
     cos_rest = np.cos(np.radians(params.rest_max_deg))
     support: dict[int, float] = {}
-    for up, low, med, thin, thin_med in zip(
+    for up, low, med, thin, thin_med, border_z in zip(
         steps.upper.tolist(),
         steps.lower.tolist(),
         steps.median_step.tolist(),
         steps.thin.tolist(),
         steps.thin_median.tolist(),
+        steps.upper_z.tolist(),
         strict=True,
     ):
         if up not in index:
@@ -337,10 +345,11 @@ def _support_heights(
             med = min(med, thin_med)
         if med < params.flat_max_height_m and low in index:
             k, j = index[up], index[low]
-            if (
-                abs(float(fits.normal[k] @ fits.normal[j])) < cos_rest
-                or fits.curvature[j] >= REST_MAX_CURVATURE
-            ):
+            if fits.curvature[j] >= REST_MAX_CURVATURE:
+                continue
+            parallel = abs(float(fits.normal[k] @ fits.normal[j])) >= cos_rest
+            low_edge = up not in creased and fits.centroid[k, 2] - border_z > params.rest_edge_drop_m
+            if not (parallel or low_edge):
                 continue
         support[up] = min(support.get(up, np.inf), med)
     return support
@@ -438,7 +447,8 @@ def measure_regions(
         ]
     )
     bxy = np.stack([bx, by], axis=1)
-    support = _support_heights(ids, fits, steps, params, params.tray_thin_min_px * surface.scale)
+    creased = frozenset(np.concatenate(flush).tolist()) if flush is not None else frozenset()
+    support = _support_heights(ids, fits, steps, params, params.tray_thin_min_px * surface.scale, creased)
     rects = [cv2.minAreaRect(bxy[bstarts[rid] : bstarts[rid + 1]]) for rid in ids.tolist()]
     heights = [min(support.get(rid, np.inf), float(top[k]) - surface_z) for k, rid in enumerate(ids.tolist())]
     # Shape evidence of the whole surface each region is a fragment of: its extent and its thinnest step.

@@ -64,10 +64,13 @@ class LookParams:
     high (so W reaches 1.37 "diameters" on real tubes); a wide planar region whose fit bends reads far
     more."""
     tube_min_width_m: float = 0.024
-    tube_noise_curvature: float = 12.0
+    tube_noise_curvature: float = 10.0
     """The curvature of a quadric fitted across a width W has a noise of about sigma / W^2, so a region
     narrower than `tube_min_width_m` must be more strongly curved still: at W the threshold is
-    tube_noise_curvature * (tube_min_width_m / W)^2 when that exceeds `tube_min_curvature`."""
+    tube_noise_curvature * (tube_min_width_m / W)^2 when that exceeds `tube_min_curvature`. Measured on the
+    planar regions 12-24 mm wide of 140 heaps (paper-heap seeds 0-49 and 100-149, a parcel/flat mix 0-39):
+    C (W / 24 mm)^2 has a 99th percentile of 9.4 on flats and 28 on boxes, but only 3 of 282 regions reach
+    10, the same 3 that reach 12; 27 of 33 narrow tube regions reach 10, 25 reach 12."""
     tube_min_fit_width_m: float = 0.012
     """Below this width (about six pixels) curvature is never trusted."""
     flat_max_height_m: float = 0.009
@@ -78,8 +81,14 @@ class LookParams:
     plate propped up on the heap has its low edge on the tray, while the top of a box stands at least its
     height (3 cm or more) above the tray all round."""
     rest_max_deg: float = 20.0
-    """A thin step counts as a plate's thickness only over a surface within this angle of parallel to it
-    (a plate lying on something follows it)."""
+    """A thin step counts as a plate's thickness over a surface within this angle of parallel to it (a plate
+    lying on something follows it) ..."""
+    rest_edge_drop_m: float = 0.008
+    """... or over any surface along the region's low edge: where the region's centroid stands more than this
+    above the border (a plate propped up with its low edge on another object), unless the region meets
+    another face at a crease. A box leaning on something shows two faces meeting at a ridge, and either may
+    fall to a neighbour within a plate's thickness; a propped plate has no second face. (At 4 mm two more
+    tilted boxes read as flats on seeds 0-49; at 8 and 12 mm the results are the same.)"""
     box_min_top_m: float = 0.025
     """No parcel is thinner than 3 cm, so within a heap no box top stands lower than this above the tray (3 cm
     less a margin for tilt and noise): a surface in the heap whose highest part (95th percentile) is lower is
