@@ -8,7 +8,8 @@ from hypothesis import strategies as st
 from synthetic import Box, Cylinder, camera, plate, render, rotation, tilted_plate
 
 from heapseg.perception import Shape, perceive
-from heapseg.perception.features import classify
+from heapseg.perception.borders import Steps
+from heapseg.perception.features import _Fits, _support_heights, classify
 from heapseg.perception.params import LookParams
 
 NOISE = 0.0003
@@ -244,3 +245,31 @@ def test_a_tipped_box_whose_face_falls_to_a_neighbour_within_a_plate_thickness_s
     faces = [r for r in res.regions if r.normal[2] < 0.95]
     assert len(faces) == 2
     assert all(r.shape is Shape.BOX for r in res.regions)
+
+
+def _level_pair_support(step: float) -> dict[int, float]:
+    """H support of region 2 stepping `step` down onto region 1, both level (a plate on a box, or noise)."""
+    fits = _Fits(
+        centroid=np.array([[0.0, 0.0, 0.05], [0.08, 0.0, 0.05 + step]]),
+        normal=np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0]]),
+        curvature=np.zeros(2),
+    )
+    one = np.array([1]), np.array([2])
+    steps = Steps(
+        upper=one[1],
+        lower=one[0],
+        border=np.array([20]),
+        fraction=np.array([1.0]),
+        median_step=np.array([step]),
+        mean_step=np.array([step]),
+        thin=np.array([20]),
+        thin_median=np.array([step]),
+        upper_z=np.array([0.05 + step]),
+    )
+    return _support_heights(np.array([1, 2]), fits, steps, LookParams())
+
+
+def test_a_step_thinner_than_any_plate_is_no_support() -> None:
+    """Two fragments of one box top a millimetre apart: neither is a plate lying on the other."""
+    assert _level_pair_support(0.0011) == {}
+    assert _level_pair_support(0.003) == {2: 0.003}

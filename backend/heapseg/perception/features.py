@@ -316,6 +316,9 @@ def _support_heights(
 ) -> dict[int, float]:
     """H per region: the smallest median step down to a neighbour it may stand on.
 
+    A step under `flat_min_step_m` between two regions is no evidence at all: it is the noise between two
+    fragments of one surface (or two tops level with each other), thinner than any plate.
+
     A step of a plate's thickness (under `flat_max_height_m`) is evidence of a plate only where the plate
     could rest on the lower surface: that surface goes on under it, so it is nearly parallel (within
     `rest_max_deg`) and not strongly curved; or the plate is propped up with its low edge on it (see
@@ -343,6 +346,8 @@ def _support_heights(
             continue
         if low not in index and thin >= tray_thin_px:
             med = min(med, thin_med)
+        if low in index and med < params.flat_min_step_m:
+            continue
         if med < params.flat_max_height_m and low in index:
             k, j = index[up], index[low]
             if fits.curvature[j] >= REST_MAX_CURVATURE:

@@ -75,6 +75,10 @@ class LookParams:
     """Below this width (about six pixels) curvature is never trusted."""
     flat_max_height_m: float = 0.009
     """A region standing less than this above its support is a flat."""
+    flat_min_step_m: float = 0.0015
+    """... but a step down to another region thinner than this is no support: the thinnest flat is 3 mm, and
+    of about 1,000 flat regions in 250 heaps only 4 measure under 1.5 mm. Thinner steps are noise between
+    fragments of one box top cut apart by a depth edge (each fragment then read as a plate on the other)."""
     tray_thin_min_px: int = 4
     """A region is that thin where it comes down to the tray within `flat_max_height_m` over at least this
     many border points (at 320x240; scaled with width), whatever the rest of its border to the tray shows: a
