@@ -161,10 +161,31 @@ def test_classify_a_surface_larger_than_any_parcel_face_is_flat_only_in_a_heap()
 def test_classify_a_surface_lower_than_any_parcel_is_flat_only_in_a_heap() -> None:
     """A plate fragment deep in the heap steps 3 cm down past its raised edge, but stands only 2 cm high."""
     p = LookParams()
-    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=True, top=0.02) is Shape.FLAT
-    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=False, top=0.02) is Shape.BOX  # alone: as seen
-    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=True, top=0.035) is Shape.BOX
-    assert classify(60.0, 0.03, 0.03, p, 0.05, in_heap=True, top=0.02) is Shape.TUBE
+    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=True, low=0.02) is Shape.FLAT
+    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=False, low=0.02) is Shape.BOX  # alone: as seen
+    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=True, low=0.027) is Shape.BOX
+    assert classify(60.0, 0.03, 0.03, p, 0.05, in_heap=True, low=0.02) is Shape.TUBE
+
+
+def test_classify_a_tilted_box_face_may_stand_lower_by_the_cosine_of_its_tilt() -> None:
+    """A box resting on an edge shows a 50 degree face whose low edge is 3 cm x cos 50 = 1.9 cm up."""
+    p, cos50 = LookParams(), float(np.cos(np.radians(50.0)))
+    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=True, low=0.018, cos_tilt=cos50) is Shape.BOX
+    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=True, low=0.012, cos_tilt=cos50) is Shape.FLAT
+
+
+def test_a_tilted_plate_lower_than_any_box_face_of_its_tilt_is_flat() -> None:
+    """Propped on a 2 cm block hidden under it and on a box's edge, it shows no step of a plate's thickness
+    anywhere, but its low end hangs 1.2 cm over the tray: no box face tilted 22 degrees is that low."""
+    objs = [
+        Box.resting(-0.05, 0, (0.03, 0.04, 0.02)),
+        Box.resting(0.08, 0, (0.06, 0.14, 0.06)),
+        tilted_plate((-0.07, 0.0), (0.05, 0.0), 0.012, 0.06, 0.08, 0.004, overhang=0.01),
+    ]
+    res = perceive(render(objs, noise=NOISE))
+    tilted = [r for r in res.regions if r.normal[2] < 0.97]
+    assert len(tilted) == 1 and tilted[0].size[2] > 0.02 and tilted[0].shape is Shape.FLAT
+    assert sorted(r.shape.value for r in res.regions) == ["box", "flat"]
 
 
 def test_a_plate_too_large_for_a_parcel_standing_high_on_the_heap_is_flat() -> None:

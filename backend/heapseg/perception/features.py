@@ -4,12 +4,13 @@ A region is a visible surface, not an object: its size is the smallest box bound
 height H is how far it stands above what it borders below (a thin step counting only where the region could
 lie on that surface). A plate that hides a smaller box with only the tray around it therefore measures as
 a tall box, the deliberate failure of vision the paper names. Within a heap, a region too large in plan
-for any parcel face is a flat however high it stands, and coplanar fragments of one plate cut apart by an
-object across it share the plate's extent and thinnest step. A plate propped up on the heap is a flat where
-its low edge meets the tray within a plate's thickness, however high the rest of it stands. A tube shows
-two kinds of surface: its barrel (curved: C is about 1 / r, and the barrel is no wider than its diameter)
-and, when it lies tilted, a planar end face meeting the barrel at a crease, no longer than the diameter:
-that disc is a tube too.
+for any parcel face is a flat however high it stands, and so is one reaching lower than any box face of its
+tilt can (a box resting on one edge holds each visible face a whole box side times the cosine of its tilt
+above the tray); coplanar fragments of one plate cut apart by an object across it share the plate's extent,
+thinnest step and lowest point. A plate propped up on the heap is a flat where its low edge meets the tray
+within a plate's thickness, however high the rest of it stands. A tube shows two kinds of surface: its
+barrel (curved: C is about 1 / r, and the barrel is no wider than its diameter) and, when it lies tilted, a
+planar end face meeting the barrel at a crease, no longer than the diameter: that disc is a tube too.
 """
 
 from __future__ import annotations
@@ -189,20 +190,22 @@ def classify(
     params: LookParams,
     length: float = 0.0,
     in_heap: bool = False,
-    top: float = np.inf,
+    low: float = np.inf,
+    cos_tilt: float = 1.0,
 ) -> Shape:
     """The paper's generic shape from C, L, W and H.
 
     Tube when strongly curved for its width (see `LookParams.tube_min_width_m`: the noise of a fitted
     curvature grows as 1 / W^2) and no wider than the barrel it would be (`tube_max_width_diameters`);
-    otherwise flat when thin (H under `flat_max_height_m`); else box, unless
-    the region is larger in plan than any parcel face and is `in_heap`, on top of or under some other
-    visible region: a plate lying high on the heap measures a tall H (the step down to whatever is beside
-    or under it), but no box top is that big. A region with only the tray around it is the top of one
-    object standing on the tray, as far as vision can tell, and that object is a box as big as the region:
-    the paper's flat totally hiding a smaller box, which vision alone gets wrong (and must, for the contact
-    sensors to have something to correct). `length` and `width` may be those of the whole surface a region
-    is a fragment of.
+    otherwise flat when thin (H under `flat_max_height_m`); else box, unless the region is larger in plan
+    than any parcel face, or its lowest part (`low`, above the tray) is lower than any box face of its tilt
+    can stand (`parcel_min_size_m` times `cos_tilt`), and it is `in_heap`, on top of or under some other
+    visible region: a plate lying high on the heap measures a tall H (the step down to whatever is beside or
+    under it), but no box top is that big or that low. A region with only the tray around it is the top of
+    one object standing on the tray, as far as vision can tell, and that object is a box as big as the
+    region: the paper's flat totally hiding a smaller box, which vision alone gets wrong (and must, for the
+    contact sensors to have something to correct). `length`, `width` and `low` may be those of the whole
+    surface a region is a fragment of.
     """
     if width >= params.tube_min_fit_width_m:
         needed = max(
@@ -212,8 +215,9 @@ def classify(
             return Shape.TUBE
     if height < params.flat_max_height_m:
         return Shape.FLAT
+    lowest_box_face = params.parcel_min_size_m * cos_tilt - params.box_low_margin_m
     if in_heap and (
-        length > params.box_max_length_m or width > params.box_max_width_m or top < params.box_min_top_m
+        length > params.box_max_length_m or width > params.box_max_width_m or low < lowest_box_face
     ):
         return Shape.FLAT
     return Shape.BOX
@@ -442,15 +446,19 @@ def measure_regions(
     sub_r, sub_c = np.divmod(sub, w)
     mean_r = np.add.reduceat(sub_r, sub_starts[:-1]) / sub_counts
     mean_c = np.add.reduceat(sub_c, sub_starts[:-1]) / sub_counts
-    # The 95th percentile of height per region (a partial sort of each region's lattice points).
-    rank = (0.95 * (sub_counts - 1)).astype(np.intp)
+    # The 5th and 95th percentiles of height per region (a partial sort of each region's lattice points).
     z_all = pts[2]
-    top = np.array(
+    low_rank = (0.05 * (sub_counts - 1)).astype(np.intp).tolist()
+    top_rank = (0.95 * (sub_counts - 1)).astype(np.intp).tolist()
+    low_top = np.array(
         [
-            np.partition(z_all[a:b], k)[k]
-            for a, b, k in zip(sub_starts[:-1].tolist(), sub_starts[1:].tolist(), rank.tolist(), strict=True)
+            np.partition(z_all[a:b], (lo, hi))[[lo, hi]]
+            for a, b, lo, hi in zip(
+                sub_starts[:-1].tolist(), sub_starts[1:].tolist(), low_rank, top_rank, strict=True
+            )
         ]
     )
+    bottom, top = low_top[:, 0], low_top[:, 1]
     bxy = np.stack([bx, by], axis=1)
     creased = frozenset(np.concatenate(flush).tolist()) if flush is not None else frozenset()
     support = _support_heights(ids, fits, steps, params, params.tray_thin_min_px * surface.scale, creased)
@@ -466,7 +474,7 @@ def measure_regions(
         if up in index and low in index
         for r in (up, low)
     }
-    tops = top - surface_z
+    lowest = bottom - surface_z
     extent: dict[int, tuple[float, float, float, bool, float]] = {}
     members_of: dict[int, list[int]] = {}
     for k, gk in enumerate(group.tolist()):
@@ -479,7 +487,7 @@ def measure_regions(
                 min(rw, rh) + pix[k],
                 heights[k],
                 ids[k] in in_heap,
-                float(tops[k]),
+                float(lowest[k]),
             )
             continue
         pts_g = np.concatenate([bxy[bstarts[ids[k]] : bstarts[ids[k] + 1]] for k in members])
@@ -490,7 +498,7 @@ def measure_regions(
             min(rw, rh) + p,
             min(heights[k] for k in members),
             any(ids[k] in in_heap for k in members),
-            float(tops[members].max()),
+            float(lowest[members].min()),
         )
     shapes: list[Shape] = []
     lengths: list[float] = []
@@ -499,8 +507,8 @@ def measure_regions(
         width = min(rw, rh) + pix[k]
         shape = classify(float(fits.curvature[k]), width, heights[k], params)
         if shape is not Shape.TUBE:
-            g_len, g_wid, g_h, g_heap, g_top = extent[int(group[k])]
-            shape = classify(0.0, g_wid, g_h, params, g_len, g_heap, g_top)
+            g_len, g_wid, g_h, g_heap, g_low = extent[int(group[k])]
+            shape = classify(0.0, g_wid, g_h, params, g_len, g_heap, g_low, float(fits.normal[k, 2]))
         shapes.append(shape)
         lengths.append(float(max(rw, rh) + pix[k]))
         widths.append(float(width))

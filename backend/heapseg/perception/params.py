@@ -93,11 +93,14 @@ class LookParams:
     another face at a crease. A box leaning on something shows two faces meeting at a ridge, and either may
     fall to a neighbour within a plate's thickness; a propped plate has no second face. (At 4 mm two more
     tilted boxes read as flats on seeds 0-49; at 8 and 12 mm the results are the same.)"""
-    box_min_top_m: float = 0.025
-    """No parcel is thinner than 3 cm, so within a heap no box top stands lower than this above the tray (3 cm
-    less a margin for tilt and noise): a surface in the heap whose highest part (95th percentile) is lower is
-    a flat, whatever step it shows (a plate fragment deep in the heap measures the drop past its raised edge,
-    not its thickness)."""
+    parcel_min_size_m: float = 0.03
+    box_low_margin_m: float = 0.005
+    """No parcel is thinner than 3 cm on any axis, so no face of a box stands lower above the tray than that
+    times the cosine of its tilt: a box resting on one edge shows a face tilted by b whose low edge is a whole
+    box side (3 cm or more) times cos b above the tray (lying flat, b = 0, its top is 3 cm up; resting on
+    anything else, higher still). Within a heap, a surface whose lowest part (5th percentile) stands lower
+    than that, less this margin for noise, is a flat whatever step it shows: a plate fragment deep in the heap
+    measures the drop past its raised edge, not its thickness."""
     box_max_length_m: float = 0.152
     box_max_width_m: float = 0.112
     """No face of a parcel is longer or wider than these (the mail stream's parcels are at most 15 x 11 cm
