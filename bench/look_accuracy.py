@@ -1,6 +1,6 @@
 """Look accuracy against simulation truth over many random heaps with fixed seeds.
 
-    .venv/bin/python bench/look_accuracy.py [--scene scenes/paper-heap.yaml] [--seeds 0-49]
+    .venv/bin/python bench/look_accuracy.py [--scene scenes/paper-heap.yaml] [--seeds 0-49[,100-349]]
     .venv/bin/python bench/look_accuracy.py --mix parcel=0.5,flat=0.5 [--count 15] [--spread 0.45]
 
 Prints region purity, over- and under-segmentation, shape-class accuracy, edge precision and recall on the
@@ -41,6 +41,18 @@ def parse_mix(text: str) -> tuple[tuple[MailClass, float], ...]:
     return tuple(out)
 
 
+def parse_seeds(text: str) -> list[int]:
+    """'0-49,100-149' -> [0, ..., 49, 100, ..., 149]; a single number is a range of one."""
+    out: list[int] = []
+    for part in text.split(","):
+        lo, _, hi = part.strip().partition("-")
+        try:
+            out += range(int(lo), int(hi or lo) + 1)
+        except ValueError:
+            raise SystemExit(f"--seeds: {part!r} is not a range like 0-49") from None
+    return out
+
+
 def build_scene(a: argparse.Namespace) -> SceneSpec:
     if a.mix is None:
         return load_scene(a.scene)
@@ -66,16 +78,16 @@ def main() -> None:
         default=RandomSpec(1).spread,
         help="with --mix: share of the tray (per axis) the objects are poured over",
     )
-    ap.add_argument("--seeds", default="0-49", help="a range like 0-49")
+    ap.add_argument("--seeds", default="0-49", help="ranges like 0-49 or 0-49,100-149")
     ap.add_argument("--verbose", action="store_true", help="list every shape error")
     a = ap.parse_args()
-    lo, hi = (int(x) for x in a.seeds.split("-"))
+    seeds = parse_seeds(a.seeds)
     scene = build_scene(a)
     totals = Totals()
     shape_errors: list[str] = []
     true_states: Counter[str] = Counter()
     t0 = time.perf_counter()
-    for seed in range(lo, hi + 1):
+    for seed in seeds:
         with Cell(scene, seed=seed) as cell:
             report = look_at(cell)
         s = score(report)
@@ -83,7 +95,7 @@ def main() -> None:
         true_states[report.truth.state.name] += 1
         shape_errors += [f"seed {seed}: {e}" for e in s.shape_errors]
     elapsed = time.perf_counter() - t0
-    print(f"Look accuracy: {scene.name}, seeds {lo}-{hi} ({totals.looks} heaps, {elapsed:.0f} s)")
+    print(f"Look accuracy: {scene.name}, seeds {a.seeds} ({totals.looks} heaps, {elapsed:.0f} s)")
     print(
         f"  regions {totals.regions}, visible objects {totals.visible_objects}, "
         f"perceived edges {totals.edges_found}, visible true edges {totals.visible_true_edges}"
