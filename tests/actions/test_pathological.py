@@ -88,6 +88,21 @@ def test_push_tool_slips_off_then_get_tool_recovers() -> None:
     assert c.robot.tools.state["push_tool"].spares == c.config.robot.tool_spares - 1
 
 
+def test_a_tool_wrongly_believed_lost_falls_off_at_the_rack_and_a_spare_replaces_it() -> None:
+    """The robot opens its jaws at the rack before taking a tool: a tool it believes lost but still holds
+    falls off there (it does not ride along into the rack), and the magazine replaces it when next asked."""
+    c = cell(ObjectSpec("parcel", (0.10, 0.06, 0.04), (0.0, 0.0)))
+    runner = ActionRunner(c, {})
+    assert runner.execute(ActionRequest("get_tool", tool="suction")).event == "got_tool"
+    c.robot.tool, c.robot.tool_weight = "gripper", 0.0  # a wrong conclusion that the tool was lost
+    out = runner.execute(ActionRequest("get_tool", tool="push_tool"))
+    assert out.event == "got_tool", out.steps[-2:]
+    assert c.robot.tools.coupled() == "push_tool"
+    again = runner.execute(ActionRequest("get_tool", tool="suction"))
+    assert again.event == "got_tool", again.steps[-2:]
+    assert c.robot.tools.state["suction"].spares == c.config.robot.tool_spares - 1
+
+
 def test_no_spare_left_is_unable_to_get_tool() -> None:
     c = cell(ObjectSpec("parcel", (0.10, 0.06, 0.04), (0.0, 0.0)), robot=RobotConfig(tool_spares=0))
     c.robot.tools.unlock("suction")  # the rack's tool fell out and there is no spare

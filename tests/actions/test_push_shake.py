@@ -37,6 +37,21 @@ def test_push_a_flat_by_suction_at_its_centroid() -> None:
     assert x0[0] - c.d.xpos[c.body_ids[0]][0] > 0.035
 
 
+def test_a_suction_push_blocked_by_a_heavy_box_keeps_the_tool() -> None:
+    """Dragged into a heavy box, the sealed cup is pressed onto the flat and the wrist carries less than the
+    tool's weight: no loss, the coupling held. The robot still holds the suction tool and believes so."""
+    c = cell(
+        ObjectSpec("flat", (0.16, 0.12, 0.004), (0.0, 0.0)),
+        ObjectSpec("parcel", (0.10, 0.16, 0.06), (-0.135, 0.0), mass=0.44),
+    )
+    runner = ActionRunner(c, {})
+    req = ActionRequest("push", tool="suction", point=(0.0, 0.0, 0.004), direction=(-1.0, 0.0), distance=0.06)
+    out = runner.execute(req)
+    assert out.event != "tool_lost", out.steps[-3:]
+    assert out.tool == "suction" and c.robot.tools.coupled() == "suction"
+    assert runner.execute(ActionRequest("get_tool", tool="suction")).event == "has_tool"
+
+
 def test_shake_moves_a_tube() -> None:
     c = cell(ObjectSpec("tube", (0.2, 0.05), (0.0, 0.0)))
     p0 = c.d.xpos[c.body_ids[0]].copy()

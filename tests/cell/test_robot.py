@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 import pytest
 
 from heapseg.cell.cell import Cell
 from heapseg.cell.config import CellConfig, SensorConfig
+from heapseg.cell.physics import set_free_pose
 from heapseg.cell.robot import FINGER_TIP
-from heapseg.cell.tools import TOOLS, rack_pose
+from heapseg.cell.tools import HANDLE_WIDTH, TOOL_MASS, TOOLS, rack_pose
 from heapseg.scene.spec import ObjectSpec, RandomSpec, SceneSpec
 
 RAYCAST = CellConfig(sensor=SensorConfig(backend="raycast"))
@@ -41,3 +43,31 @@ def test_random_heap_settles_with_the_robot_parked() -> None:
     assert c.settle_report.at_rest
     assert len(c.objects_in_tray()) == 8
     assert np.allclose(c.robot.wrist_pos(), c.config.robot.home, atol=2e-3)
+
+
+def _steps(c: Cell, seconds: float) -> None:
+    for _ in range(round(seconds / c.m.opt.timestep)):
+        mujoco.mj_step(c.m, c.d)
+
+
+@pytest.mark.parametrize("tool", TOOLS)
+def test_jaws_opened_off_the_handle_let_the_tool_fall(tool: str) -> None:
+    """The jaws closed on its handle are what hold a tool: opened, they let it go, whatever the robot believes
+    it holds (a tool that stayed on the hand unseen would ride along into the next moves)."""
+    c = Cell(SceneSpec("t"), RAYCAST)
+    r = c.robot
+    body = r.tools.body[tool]
+    set_free_pose(c.m, c.d, body, r.wrist_pos(), np.array([1.0, 0.0, 0.0, 0.0]))
+    r.set_jaws(HANDLE_WIDTH)
+    mujoco.mj_forward(c.m, c.d)
+    assert r.tools.couple(tool)
+    r.tools.unlock(tool)
+    _steps(c, 0.3)
+    assert r.wrench()[0][2] - r.bare_force[2] == pytest.approx(TOOL_MASS * 9.81, rel=0.05)
+    assert r.handle_held()
+
+    r.set_jaws(c.config.robot.max_opening)
+    _steps(c, 0.3)
+    assert r.tools.coupled() is None
+    assert r.wrist_pos()[2] - c.d.xpos[body][2] > 0.1  # fallen off the hand
+    assert r.wrench()[0][2] == pytest.approx(r.bare_force[2], abs=0.05)  # the bare hand's weight again

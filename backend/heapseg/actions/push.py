@@ -34,6 +34,9 @@ TOUCH_MEAN = 0.04
 The hand's own inertia cancels over a rest-to-rest move (it reads +-0.5 N only while speeding up and slowing
 down); the lightest object (0.2 N) slides at 0.12 N and a card tube rolls off the blade at less, both far
 under the contact force, so a threshold on the force alone missed them."""
+TOOL_SETTLE = 0.05
+"""Seconds at rest after the retreat's lift before the tool is weighed: just after a lift's settle the load
+still reads about 0.6 N (half the tool's weight) light; get_tool's check waits as long."""
 SETBACKS = 2
 """Further tries of an edge push's descent, each `CLEARANCE` further back, when the tool lands on something
 well above the goal (a flat overhanging the object, a neighbour, the occluded part of the object itself)."""
@@ -226,9 +229,6 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
                 ctx.plan["touched"] = 1.0
         if res == "damaged":
             return res
-        if ctx.robot.tool != "gripper" and sv.tool_lost(ctx):
-            ctx.robot.tool, ctx.robot.tool_weight = "gripper", 0.0
-            return "tool_lost"
         if not by_suction and not ctx.plan["touched"]:
             return "no_contact"
         if res == "moved":
@@ -240,6 +240,14 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
             p.vacuum_off(ctx)
             ctx.holding = None
         p.lift(ctx, max(0.0, ctx.rc.travel_z - ctx.robot.target[2]))
+        # Weigh for a slipped tool only now, hanging free and at rest: right after the push the tool still
+        # bears on the heap (a sealed cup pressed onto a flat, a blade against a box), which carries part
+        # of its weight and reads as a loss while the coupling holds.
+        if ctx.robot.tool != "gripper":
+            p.wait(ctx, TOOL_SETTLE)
+            if sv.tool_lost(ctx):
+                ctx.robot.tool, ctx.robot.tool_weight = "gripper", 0.0
+                return "tool_lost"
         return "done"
 
     return {

@@ -112,9 +112,11 @@ def _get_handlers(tool: str) -> dict:
         return "damaged" if final == "DAMAGED" else ("released" if final == "RELEASED" else "lost_tool")
 
     def above_rack(ctx: ActionContext) -> str:
-        ctx.robot.tools.restock(tool)
+        # Open first: a tool still on the hand though believed lost falls off here, and the magazine
+        # replaces it (restocking before would find it coupled, and the rack empty once it fell).
         if (r := p.open_jaws(ctx)) != "opened":
             return r
+        ctx.robot.tools.restock(tool)
         return p.move_to(ctx, _rack_wrist(ctx, tool), 0.0)
 
     def grasp_handle(ctx: ActionContext) -> str:

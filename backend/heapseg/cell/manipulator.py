@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from heapseg.cell.config import CellConfig
 from heapseg.cell.model import ObjectEntry
 from heapseg.cell.robot import FINGER_TIP, HAND, JAWS, SENSORS, WRIST, WRIST_SITE, WRIST_TARGET
-from heapseg.cell.tools import HANDLE_WIDTH, TOOL_LENGTH, ToolRack
+from heapseg.cell.tools import HANDLE_TOLERANCE, HANDLE_WIDTH, TOOL_LENGTH, ToolRack
 
 GRAVITY = 9.81
 
@@ -87,10 +87,20 @@ class Robot:
         half = float(np.clip(opening / 2, 0.0, self.rc.max_opening / 2))
         for a in self.jaw_act:
             self.d.ctrl[a] = half
+        self._let_go_of_handle()
 
     def set_jaw(self, side: int, half: float) -> None:
         """Command one jaw (0: left, 1: right) to `half`, its face's distance from the hand's centre."""
         self.d.ctrl[self.jaw_act[side]] = float(np.clip(half, 0.0, self.rc.max_opening / 2))
+        self._let_go_of_handle()
+
+    def _let_go_of_handle(self) -> None:
+        """A tool is held by the jaws closed on its handle (the coupling weld stands for that grip, the handle
+        has no contacts): jaws commanded open off the handle release the coupling, and the tool falls. This
+        holds whatever the robot believes, so a tool it wrongly thinks lost does not ride along unseen."""
+        held = self.tools.coupled()
+        if held is not None and self.jaw_command() > HANDLE_WIDTH + HANDLE_TOLERANCE:
+            self.tools.decouple(held)
 
     def jaw_command(self) -> float:
         return float(sum(self.d.ctrl[a] for a in self.jaw_act))
@@ -138,7 +148,7 @@ class Robot:
 
     def handle_held(self) -> bool:
         """Finger position sensor: the jaws closed on a tool handle."""
-        return abs(self.opening() - HANDLE_WIDTH) < 0.004
+        return abs(self.opening() - HANDLE_WIDTH) < HANDLE_TOLERANCE
 
     def base_force(self) -> NDArray[np.float64]:
         """The wrist force of the hand and its tool alone (the tare for weighing a held object)."""

@@ -4,7 +4,8 @@ Each tool is a free body with two weld equalities: a rack lock (to the world, at
 coupling to the hand (identity pose: the tool's origin is the hand's mount). Exactly one is active while the
 tool is racked or held; neither once it is lost, and it falls. The coupling engages only when the mount is
 within `COUPLE_TOLERANCE` of the tool (a mechanical fact, not a sensing one) and breaks when the torque it
-carries exceeds the holding limit (see `heapseg.actions.supervision`). The rack has a magazine of spares:
+carries exceeds the holding limit (see `heapseg.actions.supervision`) or when the jaws open off the handle
+(see `heapseg.cell.manipulator.Robot.set_jaws`). The rack has a magazine of spares:
 a lost tool is replaced (the lost copy taken away) when the rack is next asked for it.
 
 The suction cup is a jointless child body with a MuJoCo `adhesion` actuator. Its seal depends on what it
@@ -27,6 +28,8 @@ TOOL_LENGTH = 0.16
 """Metres from the mount (hand origin) down to the tool tip: the cup's face, the blade's lower edge."""
 HANDLE_WIDTH = 0.024
 """The opening of a gripper closed on a tool's handle."""
+HANDLE_TOLERANCE = 0.004
+"""Metres either side of `HANDLE_WIDTH` within which the jaws are on the handle; opened wider, they let go."""
 TOOL_MASS = 0.12
 COUPLE_TOLERANCE = 0.006
 CUP_RADIUS = 0.02
@@ -195,8 +198,16 @@ class ToolRack:
         self.state[tool].racked = False
 
     def decouple(self, tool: str) -> None:
+        """Release the coupling; the tool falls from where it is.
+
+        Held still, the tool's sleep countdown ran out (only the weld to the never-sleeping wrist kept it
+        awake), so MuJoCo would put it to sleep in mid-air at the next step: the countdown starts over.
+        """
         self.d.eq_active[self.couple_eq[tool]] = 0
         self.state[tool].coupled = False
+        tree = int(self.m.body_treeid[self.body[tool]])
+        if self.d.tree_asleep[tree] < 0:
+            self.d.tree_asleep[tree] = -mujoco.mjMINAWAKE
 
     def lock_in_rack(self, tool: str) -> bool:
         """Engage the rack lock if the tool is at its rack place."""
