@@ -84,15 +84,19 @@ export class AutomatonView {
           actions: Object.fromEntries(m.actions), label: m.source === ANY ? `t${first[0]} ${first[1]}` : "" } });
     }
     cy.edges(".patho").toggleClass("shown", this.showPathological);
-    // Lay out the scene states (what a strategy is about) by dagre; the pathological states go in rows
-    // beneath, where their recovery edges rise into the graph.
+    // Lay out the scene states (what a strategy is about) by dagre; the pathological states go in columns
+    // beside them, as tall as the graph: the panel is wider than tall, and rows beneath a tall, narrow graph
+    // made the fit shrink every label to a few pixels.
     const patho = cy.nodes().filter((n) => n.data("kind") === "pathological");
     const main = cy.elements().not(patho).not(patho.connectedEdges());
     main.layout({ name: "dagre", rankDir: "TB", nodeSep: 16, rankSep: 36, edgeSep: 4 } as cytoscape.LayoutOptions).run();
     const bb = main.boundingBox({});
-    const cols = 3, dx = 175, dy = 30;
-    const x0 = (bb.x1 + bb.x2) / 2 - ((Math.min(cols, patho.length) - 1) * dx) / 2;
-    patho.forEach((n, i) => { n.position({ x: x0 + (i % cols) * dx, y: bb.y2 + 56 + Math.floor(i / cols) * dy }); });
+    const dy = 36;
+    const rows = Math.max(4, Math.floor(bb.h / dy) + 1);
+    const colWidth = Math.max(0, ...patho.map((n) => n.outerWidth())) + 14;
+    patho.forEach((n, i) => {
+      n.position({ x: bb.x2 + 48 + colWidth / 2 + Math.floor(i / rows) * colWidth, y: bb.y1 + 11 + (i % rows) * dy });
+    });
     cy.fit(undefined, 10);
     this.highlight(this.active, -1, "");
   }
