@@ -8,7 +8,9 @@
   rests on another or covers part of it from above, `Truth.over`); recall counts the true edges that are
   *visible* (both objects seen, their visible parts adjacent in the image), precision counts a perceived edge
   as right when it is any true edge;
-- state: the perceived scene state equals the true one.
+- state: the perceived scene state equals the true one (a disagreement names the objects seen in some pixels
+  that no region stands for, which is how a nearly hidden tube leaves a heap OVERLAPPED to vision, and the
+  regions read as tubes that are not, or the reverse).
 Regions of an object that lies on a hidden object are excluded from the shape score and listed instead: vision
 alone cannot get them right (the paper's flat over a box).
 """
@@ -43,6 +45,9 @@ class LookScore:
     hidden: tuple[str, ...]
     """Objects no pixel of which is seen, and the vision state that they make wrong (if any)."""
     shape_errors: tuple[str, ...]
+    unmatched: tuple[str, ...] = ()
+    """Objects seen in some pixels that no region stands for (too few pixels, or only steep walls seen):
+    with a tube among them, vision misses what makes the heap UNSTABLE."""
 
 
 def score(report: LookReport) -> LookScore:
@@ -76,6 +81,11 @@ def score(report: LookReport) -> LookScore:
     visible_edges = {
         (u, v) for u, v in true_edges if u in visible and v in visible and frozenset((u, v)) in adjacent
     }
+    unmatched = tuple(
+        f"{tg.nodes[n]['name']} ({tg.nodes[n]['visible_pixels']} px seen)"
+        for n in sorted(tg.nodes)
+        if tg.nodes[n]["visible_pixels"] > 0 and n not in regions_of
+    )
     hidden = tuple(
         f"{tg.nodes[n]['name']} (seed {report.seed}: vision {report.look.state.name}, "
         f"truth {truth.state.name})"
@@ -96,6 +106,7 @@ def score(report: LookReport) -> LookScore:
         state_agrees=report.agrees,
         hidden=hidden,
         shape_errors=tuple(shape_errors),
+        unmatched=unmatched,
     )
 
 
@@ -138,7 +149,10 @@ class Totals:
         self.states_agree += int(s.state_agrees)
         self.hidden.extend(s.hidden)
         if not s.state_agrees:
-            self.disagreements.append(f"{label}: vision {vision}, truth {true_state}")
+            causes = [f"no region for {', '.join(s.unmatched)}"] if s.unmatched else []
+            causes += [e for e in s.shape_errors if "tube" in e]  # what makes UNSTABLE, or fails to
+            why = f" ({'; '.join(causes)})" if causes else ""
+            self.disagreements.append(f"{label}: vision {vision}, truth {true_state}{why}")
 
     def rates(self) -> dict[str, float]:
         def ratio(a: float, b: float) -> float:
