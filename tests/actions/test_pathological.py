@@ -7,6 +7,8 @@ from dataclasses import replace
 import numpy as np
 
 from heapseg.actions import STRATEGY_1, ActionRunner
+from heapseg.actions import pick as pick_action
+from heapseg.actions.context import ActionContext
 from heapseg.cell.cell import Cell
 from heapseg.cell.config import RobotConfig
 from heapseg.control.model import ActionRequest
@@ -73,6 +75,29 @@ def test_suction_tool_slips_off_with_its_object() -> None:
     assert again.event == "got_tool" and again.tool == "suction"
 
 
+def test_a_tool_shaken_off_in_a_failed_pick_is_reported_lost() -> None:
+    """A torque peak past the coupling's limit (a held tube swinging into the fingers) can end a pick in a
+    collision with the tool gone: the retreat weighs the tool hanging free and reports the loss, with the
+    object when it was held, instead of unable_to_pick; a tool still there is not reported lost."""
+    c = cell(ObjectSpec("parcel", (0.10, 0.06, 0.04), (0.0, 0.0)))
+    runner = ActionRunner(c, {})
+    auto, retreat = pick_action.PICK_SUCTION, pick_action.handlers("suction")["RETREAT_BLOCKED"]
+    request = ActionRequest("pick", tool="suction", point=tuple(float(v) for v in top(c)))
+    for holding, shaken_off, expected in (
+        ("suction", False, None),
+        ("suction", True, "tool_and_object_lost"),
+        (None, True, "lost_tool"),
+    ):
+        assert runner.execute(ActionRequest("get_tool", tool="suction")).tool == "suction"
+        ctx = ActionContext(c, runner.params, request)
+        ctx.holding = holding
+        if shaken_off:
+            c.robot.tools.decouple("suction")
+        final = auto.finals[auto.next("RETREAT_BLOCKED", retreat(ctx))]
+        assert final.pathological == (expected or "unable_to_pick")
+        assert c.robot.tool == ("gripper" if shaken_off else "suction")
+
+
 def test_push_tool_slips_off_then_get_tool_recovers() -> None:
     c = cell(
         ObjectSpec("parcel", (0.10, 0.06, 0.04), (0.0, 0.0), mass=0.44),
@@ -101,6 +126,15 @@ def test_a_tool_wrongly_believed_lost_falls_off_at_the_rack_and_a_spare_replaces
     again = runner.execute(ActionRequest("get_tool", tool="suction"))
     assert again.event == "got_tool", again.steps[-2:]
     assert c.robot.tools.state["suction"].spares == c.config.robot.tool_spares - 1
+
+
+def test_getting_the_bare_gripper_puts_the_tool_away() -> None:
+    c = cell(ObjectSpec("parcel", (0.10, 0.06, 0.04), (0.0, 0.0)))
+    runner = ActionRunner(c, {})
+    assert runner.execute(ActionRequest("get_tool", tool="suction")).tool == "suction"
+    out = runner.execute(ActionRequest("get_tool", tool="gripper"))
+    assert (out.event, out.pathological, out.tool) == ("released", None, "gripper")
+    assert c.robot.tools.coupled() is None and c.robot.tools.state["suction"].racked
 
 
 def test_no_spare_left_is_unable_to_get_tool() -> None:

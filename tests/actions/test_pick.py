@@ -25,6 +25,18 @@ def test_gripper_pick_box_weighs_it_and_drops_it_in_the_bin() -> None:
     assert in_bin(c)
 
 
+@pytest.mark.parametrize("tool", ["gripper", "suction"])
+def test_after_letting_go_over_the_bin_the_hand_rises_clear_of_it(tool: str) -> None:
+    """What lies in the bin reaches up to its rim: a hand left down there opens its jaws among it (and
+    wedges) at the next action, or weighs its tool on it."""
+    c = cell(ObjectSpec("parcel", (0.10, 0.06, 0.05), (0.05, 0.02), mass=0.3))
+    out = pick(ActionRunner(c, {}), c, tool=tool)
+    assert out.event == "picked"
+    w = c.robot.wrist_pos()
+    assert c.config.in_bin_plan(float(w[0]), float(w[1]))
+    assert w[2] == pytest.approx(c.config.robot.travel_z, abs=0.01)
+
+
 def test_suction_picks_a_flat() -> None:
     c = cell(ObjectSpec("flat", (0.20, 0.14, 0.004), (0.0, 0.05)))
     runner = ActionRunner(c, {})
@@ -42,7 +54,8 @@ def test_suction_on_a_porous_flat_leaks() -> None:
     c = cell(ObjectSpec("flat", (0.20, 0.14, 0.004), (0.0, 0.05), porous=True))
     out = pick(ActionRunner(c, {}), c, tool="suction", shape="flat")
     assert (out.event, out.pathological) == ("leak", "unable_to_pick")
-    assert 0 < out.steps[-3].readings["vacuum"] < c.config.robot.vacuum_hold
+    seal = next(s for s in out.steps if s.primitive == "vacuum_on")
+    assert seal.result == "leak" and 0 < seal.readings["vacuum"] < c.config.robot.vacuum_hold
     assert c.objects_in_tray()
 
 

@@ -53,6 +53,14 @@ def test_a_fork_from_a_snapshot_replays_the_same_future() -> None:
     assert first == again
 
 
+def test_the_observation_knows_the_tray_walls() -> None:
+    """Pushes are resolved against the tray's walls: the runner passes the cell's geometry to the engine."""
+    with episode("dispersed", max_actions=1) as ep:
+        ep.step()
+        assert ep.obs.workspace == ep.cell.config.inner_half
+        assert ep.obs.regions
+
+
 def test_trace_explains_every_step() -> None:
     with episode("dispersed", max_actions=3) as ep:
         ep.run()

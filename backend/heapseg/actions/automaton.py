@@ -48,12 +48,13 @@ class ActionAutomaton:
                 raise ActionError(f"{self.name}: bad transition {src} -> {dst}")
 
     def next(self, state: str, result: str) -> str:
-        for src, res, dst in self.transitions:
-            if src == state and res == result:
-                return dst
-        for src, res, dst in self.transitions:
-            if src in (state, ANY) and res in (result, ANY):
-                return dst
+        """The target on `result` in `state`. The most specific transition wins, the result before the
+        source: (state, result), then (ANY, result), then (state, ANY), then (ANY, ANY); file order among
+        equals. So ``(ANY, damaged) -> DAMAGED`` holds in a state whose other results all go one way."""
+        for wanted in ((state, result), (ANY, result), (state, ANY), (ANY, ANY)):
+            for src, res, dst in self.transitions:
+                if (src, res) == wanted:
+                    return dst
         raise ActionError(f"{self.name}: no transition from {state!r} on {result!r}")
 
     def to_dict(self) -> dict[str, Any]:

@@ -17,6 +17,7 @@ from heapseg.actions import supervision as sv
 from heapseg.actions.automaton import ANY, ActionAutomaton, Final
 from heapseg.actions.context import ActionContext
 from heapseg.actions.place import place_in_bin
+from heapseg.actions.push import TOOL_SETTLE
 from heapseg.actions.toolchange import change_tool
 from heapseg.cell.manipulator import GRAVITY
 
@@ -166,6 +167,19 @@ def grasp_depth(plan: dict[str, float]) -> float:
     return float(np.clip(0.75 * height, 0.008, 0.045))
 
 
+def _tool_check(ctx: ActionContext, held: bool) -> str:
+    """After a failed pick, up at the travel height: 'done', or the tool is gone (a torque peak past the
+    coupling's limit, e.g. a held object swinging into the fingers, shook it off), with the object if it
+    was held. Weighed hanging free and at rest, as a push's retreat does (on the heap it may bear on it)."""
+    if ctx.robot.tool == "gripper":
+        return "done"
+    p.wait(ctx, TOOL_SETTLE)
+    if not sv.tool_lost(ctx):
+        return "done"
+    ctx.robot.tool, ctx.robot.tool_weight = "gripper", 0.0
+    return ctx.record("weigh", "tool_and_object_lost" if held else "tool_lost")
+
+
 def _torque_guard(ctx: ActionContext) -> str | None:
     f, t = ctx.robot.wrench()
     if sv.holding_lost(ctx):
@@ -258,15 +272,17 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
         ctx.holding = None
 
     def put_back(ctx: ActionContext) -> str:
+        held = ctx.holding is not None
         p.approach(ctx, ctx.robot.target - np.array([0.0, 0.0, TEST_LIFT]))
         release(ctx)
         p.lift(ctx, ctx.rc.travel_z - ctx.robot.target[2])
-        return "done"
+        return _tool_check(ctx, held)
 
     def retreat(ctx: ActionContext) -> str:
+        held = ctx.holding is not None
         release(ctx)
         p.lift(ctx, max(0.0, ctx.rc.travel_z - ctx.robot.target[2]))
-        return "done"
+        return _tool_check(ctx, held)
 
     return {
         "CHECK_REACH": check_reach,

@@ -8,6 +8,7 @@ import numpy as np
 from heapseg.actions import primitives as p
 from heapseg.actions.automaton import ANY, ActionAutomaton, Final
 from heapseg.actions.context import ActionContext
+from heapseg.actions.push import TOOL_SETTLE
 
 RELEASE_CLEARANCE = 0.03
 """Metres between the tip and the bin's rim level (z = 0) when letting go."""
@@ -65,8 +66,18 @@ def place_in_bin(ctx: ActionContext) -> str:
     ctx.holding = None
     if res != "damaged":
         res = p.wait(ctx, FALL_WAIT)  # let it fall clear of the hand before the next move
+    if res != "damaged":
+        res = _clear_of_the_bin(ctx)
     ctx.held_weight = 0.0
     return "damaged" if res == "damaged" else "placed"
+
+
+def _clear_of_the_bin(ctx: ActionContext) -> str:
+    """Up to the travel height, and at rest there: what lies in the bin may reach its rim, and the next
+    action opens the jaws, weighs a tool or moves off from where the hand is (fingers among the bin's
+    contents wedge there); just after a lift a held tool still weighs light (see `TOOL_SETTLE`)."""
+    res = p.lift(ctx, max(0.0, ctx.rc.travel_z - ctx.robot.target[2]))
+    return res if res == "damaged" else p.wait(ctx, TOOL_SETTLE)
 
 
 def _over_bin(ctx: ActionContext) -> bool:
@@ -85,6 +96,10 @@ def handlers() -> dict:
     def release(ctx: ActionContext) -> str:
         res = p.vacuum_off(ctx) if ctx.holding == "suction" else p.open_jaws(ctx)
         ctx.holding = None
+        if res != "damaged":
+            res = p.wait(ctx, FALL_WAIT)
+        if res != "damaged":
+            res = _clear_of_the_bin(ctx)
         return "damaged" if res == "damaged" else "placed"
 
     return {"CHECK": check, "TRANSPORT": transport, "RELEASE": release}

@@ -17,13 +17,10 @@ from heapseg.actions import supervision as sv
 from heapseg.actions.automaton import ANY, ActionAutomaton, Final
 from heapseg.actions.context import ActionContext
 from heapseg.actions.toolchange import change_tool
+from heapseg.control.walls import EDGE_CLEARANCE, MIN_PUSH, room
 
-CLEARANCE = 0.03
-"""Metres behind the contact point where an edge push starts."""
-WALL_MARGIN = 0.015
-"""Metres a pushed footprint keeps from the tray's walls."""
-MIN_PUSH = 0.01
-"""A push with less room than this is not made (the object is against a wall): unable_to_push."""
+CLEARANCE = EDGE_CLEARANCE
+"""Metres behind the contact point where an edge push starts (the resolver keeps that inside the tray)."""
 SUSTAINED = 3
 """Guard checks in a row over a threshold that stop a push (an impact's spike alone does not)."""
 HARD = 1.5
@@ -100,25 +97,19 @@ def _geometry(ctx: ActionContext) -> tuple[np.ndarray, np.ndarray, float]:
 
 
 def _room(ctx: ActionContext, u: np.ndarray) -> float:
-    """How far the region can be pushed along `u` before its footprint (vision's L x W at its yaw) reaches
-    the tray's walls less `WALL_MARGIN`: a push never shoves an object over a wall (a plate lying on a box
-    is above the wall's height)."""
+    """How far the region can be pushed along `u` before its footprint (vision's L x W at its yaw) comes
+    within `heapseg.control.walls.WALL_MARGIN` of the tray's walls: a push never shoves an object over a
+    wall (a plate lying on a box is above the wall's height). The resolver chose `u` by the same measure."""
     req = ctx.request
     assert req is not None
     centre = req.target_centroid or req.point
     if centre is None or "length" not in ctx.plan:
         return math.inf
-    yaw = math.radians(ctx.plan.get("yaw", 0.0))
-    a = np.array([math.cos(yaw), math.sin(yaw)]) * ctx.plan["length"] / 2
-    b = np.array([-math.sin(yaw), math.cos(yaw)]) * ctx.plan["width"] / 2
-    corners = [np.array(centre[:2]) + sa * a + sb * b for sa in (-1, 1) for sb in (-1, 1)]
-    room = math.inf
-    for limit, axis in zip(ctx.cell.config.inner_half, (0, 1), strict=True):
-        if abs(u[axis]) < 1e-6:
-            continue
-        edge = max(float(c[axis]) * math.copysign(1.0, u[axis]) for c in corners)
-        room = min(room, (limit - WALL_MARGIN - edge) / abs(u[axis]))
-    return max(0.0, room)
+    direction = (float(u[0]), float(u[1]))
+    plan = ctx.plan
+    return room(
+        centre, plan["length"], plan["width"], plan.get("yaw", 0.0), direction, ctx.cell.config.inner_half
+    )
 
 
 def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:

@@ -103,6 +103,8 @@ class ActionRunner:
             return scene.STOP, scene.stop_handlers()
         if kind == "place":
             return place.PLACE, place.handlers()
+        if kind == "get_tool" and tool == "gripper":  # the bare gripper is had by putting the tool away
+            return toolchange.RELEASE_TOOL, toolchange._release_handlers()
         if kind == "get_tool":
             wanted = (
                 request.tool

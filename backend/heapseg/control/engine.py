@@ -42,6 +42,8 @@ from heapseg.control.resolve import Context, LastAction, request_for, resolve
 from heapseg.control.vocabulary import COUNTERS
 
 _MANIPULATIONS = ("pick", "push", "get_tool", "release_tool")
+FAILED_PICK = ("unable_to_pick", "lost_object_above_workspace")
+"""A pick that ends here failed and left its object in the tray (refused, slipped, blocked, dropped back)."""
 
 
 class EngineError(ValueError):
@@ -118,13 +120,22 @@ class Engine:
         self.scene: str | None = None
         self.previous_scene: str | None = None
         self._last: LastAction | None = None
-        self._failed_pick: LastAction | None = None
+        self._failed_picks: list[LastAction] = []
+        self._failed_pushes: list[LastAction] = []
         self._last_tool: str | None = None
 
     # ------------------------------------------------------------ deciding
 
     def _context(self) -> Context:
-        return Context(self.state, self.counters["repeats"], self._last, self._failed_pick, self._last_tool)
+        return Context(
+            self.state,
+            self.counters["repeats"],
+            self._last,
+            self._failed_picks[-1] if self._failed_picks else None,
+            self._last_tool,
+            tuple(self._failed_picks),
+            tuple(self._failed_pushes),
+        )
 
     def manual_request(self, action: str, obs: Observation, region: RegionInfo | None) -> ActionRequest:
         """A user's `action` (on `region` for pick and push) made as this strategy makes its own: tools by
@@ -237,9 +248,12 @@ class Engine:
             c["repeats"] = c["repeats"] + 1 if self._same(current, tolerance) else 1
             self._last = current
             if kind == "pick":
-                self._failed_pick = current if next_state == "unable_to_pick" else None
-            if req.tool is not None and kind in ("pick", "push", "get_tool"):
-                self._last_tool = req.tool
+                self._failed_picks = [*self._failed_picks, current] if next_state in FAILED_PICK else []
+            elif kind == "push":
+                failed = next_state == "unable_to_push"
+                self._failed_pushes = [*self._failed_pushes, current] if failed else []
+            if req.tool not in (None, "gripper") and kind in ("pick", "push", "get_tool"):
+                self._last_tool = req.tool  # a tool from the rack: what get_tool(auto) fetches again
         kind_next = strategy.states[next_state].kind
         if kind_next == "pathological":
             c["failures"] += 1
@@ -290,7 +304,8 @@ class Engine:
             "scene": self.scene,
             "previous_scene": self.previous_scene,
             "last": last(self._last),
-            "failed_pick": last(self._failed_pick),
+            "failed_picks": [last(a) for a in self._failed_picks],
+            "failed_pushes": [last(a) for a in self._failed_pushes],
             "last_tool": self._last_tool,
             "rng": [version, list(internal), gauss],
         }
@@ -313,7 +328,11 @@ class Engine:
         self.scene = snap["scene"]
         self.previous_scene = snap["previous_scene"]
         self._last = last(snap["last"])
-        self._failed_pick = last(snap["failed_pick"])
+        if "failed_picks" in snap:
+            self._failed_picks = [a for a in map(last, snap["failed_picks"]) if a is not None]
+        else:  # a snapshot from before the engine remembered every failed pick
+            self._failed_picks = [a for a in (last(snap.get("failed_pick")),) if a is not None]
+        self._failed_pushes = [a for a in map(last, snap.get("failed_pushes", [])) if a is not None]
         self._last_tool = snap["last_tool"]
         version, internal, gauss = snap["rng"]
         self._rng.setstate((version, tuple(internal), gauss))

@@ -130,6 +130,9 @@ class Observation:
     outcome: str = "none"
     sensors: Mapping[str, float] = field(default_factory=lambda: frozen_map())
     tool: str = "none"
+    workspace: tuple[float, float] | None = None
+    """Half sizes (x, y) of the tray floor inside its walls, m: the cell's geometry, which pushes must respect
+    (None: not known, no wall is taken into account)."""
 
     @staticmethod
     def initial() -> Observation:

@@ -3,21 +3,28 @@
 Target selection: the selector (`topmost`, `partially_visible`, `outermost`, `largest`, `any`, `another`,
 `last`) picks a pool of regions, the rules filter and order it, and rule 1 skips candidates that would
 repeat the same action on the same object once too often. The first remaining candidate is the target.
+After failures the recovery tries another target first: a region on which a pick with the tool it would
+get again, or a push, failed since the last pick (push) that did not goes after the others. ``last`` is
+the region nearest where the previous action aimed.
 
 Geometry: the heap centroid is the mean of the region centroids; ``outward`` pushes go radially away from it
-(from the tray centre when the region sits on it), ``inward`` pushes go toward the tray centre. An edge push
-(rule 10) touches the region on its far side opposite the push direction, at mid-height of the object.
+(from the tray centre when the region sits on it), ``inward`` pushes go toward the tray centre. When the
+observation knows the tray's walls, a push direction without room (the region lies against a wall) slides
+along the wall or turns away from it, and a region with room in no direction is not a push target
+(`heapseg.control.walls`). An edge push (rule 10) touches the region on its far side opposite the push
+direction, at mid-height of the object.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import networkx as nx
 
+from heapseg.control import walls
 from heapseg.control.model import ActionRequest, Observation, RegionInfo, Strategy, Transition, Vec3
 from heapseg.control.vocabulary import ACTIONS, DEFAULT_PUSH_DISTANCE, DEFAULT_SHAKE
 
@@ -41,8 +48,14 @@ class Context:
     last: LastAction | None
     """The previous action other than look and stop."""
     failed_pick: LastAction | None
-    """The pick that led to unable_to_pick most recently (cleared by a successful pick)."""
+    """The most recent of `failed_picks` (the pick that led to unable_to_pick, in that state)."""
     last_tool: str | None
+    """The last tool from the rack (suction, push_tool) a pick, push or get_tool asked for."""
+    failed_picks: tuple[LastAction, ...] = ()
+    """Every pick that led to unable_to_pick (or dropped its object back onto the heap) since the last pick
+    that did not (oldest first)."""
+    failed_pushes: tuple[LastAction, ...] = ()
+    """Every push that led to unable_to_push since the last push that did not (oldest first)."""
 
 
 def same_target(region: RegionInfo, last: LastAction | None, tolerance: float) -> bool:
@@ -52,6 +65,27 @@ def same_target(region: RegionInfo, last: LastAction | None, tolerance: float) -
     if last.centroid is not None:
         return math.dist(region.centroid, last.centroid) <= tolerance
     return region.id == last.target
+
+
+def nearest_first(regions: list[RegionInfo], last: LastAction | None) -> list[RegionInfo]:
+    """`regions` nearest to where `last` acted first (stable): of several regions within the tolerance of a
+    remembered target, the nearest is that object."""
+    if last is None or last.centroid is None:
+        return regions
+    where = last.centroid
+    return sorted(regions, key=lambda r: math.dist(r.centroid, where))
+
+
+def others_first(
+    regions: list[RegionInfo], failed: Callable[[RegionInfo], bool], notes: list[str], why: str
+) -> list[RegionInfo]:
+    """`regions` with those that `failed` after the others (stable), unless all failed: after a failure the
+    recovery tries another target first instead of repeating what just failed the same way."""
+    tried = [r for r in regions if failed(r)]
+    if not tried or len(tried) == len(regions):
+        return regions
+    notes.append(f"{why}: other regions first")
+    return [r for r in regions if r not in tried] + tried
 
 
 def topological_generations(obs: Observation) -> dict[int, int]:
@@ -84,6 +118,38 @@ def push_direction(region: RegionInfo, regions: Sequence[RegionInfo], how: str) 
         return _unit(-x, -y) or (1.0, 0.0)
     cx, cy = heap_centroid(regions)
     return _unit(x - cx, y - cy) or _unit(x, y) or (1.0, 0.0)
+
+
+def push_plan(
+    region: RegionInfo, obs: Observation, how: str, distance: float, at_edge: bool
+) -> tuple[tuple[float, float], str] | None:
+    """The push direction for `region` (``how``: outward or inward) and a note when the walls changed it; None
+    when the region lies against the walls with no room to be pushed (at least half `distance`) any way, or
+    (`at_edge`: an edge push) no room for the blade to come down behind it inside the tray."""
+    u = push_direction(region, obs.regions, how)
+    workspace = obs.workspace
+    if workspace is None:
+        return u, ""
+
+    def blade_inside(d: tuple[float, float]) -> bool:
+        return walls.blade_inside(edge_point(region, d), d, workspace)
+
+    need = max(walls.MIN_PUSH, distance / 2)
+    return walls.free_direction(
+        region.centroid,
+        region.size[0],
+        region.size[1],
+        region.yaw_deg,
+        u,
+        workspace,
+        need,
+        blade_inside if at_edge else None,
+    )
+
+
+def at_edge(tool: str, strategy: Strategy) -> bool:
+    """Whether a push with `tool` touches the region at its edge (rule 10), not at its centroid (rule 9)."""
+    return tool != "suction" and strategy.rule("boxes_tubes_gripper_edges") is not None
 
 
 def edge_point(region: RegionInfo, direction: tuple[float, float]) -> Vec3:
@@ -156,11 +222,45 @@ def choose_target(
     if not pool:
         return None, notes, f"no {selector.replace('_', ' ')} region to {t.action}"
     ordered = _order(t.action, selector, pool, obs, strategy, notes)
+    if selector == "last":
+        ordered = nearest_first(ordered, ctx.last)
     if t.action == "push" and ctx.state == "unable_to_pick" and ctx.failed_pick is not None:
-        failed = [r for r in ordered if same_target(r, ctx.failed_pick, tolerance)]
+        failed = nearest_first(
+            [r for r in ordered if same_target(r, ctx.failed_pick, tolerance)], ctx.failed_pick
+        )
         if failed:
             ordered = failed + [r for r in ordered if r not in failed]
             notes.append("rule 4: displacing the region the pick failed on")
+    if t.action == "pick" and ctx.failed_picks:
+
+        def failed_alike(r: RegionInfo) -> bool:
+            tool = _tool("pick", t.args, strategy, r, ctx, [])
+            return any(f.tool == tool and same_target(r, f, tolerance) for f in ctx.failed_picks)
+
+        ordered = others_first(ordered, failed_alike, notes, "a pick with this tool failed on it")
+    if t.action == "push" and ctx.failed_pushes:
+        ordered = others_first(
+            ordered,
+            lambda r: any(same_target(r, f, tolerance) for f in ctx.failed_pushes),
+            notes,
+            "a push failed on it",
+        )
+    if t.action == "push" and obs.workspace is not None:
+        how = str(t.args.get("direction", "outward"))
+        distance = _number(t.args, strategy, "distance", "push_distance", DEFAULT_PUSH_DISTANCE)
+        roomy = [
+            r
+            for r in ordered
+            if push_plan(
+                r, obs, how, distance, at_edge(_tool("push", t.args, strategy, r, ctx, []), strategy)
+            )
+            is not None
+        ]
+        if len(roomy) < len(ordered):
+            notes.append("no room to push a region against the tray walls")
+            if not roomy:
+                return None, notes, f"no {selector.replace('_', ' ')} region has room to be pushed"
+        ordered = roomy
     if no_repeat and ACTIONS[t.action].targeted:
         x = int(no_repeat.params["x"])
         kept = [
@@ -209,9 +309,9 @@ def _tool(
         if min(region.size[0], region.size[1]) > float(rule10.params["max_opening"]):
             notes.append("rule 10: wider than the gripper opens, suction")
             return "suction"
-        failed = ctx.failed_pick
         tolerance = float(strategy.rules["no_repeat"].params["tolerance"])
-        if failed is not None and failed.tool == "gripper" and same_target(region, failed, tolerance):
+        failed = (*ctx.failed_picks, *([ctx.failed_pick] if ctx.failed_pick else []))
+        if any(f.tool == "gripper" and same_target(region, f, tolerance) for f in failed):
             notes.append("rule 10: the gripper failed on it, suction")
             return "suction"
         notes.append("rule 10: box/tube by the gripper")
@@ -259,7 +359,7 @@ def request_for(
         )
     if action == "get_tool":
         tool = str(args.get("tool", "auto"))
-        return ActionRequest("get_tool", tool=(ctx.last_tool or "gripper") if tool == "auto" else tool)
+        return ActionRequest("get_tool", tool=(ctx.last_tool or "suction") if tool == "auto" else tool)
     if region is None:
         raise ValueError(f"{action} needs a target region")
     notes = list(notes)
@@ -274,9 +374,17 @@ def request_for(
             yaw_deg=region.yaw_deg if tool == "gripper" else None,
             notes=tuple(notes),
         )
-    direction = push_direction(region, obs.regions, str(args.get("direction", "outward")))
-    at_centroid = tool == "suction" or not strategy.rule("boxes_tubes_gripper_edges")
-    point = region.centroid if at_centroid else edge_point(region, direction)
+    how = str(args.get("direction", "outward"))
+    distance = _number(args, strategy, "distance", "push_distance", DEFAULT_PUSH_DISTANCE)
+    edge = at_edge(tool, strategy)
+    plan = push_plan(region, obs, how, distance, edge)
+    if plan is None:  # a user's push at a wall: as asked (the action reports it cannot be made)
+        direction = push_direction(region, obs.regions, how)
+    else:
+        direction, note = plan
+        if note:
+            notes.append(note)
+    point = edge_point(region, direction) if edge else region.centroid
     return ActionRequest(
         "push",
         tool=tool,
@@ -284,6 +392,6 @@ def request_for(
         target_centroid=region.centroid,
         point=point,
         direction=direction,
-        distance=_number(args, strategy, "distance", "push_distance", DEFAULT_PUSH_DISTANCE),
+        distance=distance,
         notes=tuple(notes),
     )

@@ -111,7 +111,8 @@ RULES: Final = {
             "Box-shaped objects and tubes/rolls are picked either with the gripper or a suction tool and are "
             "pushed at the edges.",
             "tool: auto resolves to the gripper for boxes and tubes (suction when the region is wider than "
-            "max_opening m, or when the last gripper pick of the same target failed); pushes use the push "
+            "max_opening m, or when a gripper pick of the same target failed since the last pick that did "
+            "not); pushes use the push "
             "tool at the far edge opposite the push direction, at mid-height.",
         ),
     )

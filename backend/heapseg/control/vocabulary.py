@@ -129,7 +129,7 @@ ACTIONS: Final = {
             ("sensor_damaged", "unable_to_get_tool"),
             True,
             False,
-            "Fetch a tool from its fixture (auto: the last tool used).",
+            "Fetch a tool from its fixture (auto: the last tool used, the suction tool if none was).",
         ),
         ActionSpec("release_tool", (), ("lost_tool",), True, False, "Put the held tool back in its fixture."),
         ActionSpec("stop", (), (), False, False, "End the run: success at the goal, fatal anywhere else."),

@@ -47,8 +47,14 @@ def region_infos(look: LookResult) -> tuple[RegionInfo, ...]:
 
 
 def observation(
-    look: LookResult, outcome: str = "none", sensors: Mapping[str, float] | None = None, tool: str = "none"
+    look: LookResult,
+    outcome: str = "none",
+    sensors: Mapping[str, float] | None = None,
+    tool: str = "none",
+    workspace: tuple[float, float] | None = None,
 ) -> Observation:
+    """`workspace`: the half sizes of the tray floor inside its walls (the cell's geometry, which the robot
+    knows as it knows its reach), for pushes that respect the walls."""
     return Observation(
         scene=look.state.value,
         regions=region_infos(look),
@@ -56,4 +62,5 @@ def observation(
         outcome=outcome,
         sensors=dict(sensors or {}),
         tool=tool,
+        workspace=workspace,
     )

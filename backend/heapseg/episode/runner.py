@@ -10,6 +10,7 @@ from __future__ import annotations
 import copy
 import time
 from collections import Counter
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -146,7 +147,7 @@ class Episode:
         tool_before = self.executor.tool
         outcome = self.executor.execute(request, self.look)
         look = self.take_look()
-        self.obs = observation(look, outcome.event, outcome.readings, outcome.tool)
+        self.obs = self._observation(look, outcome.event, outcome.readings, outcome.tool)
         self._count(request, outcome, tool_before)
         record = StepRecord(
             len(self.history),
@@ -185,9 +186,9 @@ class Episode:
             if pathological is not None:
                 next_state = pathological if pathological in self.strategy.states else next_state
             if outcome is not None:
-                self.obs = observation(look, outcome.event, outcome.readings, outcome.tool)
+                self.obs = self._observation(look, outcome.event, outcome.readings, outcome.tool)
             else:
-                self.obs = observation(look, "looked", self.executor.readings(), self.executor.tool)
+                self.obs = self._observation(look, "looked", self.executor.readings(), self.executor.tool)
             self.tally.scene_states[look.state.value] += 1
         expected = self.engine.advance(decision, next_state, self.obs)
         self.tally.states[next_state] += 1
@@ -214,6 +215,11 @@ class Episode:
         if self._pending_strategy is not None and req.kind != "stop":
             self._swap_strategy()
         return record
+
+    def _observation(
+        self, look: LookResult, outcome: str, sensors: Mapping[str, float], tool: str
+    ) -> Observation:
+        return observation(look, outcome, sensors, tool, self.cell.config.inner_half)
 
     def _count(self, req: ActionRequest, outcome: ActionOutcome, tool_before: str) -> None:
         t = self.tally
