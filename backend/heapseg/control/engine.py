@@ -131,7 +131,6 @@ class Engine:
             self.state,
             self.counters["repeats"],
             self._last,
-            self._failed_picks[-1] if self._failed_picks else None,
             self._last_tool,
             tuple(self._failed_picks),
             tuple(self._failed_pushes),

@@ -47,8 +47,6 @@ class Context:
     repeats: int
     last: LastAction | None
     """The previous action other than look and stop."""
-    failed_pick: LastAction | None
-    """The most recent of `failed_picks` (the pick that led to unable_to_pick, in that state)."""
     last_tool: str | None
     """The last tool from the rack (suction, push_tool) a pick, push or get_tool asked for."""
     failed_picks: tuple[LastAction, ...] = ()
@@ -56,6 +54,11 @@ class Context:
     that did not (oldest first)."""
     failed_pushes: tuple[LastAction, ...] = ()
     """Every push that led to unable_to_push since the last push that did not (oldest first)."""
+
+    @property
+    def failed_pick(self) -> LastAction | None:
+        """The most recent of `failed_picks` (the pick that led to unable_to_pick, in that state)."""
+        return self.failed_picks[-1] if self.failed_picks else None
 
 
 def same_target(region: RegionInfo, last: LastAction | None, tolerance: float) -> bool:
@@ -107,17 +110,12 @@ def heap_centroid(regions: Sequence[RegionInfo]) -> tuple[float, float]:
     return (sum(r.centroid[0] for r in regions) / n, sum(r.centroid[1] for r in regions) / n)
 
 
-def _unit(dx: float, dy: float) -> tuple[float, float] | None:
-    norm = math.hypot(dx, dy)
-    return (dx / norm, dy / norm) if norm > 1e-9 else None
-
-
 def push_direction(region: RegionInfo, regions: Sequence[RegionInfo], how: str) -> tuple[float, float]:
     x, y = region.centroid[0], region.centroid[1]
     if how == "inward":
-        return _unit(-x, -y) or (1.0, 0.0)
+        return walls.unit(-x, -y) or (1.0, 0.0)
     cx, cy = heap_centroid(regions)
-    return _unit(x - cx, y - cy) or _unit(x, y) or (1.0, 0.0)
+    return walls.unit(x - cx, y - cy) or walls.unit(x, y) or (1.0, 0.0)
 
 
 def push_plan(
@@ -310,8 +308,7 @@ def _tool(
             notes.append("rule 10: wider than the gripper opens, suction")
             return "suction"
         tolerance = float(strategy.rules["no_repeat"].params["tolerance"])
-        failed = (*ctx.failed_picks, *([ctx.failed_pick] if ctx.failed_pick else []))
-        if any(f.tool == "gripper" and same_target(region, f, tolerance) for f in failed):
+        if any(f.tool == "gripper" and same_target(region, f, tolerance) for f in ctx.failed_picks):
             notes.append("rule 10: the gripper failed on it, suction")
             return "suction"
         notes.append("rule 10: box/tube by the gripper")

@@ -78,7 +78,8 @@ def blade_inside(
     return abs(x) <= workspace[0] - margin and abs(y) <= workspace[1] - margin
 
 
-def _unit(x: float, y: float) -> Direction | None:
+def unit(x: float, y: float) -> Direction | None:
+    """(x, y) scaled to length 1; None for a null vector."""
     norm = math.hypot(x, y)
     return (x / norm, y / norm) if norm > 1e-9 else None
 
@@ -106,10 +107,10 @@ def free_direction(
         return u, ""
     rooms = axis_rooms(corners, u, workspace)
     blocked = [axis for axis in (0, 1) if rooms[axis] < need]
-    slide = _unit(*(0.0 if axis in blocked else u[axis] for axis in (0, 1)))
+    slide = unit(*(0.0 if axis in blocked else u[axis] for axis in (0, 1)))
     if slide is not None and fits(slide):
         return slide, "slid along the tray wall it lies against"
-    away = _unit(*(-math.copysign(1.0, u[axis]) if axis in blocked else 0.0 for axis in (0, 1)))
+    away = unit(*(-math.copysign(1.0, u[axis]) if axis in blocked else 0.0 for axis in (0, 1)))
     if away is not None and fits(away):
         return away, "pushed away from the tray wall it lies against"
     return None
