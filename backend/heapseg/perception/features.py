@@ -16,7 +16,6 @@ planar end face meeting the barrel at a crease, no longer than the diameter: tha
 from __future__ import annotations
 
 from dataclasses import dataclass
-from enum import StrEnum
 from functools import lru_cache
 from typing import Any, NamedTuple
 
@@ -28,16 +27,9 @@ from heapseg.perception.borders import Steps
 from heapseg.perception.params import LookParams
 from heapseg.perception.regions import Labels
 from heapseg.perception.surface import Surface
+from heapseg.vocabulary import Shape
 
 Vec3 = tuple[float, float, float]
-
-
-class Shape(StrEnum):
-    """The paper's generic shapes."""
-
-    FLAT = "flat"
-    BOX = "box"
-    TUBE = "tube"
 
 
 @dataclass(frozen=True)

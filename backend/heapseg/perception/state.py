@@ -8,26 +8,16 @@ attribute `shape`.
 
 from __future__ import annotations
 
-from enum import StrEnum
-
 import networkx as nx
 
-TUBE = "tube"
+from heapseg.vocabulary import SceneState, Shape
 
-
-class SceneState(StrEnum):
-    """The scene as perceived by the sensors."""
-
-    EMPTY = "EMPTY"
-    DISPERSED = "DISPERSED"
-    OVERLAPPED = "OVERLAPPED"
-    AMBIGUOUS = "AMBIGUOUS"
-    UNSTABLE = "UNSTABLE"
+__all__ = ["SceneState", "has_tube", "scene_state"]
 
 
 def has_tube(graph: nx.DiGraph) -> bool:
     """Whether some vertex has `shape` tube (a `Shape`, or the string "tube")."""
-    return any(str(shape) == TUBE for _, shape in graph.nodes(data="shape"))
+    return any(shape == Shape.TUBE for _, shape in graph.nodes(data="shape"))
 
 
 def scene_state(graph: nx.DiGraph) -> SceneState:
