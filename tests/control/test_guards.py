@@ -9,34 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from heapseg.control.guards import Guard, GuardError, GuardEvalError, Namespace, Value, parse_guard
-from heapseg.control.vocabulary import PATHOLOGICAL_STATES, SCENE_STATES
+from heapseg.control.guards import Guard, GuardError, GuardEvalError, Value, parse_guard
 
-NS = Namespace(
-    frozenset({*SCENE_STATES, *PATHOLOGICAL_STATES, "START", "STOPPED"}),
-    {"limit": 3, "name": "x", "flag": True, "zero": 0},
-)
-
-
-class FakeInputs:
-    def __init__(self, **values: Value) -> None:
-        self.values = values
-        self.counts = {"regions": 4, "topmost": 2, "graspable": 1, "partially_visible": 0}
-
-    def value(self, parts: tuple[str, ...]) -> Value:
-        key = ".".join(parts)
-        if key in self.values:
-            return self.values[key]
-        if parts[0] == "params":
-            return NS.params[parts[1]]
-        if parts[0] == "counters":
-            return 0
-        if parts[0] == "rules":
-            return 2
-        return "none"
-
-    def count(self, func: str, shape: str | None) -> int:
-        return self.counts[func] - (1 if shape == "tube" else 0)
+from ._guards import NS, FakeInputs
 
 
 def ev(text: str, **values: Any) -> bool:
@@ -65,6 +40,17 @@ def ev(text: str, **values: Any) -> bool:
 )
 def test_evaluation_and_precedence(text: str, expected: bool) -> None:
     assert ev(text, scene="OVERLAPPED") is expected
+
+
+@pytest.mark.parametrize(
+    ("text", "value"),
+    [("3", 3), ("3.0", 3.0), (".5", 0.5), ("1e3", 1000.0), ("2.5E-1", 0.25), ("0.000", 0.0), ("007", 7)],
+)
+def test_number_literals(text: str, value: float) -> None:
+    guard = parse_guard(f"{text} == params.limit", NS)
+    literal = guard.tree.left  # type: ignore[union-attr]
+    assert literal.value == value
+    assert type(literal.value) is type(value)
 
 
 def test_names_read_are_recorded() -> None:

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 from heapseg.control.guards.bounds import bounded_counters
 from heapseg.control.guards.check import WORD, Namespace, check
-from heapseg.control.guards.errors import GuardError, GuardEvalError
+from heapseg.control.guards.errors import GuardError, GuardEvalError, shorten
 from heapseg.control.guards.evaluate import Inputs, evaluate
 from heapseg.control.guards.parser import parse
 from heapseg.control.guards.tree import Lit, Name, Node, Value, leaves
@@ -44,6 +44,8 @@ class Guard:
             result = evaluate(self.tree, reads)
         except TypeError as exc:  # e.g. a missing param type at run time; cannot happen after check()
             raise GuardEvalError(str(exc)) from exc
+        except ArithmeticError as exc:  # a huge int read (a param) mixed with a float: too large to convert
+            raise GuardEvalError(f"{exc} in {shorten(self.text, 80)}") from exc
         return bool(result), reads
 
     def bounded_counters(self) -> frozenset[str]:
@@ -58,10 +60,15 @@ class Guard:
 
 
 def parse_guard(text: str, ns: Namespace) -> Guard:
-    """Parse and check a guard; raises GuardError with a column."""
-    tree = parse(text)
-    kind = check(tree, ns)
-    if kind != "bool":
-        hint = " (write e.g. graspable() > 0)" if kind == "num" else ""
-        raise GuardError(f"a guard must be a true/false condition, this is a {WORD[kind]}{hint}", 1)
+    """Parse and check a guard; raises GuardError with a column (and a line, in a guard of several lines)."""
+    if not isinstance(text, str):
+        raise GuardError(f"a guard must be text, not {type(text).__name__}")
+    try:
+        tree = parse(text)
+        kind = check(tree, ns)
+        if kind != "bool":
+            hint = " (write e.g. graspable() > 0)" if kind == "num" else ""
+            raise GuardError(f"a guard must be a true/false condition, this is a {WORD[kind]}{hint}", 1)
+    except GuardError as exc:
+        raise exc.located(text) from None
     return Guard(text, tree)

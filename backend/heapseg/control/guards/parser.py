@@ -1,12 +1,19 @@
 """The guard parser: recursive descent over the tokens, one method per precedence level (see the grammar in
-`heapseg.control.guards`)."""
+`heapseg.control.guards`).
+
+It counts as it goes: nesting (each parenthesis, list, call, `not` and unary `-`) against `MAX_DEPTH`, and
+operands against `MAX_OPERANDS`, so a hostile guard is refused at the token that crosses a bound, long before
+Python's recursion limit; chains of `not` and `-` are read in a loop, not a recursion. Number literals are
+range-checked here, where they become values.
+"""
 
 from __future__ import annotations
 
-import re
+import math
 
-from heapseg.control.guards.errors import GuardError, unknown
-from heapseg.control.guards.tokens import Token, tokenize
+from heapseg.control.guards.errors import GuardError, shorten, unknown
+from heapseg.control.guards.limits import MAX_DEPTH, MAX_NUMBER, MAX_OPERANDS
+from heapseg.control.guards.tokens import Token, TokenKind, tokenize
 from heapseg.control.guards.tree import COMPARE, Binary, Call, ListLit, Lit, Name, Node, Unary
 from heapseg.control.vocabulary import REGION_FUNCTIONS
 
@@ -15,18 +22,35 @@ class Parser:
     def __init__(self, text: str) -> None:
         self.toks = tokenize(text)
         self.i = 0
+        self.depth = 0
+        self.operands = 0
 
     def peek(self, offset: int = 0) -> Token:
         return self.toks[min(self.i + offset, len(self.toks) - 1)]
 
     def take(self) -> Token:
-        tok = self.toks[self.i]
-        self.i += 1
+        tok = self.peek()
+        self.i = min(self.i + 1, len(self.toks) - 1)  # never past END; whoever takes END refuses it
         return tok
+
+    def enter(self, tok: Token) -> None:
+        """One nesting level deeper, at `tok`; call `leave` when its construct is read."""
+        self.depth += 1
+        if self.depth > MAX_DEPTH:
+            raise GuardError(f"guard nests deeper than {MAX_DEPTH} levels", tok.col)
+
+    def leave(self, levels: int = 1) -> None:
+        self.depth -= levels
+
+    def operand(self, tok: Token) -> None:
+        """Count one operand (a literal, name, call or list), at `tok`."""
+        self.operands += 1
+        if self.operands > MAX_OPERANDS:
+            raise GuardError(f"guard has more than {MAX_OPERANDS} operands", tok.col)
 
     def accept(self, text: str) -> Token | None:
         tok = self.peek()
-        if tok.kind in ("op", "kw") and tok.text == text:
+        if tok.kind in (TokenKind.OP, TokenKind.KEYWORD) and tok.text == text:
             return self.take()
         return None
 
@@ -38,11 +62,11 @@ class Parser:
         return tok
 
     def parse(self) -> Node:
-        if self.peek().kind == "end":
+        if self.peek().kind == TokenKind.END:
             raise GuardError("empty guard", 1)
         node = self.or_()
         tok = self.peek()
-        if tok.kind != "end":
+        if tok.kind != TokenKind.END:
             raise GuardError(f"unexpected {tok.text!r}", tok.col)
         return node
 
@@ -59,19 +83,25 @@ class Parser:
         return node
 
     def not_(self) -> Node:
-        if tok := self.accept("not"):
-            return Unary("not", self.not_(), tok.col)
-        return self.cmp()
+        nots: list[Token] = []
+        while tok := self.accept("not"):
+            self.enter(tok)
+            nots.append(tok)
+        node = self.cmp()
+        for tok in reversed(nots):
+            node = Unary("not", node, tok.col)
+        self.leave(len(nots))
+        return node
 
     def _cmp_op(self) -> str | None:
         tok = self.peek()
-        if tok.kind == "op" and tok.text in COMPARE:
+        if tok.kind == TokenKind.OP and tok.text in COMPARE:
             self.take()
             return tok.text
-        if tok.kind == "kw" and tok.text == "in":
+        if tok.kind == TokenKind.KEYWORD and tok.text == "in":
             self.take()
             return "in"
-        if tok.kind == "kw" and tok.text == "not" and self.peek(1).text == "in":
+        if tok.kind == TokenKind.KEYWORD and tok.text == "not" and self.peek(1).text == "in":
             self.take()
             self.take()
             return "not in"
@@ -102,44 +132,63 @@ class Parser:
         return node
 
     def unary(self) -> Node:
-        if tok := self.accept("-"):
-            return Unary("-", self.unary(), tok.col)
-        return self.atom()
+        minuses: list[Token] = []
+        while tok := self.accept("-"):
+            self.enter(tok)
+            minuses.append(tok)
+        node = self.atom()
+        for tok in reversed(minuses):
+            node = Unary("-", node, tok.col)
+        self.leave(len(minuses))
+        return node
 
     def atom(self) -> Node:
         tok = self.take()
-        if tok.kind == "num":
-            value = float(tok.text)
-            return Lit(int(value) if re.fullmatch(r"\d+", tok.text) else value, tok.col)
-        if tok.kind == "str":
+        if tok.kind == TokenKind.NUMBER:
+            self.operand(tok)
+            return Lit(number(tok), tok.col)
+        if tok.kind == TokenKind.STRING:
+            self.operand(tok)
             return Lit(tok.text[1:-1], tok.col)
-        if tok.kind == "kw" and tok.text in ("true", "True", "false", "False"):
+        if tok.kind == TokenKind.KEYWORD and tok.text in ("true", "True", "false", "False"):
+            self.operand(tok)
             return Lit(tok.text in ("true", "True"), tok.col)
-        if tok.kind == "op" and tok.text == "(":
+        if tok.kind == TokenKind.OP and tok.text == "(":
+            self.enter(tok)
             node = self.or_()
             self.expect(")")
+            self.leave()
             return node
-        if tok.kind == "op" and tok.text == "[":
+        if tok.kind == TokenKind.OP and tok.text == "[":
+            self.operand(tok)
+            self.enter(tok)
             items: list[Node] = []
             if not self.accept("]"):
                 items.append(self.or_())
                 while self.accept(","):
                     items.append(self.or_())
                 self.expect("]")
+            self.leave()
             return ListLit(tuple(items), tok.col)
-        if tok.kind == "ident":
+        if tok.kind == TokenKind.IDENT:
+            self.operand(tok)
             if self.accept("("):
-                return self.call(tok)
+                self.enter(tok)
+                call = self.call(tok)
+                self.leave()
+                return call
             parts = [tok.text]
             while self.accept("."):
                 nxt = self.take()
-                if nxt.kind not in ("ident", "kw"):
+                if nxt.kind not in (TokenKind.IDENT, TokenKind.KEYWORD):
                     raise GuardError(
                         f"expected a name after '.', found {nxt.text or 'end of guard'!r}", nxt.col
                     )
                 parts.append(nxt.text)
             if self.peek().text == "(":
-                raise GuardError(f"only plain functions can be called, not {'.'.join(parts)!r}", tok.col)
+                raise GuardError(
+                    f"only plain functions can be called, not {shorten('.'.join(parts))!r}", tok.col
+                )
             return Name(tuple(parts), tok.col)
         raise GuardError(f"unexpected {tok.text or 'end of guard'!r}", tok.col)
 
@@ -150,7 +199,7 @@ class Parser:
         if not self.accept(")"):
             while True:
                 key = self.take()
-                if key.kind != "ident" or self.peek().text != "=":
+                if key.kind != TokenKind.IDENT or self.peek().text != "=":
                     raise GuardError(
                         f"{name.text}() takes keyword arguments only, e.g. shape='flat'", key.col
                     )
@@ -160,6 +209,24 @@ class Parser:
                     break
                 self.expect(",")
         return Call(name.text, tuple(kwargs), name.col)
+
+
+def number(tok: Token) -> int | float:
+    """The value of a number token: an int for digits only, else a float; GuardError when out of range."""
+    if tok.text.isdigit():  # ASCII digits only (the tokenizer's pattern), at most MAX_TOKEN_CHARS of them
+        whole = int(tok.text)
+        if whole > MAX_NUMBER:
+            raise GuardError(
+                f"number {shorten(tok.text)} is too large: whole numbers go up to {MAX_NUMBER:,}", tok.col
+            )
+        return whole
+    value = float(tok.text)
+    if not math.isfinite(value):
+        raise GuardError(f"number {shorten(tok.text)} is too large to be a finite number", tok.col)
+    mantissa = tok.text.lower().partition("e")[0]
+    if value == 0 and mantissa.strip("0.") != "":
+        raise GuardError(f"number {shorten(tok.text)} is too small: it rounds to 0", tok.col)
+    return value
 
 
 def parse(text: str) -> Node:
