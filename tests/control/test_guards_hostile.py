@@ -55,7 +55,7 @@ def refusal(text: str) -> GuardError:
         ("sensor.weight < inf", "unknown name 'inf'", 17),
         ("sensor.weight < Infinity", "unknown name 'Infinity'", 17),
         ("sensor.weight < NaN", "unknown name 'NaN'", 17),
-        ("outcome == 'ok\x00'", "control or surrogate characters, found U+0000", 15),
+        ("outcome == 'ok\x00'", "control, format or surrogate characters, found U+0000", 15),
         ("outcome == '\ud800'", "found U+D800", 13),
         ("outcome == 'ok\u202e'", "found U+202E", 15),  # a bidi override hides what the text says
         ("outcome == 'ok'\x00", "unexpected character '\\x00'", 16),

@@ -39,6 +39,7 @@ _TOKEN = re.compile(
 )
 KEYWORDS = frozenset({"and", "or", "not", "in", "true", "false", "True", "False"})
 
+_KIND_OF_GROUP = {kind.value: kind for kind in TokenKind}  # a dict look-up: TokenKind(...) costs more
 _MEASURED = {TokenKind.NUMBER: "number", TokenKind.STRING: "string", TokenKind.IDENT: "name"}
 _REFUSED_IN_STRINGS = frozenset({"Cc", "Cf", "Cs"})  # control, format (e.g. bidi overrides), surrogate
 
@@ -62,7 +63,7 @@ def tokenize(text: str) -> list[Token]:
         m = _TOKEN.match(text, pos)
         if m is None:
             raise _bad_character(text, pos)
-        kind = TokenKind(str(m.lastgroup))  # every alternative is a named group
+        kind = _KIND_OF_GROUP[str(m.lastgroup)]  # every alternative is a named group
         tok = m.group()
         if kind in _MEASURED and len(tok) > MAX_TOKEN_CHARS:
             raise GuardError(f"{_MEASURED[kind]} longer than {MAX_TOKEN_CHARS} characters", pos + 1)
@@ -91,6 +92,6 @@ def _check_string(tok: str, pos: int) -> None:
     for i, char in enumerate(tok):
         if unicodedata.category(char) in _REFUSED_IN_STRINGS:
             raise GuardError(
-                f"strings may not contain control or surrogate characters, found U+{ord(char):04X}",
+                f"strings may not contain control, format or surrogate characters, found U+{ord(char):04X}",
                 pos + i + 1,
             )
