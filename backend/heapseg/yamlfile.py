@@ -1,7 +1,13 @@
-"""Reading user YAML files safely, with the line of every value, so errors can point into the file."""
+"""The one reader of user YAML files (scenes and strategies): the safe loader, and the line of every value.
+
+Errors point into the file, so the reader keeps, for every key path (``("objects", 0, "size")``), the
+1-based line it starts on: for a mapping entry the line of its key, a better pointer than its value's.
+A duplicate key, which YAML itself would silently resolve to the last value, is an error.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -10,52 +16,83 @@ import yaml
 from heapseg.errors import InputFileError
 
 PathKey = tuple[str | int, ...]
+Lines = dict[PathKey, int]
+Locate = Callable[[PathKey, int], str]
+"""How a file kind names a place: (key path, line) -> e.g. ``line 4, objects[0], field 'size'``."""
 
 
-def _walk(node: yaml.Node, key: PathKey, lines: dict[PathKey, int]) -> None:
-    lines[key] = node.start_mark.line + 1
+def _line_and_key(key: PathKey, line: int) -> str:
+    return f"line {line}, " + ".".join(str(k) for k in key) if key else f"line {line}"
+
+
+def _walk(node: yaml.Node, key: PathKey, lines: Lines, on_duplicate: Callable[[PathKey, int], None]) -> None:
+    lines.setdefault(key, node.start_mark.line + 1)
     if isinstance(node, yaml.MappingNode):
+        seen: set[str] = set()
         for k, v in node.value:
-            name = k.value if isinstance(k, yaml.ScalarNode) else str(k)
-            lines[(*key, name)] = k.start_mark.line + 1
-            _walk(v, (*key, name), lines)
-            # the key's own line is the better pointer for a field name
-            lines[(*key, name)] = k.start_mark.line + 1
+            name = str(k.value) if isinstance(k, yaml.ScalarNode) else str(k)
+            at = (*key, name)
+            if name in seen:
+                on_duplicate(at, k.start_mark.line + 1)
+            seen.add(name)
+            lines[at] = k.start_mark.line + 1
+            _walk(v, at, lines, on_duplicate)
     elif isinstance(node, yaml.SequenceNode):
         for i, v in enumerate(node.value):
-            _walk(v, (*key, i), lines)
+            _walk(v, (*key, i), lines, on_duplicate)
 
 
-def read_yaml(
-    path: str | Path, error: type[InputFileError] = InputFileError
-) -> tuple[Any, dict[PathKey, int]]:
-    """Parse `path` with the safe loader; returns the data and a map from key path to 1-based line.
+def parse_yaml(
+    text: str,
+    path: str,
+    error: type[InputFileError] = InputFileError,
+    locate: Locate = _line_and_key,
+) -> tuple[Any, Lines]:
+    """Parse `text` (from `path`) with the safe loader; returns the data and the line of every key path.
 
-    Raises `error` (naming the file and the line) on a missing file or a YAML syntax error.
+    Raises `error` naming the file and the line on a YAML syntax error or a duplicate key (placed by
+    `locate`, so each file kind keeps its own way of naming a field). An empty document is None.
     """
-    p = Path(path)
+    loader = yaml.SafeLoader(text)
     try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise error(str(path), "", "no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise error(str(path), "", f"cannot read: {exc}") from None
-    try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
+        node = loader.get_single_node()
+        if node is None:
+            return None, {}
+
+        def duplicate(at: PathKey, line: int) -> None:
+            raise error(path, locate(at, line), f"duplicate key {at[-1]!r}")
+
+        lines: Lines = {}
+        _walk(node, (), lines, duplicate)
+        data = loader.construct_document(node)
     except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark
-        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise error(str(path), where, f"YAML syntax error: {exc.problem}") from None
+        mark = exc.problem_mark or exc.context_mark
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        raise error(path, where, f"YAML syntax error: {exc.problem or exc.context}") from None
     except yaml.YAMLError as exc:
-        raise error(str(path), "", f"YAML error: {exc}") from None
-    lines: dict[PathKey, int] = {}
-    if node is not None:
-        _walk(node, (), lines)
+        raise error(path, "", f"YAML error: {exc}") from None
+    finally:
+        loader.dispose()
     return data, lines
 
 
-def line_of(lines: dict[PathKey, int], key: PathKey) -> int | None:
+def read_yaml(
+    path: str | Path,
+    error: type[InputFileError] = InputFileError,
+    locate: Locate = _line_and_key,
+) -> tuple[Any, Lines]:
+    """`parse_yaml` of the file at `path`; a missing or unreadable file is an `error` too."""
+    name = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise error(name, "", "no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise error(name, "", f"cannot read: {exc}") from None
+    return parse_yaml(text, name, error, locate)
+
+
+def line_of(lines: Lines, key: PathKey) -> int | None:
     """The line of `key`, or of its nearest enclosing key that has one."""
     k = tuple(key)
     while k:

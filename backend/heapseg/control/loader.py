@@ -16,7 +16,6 @@ from pathlib import Path
 from typing import Any
 
 import jsonschema
-import yaml
 
 from heapseg.control.guards import GuardError, Namespace, parse_guard
 from heapseg.control.model import StateSpec, Strategy, Transition, frozen_map
@@ -30,6 +29,7 @@ from heapseg.control.vocabulary import (
     default_targets,
 )
 from heapseg.errors import StrategyError
+from heapseg.yamlfile import Lines, parse_yaml
 
 PathT = tuple[str | int, ...]
 GROUPS = ("@scene", "@pathological", "@any")
@@ -46,25 +46,9 @@ def field_name(path: Sequence[str | int]) -> str:
 class _Marks:
     """Line numbers (1-based) of every key and item of the document."""
 
-    def __init__(self, path: str) -> None:
+    def __init__(self, path: str, lines: Lines) -> None:
         self.path = path
-        self.lines: dict[PathT, int] = {}
-
-    def walk(self, node: yaml.Node, at: PathT) -> None:
-        self.lines.setdefault(at, node.start_mark.line + 1)
-        if isinstance(node, yaml.MappingNode):
-            seen: set[str] = set()
-            for key_node, value_node in node.value:
-                key = str(key_node.value)
-                if key in seen:
-                    where = f"line {key_node.start_mark.line + 1}, {field_name((*at, key))}"
-                    raise StrategyError(self.path, where, f"duplicate key {key!r}")
-                seen.add(key)
-                self.lines[(*at, key)] = key_node.start_mark.line + 1
-                self.walk(value_node, (*at, key))
-        elif isinstance(node, yaml.SequenceNode):
-            for i, item in enumerate(node.value):
-                self.walk(item, (*at, i))
+        self.lines = lines
 
     def where(self, at: Sequence[str | int]) -> str:
         at = tuple(at)
@@ -85,20 +69,10 @@ def _named_states(source: Any) -> list[str]:
 
 
 def _read(path: str, text: str) -> tuple[Any, _Marks]:
-    marks = _Marks(path)
-    try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
-        raise StrategyError(path, where, f"YAML syntax error: {exc.problem or exc.context}") from None
-    except yaml.YAMLError as exc:
-        raise StrategyError(path, "", f"YAML error: {exc}") from None
-    if node is None or not isinstance(data, dict):
+    data, lines = parse_yaml(text, path, StrategyError, lambda at, line: f"line {line}, {field_name(at)}")
+    if not isinstance(data, dict):
         raise StrategyError(path, "line 1", "a strategy file must be a YAML mapping")
-    marks.walk(node, ())
-    return data, marks
+    return data, _Marks(path, lines)
 
 
 def _schema_error(err: jsonschema.ValidationError, marks: _Marks) -> StrategyError:
