@@ -8,13 +8,13 @@ import numpy as np
 
 from heapseg.scene.spec import MAX_MASS, MailClass, ObjectSpec, RandomSpec
 
-DENSITY: dict[MailClass, float] = {"parcel": 250.0, "flat": 650.0, "tube": 220.0}
+DENSITY: dict[MailClass, float] = {MailClass.PARCEL: 250.0, MailClass.FLAT: 650.0, MailClass.TUBE: 220.0}
 """kg/m^3 of the solid that stands for each kind: a packed carton, card and paper, a card tube."""
 
 COLOUR: dict[MailClass, tuple[float, float, float, float]] = {
-    "parcel": (0.72, 0.53, 0.32, 1.0),
-    "flat": (0.90, 0.90, 0.82, 1.0),
-    "tube": (0.85, 0.35, 0.20, 1.0),
+    MailClass.PARCEL: (0.72, 0.53, 0.32, 1.0),
+    MailClass.FLAT: (0.90, 0.90, 0.82, 1.0),
+    MailClass.TUBE: (0.85, 0.35, 0.20, 1.0),
 }
 POROUS_TINT = (0.55, 0.75, 0.55, 1.0)
 

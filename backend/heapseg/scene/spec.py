@@ -1,19 +1,41 @@
-"""Scene values: frozen, validated, independent of the file they came from."""
+"""Scene values: frozen, validated, independent of the file they came from.
+
+The limits a scene file must keep are defined here once; the published schema (`heapseg.scene.schema`) and
+the loader's checks both read them.
+"""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Literal
+from dataclasses import dataclass, field, replace
+from typing import Final, Literal
 
-Kind = Literal["parcel", "flat", "tube", "mesh"]
-KINDS: tuple[Kind, ...] = ("parcel", "flat", "tube", "mesh")
-MailClass = Literal["parcel", "flat", "tube"]
-CLASSES: tuple[MailClass, ...] = ("parcel", "flat", "tube")
+from heapseg.vocabulary import MailClass
+
+MESH: Final = "mesh"
+"""The kind of a user's object read from a mesh file; its mail class is declared beside it."""
+Kind = MailClass | Literal["mesh"]
+"""What a scene object is: a piece of mail of one class, or a mesh standing for one."""
+KINDS: tuple[Kind, ...] = (*MailClass, MESH)
+CLASSES: tuple[MailClass, ...] = tuple(MailClass)
 
 MAX_MASS = 0.45
 """Every object weighs under one pound, as in the paper's experiments."""
 FLAT_THICKNESS = (0.002, 0.006)
 """Flats are thin plates, 2 to 6 mm."""
+DEFAULT_TRAY = (0.60, 0.45)
+TRAY_SIDE = (0.1, 2.0)
+"""A tray side is longer than 0.1 m and at most 2 m."""
+MAX_HEIGHT = 1.0
+"""No object is placed higher than this above the tray (the range sensor looks down from 1.2 m)."""
+MAX_ANGLE_DEG = 360.0
+"""Angles (rpy, yaw) are degrees within one turn either way."""
+MAX_SCALE = 1000.0
+"""A mesh's scale factor: 0.001 reads a file in millimetres, 1 one in metres; more is surely a mistake."""
+MAX_COUNT = 60
+"""Objects in a random heap: more do not fit the tray in a few layers."""
+MAX_SEED = 2**31 - 1
+MIN_SPREAD = 0.1
+"""A random heap is poured over at least a tenth of the tray per axis (less piles it into a tower)."""
 
 
 @dataclass(frozen=True)
@@ -46,12 +68,17 @@ class ObjectSpec:
     mesh: MeshRef | None = None
     """Set for kind mesh; then `size` is the scaled mesh's bounding box (x, y, z)."""
 
+    def __post_init__(self) -> None:
+        # Code may build specs from plain strings ("parcel"); the value holds the vocabulary's member.
+        if self.kind != MESH:
+            object.__setattr__(self, "kind", MailClass(self.kind))
+
     @property
     def mail_class(self) -> MailClass:
         """The kind of mail this object is: a mesh stands for the class its file declares."""
         if self.mesh is not None:
             return self.mesh.cls
-        assert self.kind != "mesh"
+        assert isinstance(self.kind, MailClass), f"a {self.kind} object without its mesh"
         return self.kind
 
     @property
@@ -61,7 +88,7 @@ class ObjectSpec:
     @property
     def half_extents(self) -> tuple[float, float, float]:
         """Half sizes along the object's local axes."""
-        if self.kind == "tube":
+        if self.kind == MailClass.TUBE:
             length, diameter = self.size
             return (length / 2, diameter / 2, diameter / 2)
         return (self.size[0] / 2, self.size[1] / 2, self.size[2] / 2)
@@ -72,13 +99,20 @@ class RandomSpec:
     """A random heap: `count` objects of a kind mix, poured in waves and left to settle."""
 
     count: int
-    mix: tuple[tuple[MailClass, float], ...] = (("parcel", 0.4), ("flat", 0.4), ("tube", 0.2))
+    mix: tuple[tuple[MailClass, float], ...] = (
+        (MailClass.PARCEL, 0.4),
+        (MailClass.FLAT, 0.4),
+        (MailClass.TUBE, 0.2),
+    )
     porous: float = 0.0
     hole: float = 0.0
     cavity: float = 0.0
     seed: int = 0
     spread: float = 0.45
     """Fraction of the tray (per axis) over which objects are poured: smaller piles higher."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "mix", tuple((MailClass(c), w) for c, w in self.mix))
 
 
 @dataclass(frozen=True)
@@ -87,7 +121,7 @@ class SceneSpec:
 
     name: str
     description: str = ""
-    tray_size: tuple[float, float] = (0.60, 0.45)
+    tray_size: tuple[float, float] = DEFAULT_TRAY
     settle: bool = True
     objects: tuple[ObjectSpec, ...] = ()
     random: RandomSpec | None = None
@@ -98,6 +132,4 @@ class SceneSpec:
         """The same scene with the random block's seed replaced (the CLI's --seed)."""
         if seed is None or self.random is None:
             return self
-        from dataclasses import replace
-
         return replace(self, random=replace(self.random, seed=seed))
