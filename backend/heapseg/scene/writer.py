@@ -1,13 +1,41 @@
-"""The heap as it is now in a cell, written back as a heapseg-scene/1 file (the workbench's Save heap)."""
+"""The heap as it is now in a cell, written back as a heapseg-scene/1 file (the workbench's Save heap).
+
+What is written loads again as the same objects (`load_scene`), in the poses they have now: a mesh object
+as its file, scale and class (its size comes from the file), every other kind with its size.
+"""
 
 from __future__ import annotations
 
 import math
-from typing import Any
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from heapseg.scene.schema import FLAGS, FORMAT
+from heapseg.scene.spec import MESH, ObjectSpec
+
+if TYPE_CHECKING:
+    from heapseg.cell.cell import Cell
 
 
-def scene_document(cell: Any, name: str) -> str:
-    """The heap as it is now, as a heapseg-scene/1 file with explicit poses (position + rpy), not settled."""
+def _shape_fields(spec: ObjectSpec, folder: Path | None) -> dict[str, Any]:
+    """What the loader takes for the object's kind and extent."""
+    if spec.mesh is None:
+        return {"kind": str(spec.kind), "size": [round(float(s), 5) for s in spec.size]}
+    file = spec.mesh.path
+    if folder is not None:  # relative to the file's folder, as the loader reads it
+        file = Path(os.path.relpath(file, folder.resolve())).as_posix()
+    sx, sy, sz = spec.mesh.scale
+    scale: float | list[float] = sx if sx == sy == sz else [sx, sy, sz]
+    return {"kind": MESH, "file": file, "scale": scale, "class": str(spec.mesh.cls)}
+
+
+def scene_document(cell: Cell, name: str, folder: Path | None = None) -> str:
+    """The heap as it is now, as a heapseg-scene/1 file with explicit poses (position + rpy), not settled.
+
+    Objects that left the tray are not written. Mesh files are named relative to `folder` (where the file
+    will be saved), or by their absolute path without one.
+    """
     import mujoco
     import yaml
 
@@ -21,22 +49,20 @@ def scene_document(cell: Any, name: str) -> str:
         pitch = math.degrees(-math.asin(max(-1.0, min(1.0, r[2, 0]))))
         yaw = math.degrees(math.atan2(r[1, 0], r[0, 0]))
         spec = entry.spec
-        pos = [round(float(a - b), 5) for a, b in zip(state.position, tray, strict=True)]
         obj: dict[str, Any] = {
-            "kind": spec.kind,
-            "size": [round(float(s), 5) for s in spec.size],
-            "position": pos,
+            **_shape_fields(spec, folder),
+            "position": [round(float(a - b), 5) for a, b in zip(state.position, tray, strict=True)],
             "rpy": [round(roll, 3), round(pitch, 3), round(yaw, 3)],
             "name": spec.name or state.name,
         }
         if spec.mass is not None:
             obj["mass"] = spec.mass
-        for flag in ("porous", "hole", "cavity", "flexible"):
+        for flag in FLAGS:
             if getattr(spec, flag):
                 obj[flag] = True
         objects.append(obj)
     doc = {
-        "format": "heapseg-scene/1",
+        "format": FORMAT,
         "name": name,
         "description": f"saved from the workbench ({cell.scene.name}, seed {cell.seed})",
         "tray": {"size": [float(v) for v in cell.config.tray_size]},
