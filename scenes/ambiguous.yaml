@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: ambiguous
 description: Three flats in a ring of shingles, each with one end on the next (a on b, b on c, c on a), so the

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: dispersed
 description: Five objects lying apart; a null On-Top-Of graph (vertices, no edges).

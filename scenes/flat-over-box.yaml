@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: flat-over-box
 description: A thin flat lies on a smaller box and hides it from the range sensor. Vision sees one large box

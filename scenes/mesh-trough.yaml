@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: mesh-trough
 description: A user's object from a mesh file, a concave U-shaped trough (a bracket), holding a small parcel

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: overlapped
 description: A parcel on a flat, and a flat on a parcel beside it; no cycles and no tubes.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: paper-heap
 description: A random heap of 15 pieces of mail (parcels, flats, tubes), poured in waves onto the middle of

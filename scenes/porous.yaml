@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: porous
 description: A heap with porous flats, which the suction tool cannot hold and the gripper cannot get under.

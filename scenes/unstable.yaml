@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: unstable
 description: A tube lies across a flat in an overlapped heap; a roll may move when anything is touched.

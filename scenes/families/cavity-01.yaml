@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: cavity-01
 description: A random mail heap of 12 objects, about a third with a cavity (an open box, so the jaws or the cup

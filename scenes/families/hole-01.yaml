@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: hole-01
 description: A random mail heap of 12 objects, about a third with a hole through them (suction on the hole

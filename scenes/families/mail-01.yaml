@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: mail-01
 description: A random heap of 10 pieces of mail poured onto the middle of the tray, mixed as in the paper

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: mail-02
 description: A random heap of 12 pieces of mail, mixed as in the paper, poured over a quarter of each side of

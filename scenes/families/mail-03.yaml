@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: mail-03
 description: A random heap of 15 pieces of mail, mixed as in the paper, poured over a fifth of each side of the

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: packed-01
 description: Four parcels side by side in a row, 1 mm apart, so no jaw fits between them; only the two ends

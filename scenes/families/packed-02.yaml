@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: packed-02
 description: A tight 2 x 3 block of parcels, 1 mm apart in both directions; every box has a neighbour on at

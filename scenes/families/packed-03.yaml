@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: packed-03
 description: A row of three parcels pressed against the far wall of the tray and against each other, with a

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: packed-04
 description: A raft of four tubes side by side, 1 mm apart, on the tray floor, rolls that move when a

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: packed-05
 description: Two tight rows of parcels with a flat bridging them and a second flat on top of the first; the

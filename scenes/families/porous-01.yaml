@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: porous-01
 description: A random mail heap of 12 objects in which about a third are porous (the suction tool cannot hold

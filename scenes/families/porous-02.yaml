@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../backend/heapseg/schemas/scene.schema.json
 format: heapseg-scene/1
 name: porous-02
 description: A random heap of 10 objects, mostly flats, half of them porous; the hardest porous case.

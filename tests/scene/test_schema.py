@@ -47,6 +47,16 @@ def test_every_shipped_scene_is_valid_for_a_plain_validator(path: Path) -> None:
     assert list(validator.iter_errors(yaml.safe_load(path.read_text()))) == []
 
 
+MODELINE = "# yaml-language-server: $schema="
+
+
+@pytest.mark.parametrize("path", sorted(SCENES.rglob("*.yaml")), ids=lambda p: str(p.relative_to(SCENES)))
+def test_every_shipped_scene_names_the_schema_for_editors(path: Path) -> None:
+    first = path.read_text().splitlines()[0]
+    assert first.startswith(MODELINE)
+    assert (path.parent / first.removeprefix(MODELINE)).resolve() == SCHEMA_PATH.resolve()
+
+
 FIELDS = ["kind", "size", "position", "rpy", "yaw", "mass", "porous", "flexible", "name", "file", "class"]
 JUNK = st.recursive(
     st.one_of(
