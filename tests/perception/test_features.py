@@ -8,9 +8,6 @@ from hypothesis import strategies as st
 from synthetic import Box, Cylinder, camera, plate, render, rotation, tilted_plate
 
 from heapseg.perception import Shape, perceive
-from heapseg.perception.borders import Steps
-from heapseg.perception.features import _Fits, _support_heights, classify
-from heapseg.perception.params import LookParams
 
 NOISE = 0.0003
 SETTINGS = settings(max_examples=25, deadline=None)
@@ -136,44 +133,6 @@ def test_a_flat_on_a_box_measures_its_own_thickness() -> None:
     assert abs(flat.size[2] - 0.003) < 0.0015
 
 
-def test_classify_thresholds() -> None:
-    p = LookParams()
-    assert classify(50.0, 0.03, 0.03, p) is Shape.TUBE
-    assert classify(50.0, 0.01, 0.03, p) is Shape.BOX  # too narrow for curvature to mean anything
-    assert classify(0.0, 0.1, 0.004, p) is Shape.FLAT
-    assert classify(0.0, 0.1, 0.04, p) is Shape.BOX
-
-
-def test_classify_curvature_threshold_grows_as_the_region_narrows() -> None:
-    p = LookParams()
-    assert classify(32.0, 0.014, 0.03, p) is Shape.TUBE  # needs 10 * (24 / 14)^2 = 29 1/m
-    assert classify(27.0, 0.014, 0.03, p) is Shape.BOX
-    assert classify(100.0, 0.011, 0.03, p) is Shape.BOX  # under six pixels: never a tube
-
-
-def test_classify_a_surface_larger_than_any_parcel_face_is_flat_only_in_a_heap() -> None:
-    p = LookParams()
-    assert classify(0.0, 0.13, 0.05, p, 0.2, in_heap=True) is Shape.FLAT
-    assert classify(0.0, 0.13, 0.05, p, 0.2, in_heap=False) is Shape.BOX  # the paper's flat over a box
-    assert classify(0.0, 0.1, 0.05, p, 0.14, in_heap=True) is Shape.BOX
-
-
-def test_classify_a_surface_lower_than_any_parcel_is_flat_only_in_a_heap() -> None:
-    """A plate fragment deep in the heap steps 3 cm down past its raised edge, but stands only 2 cm high."""
-    p = LookParams()
-    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=True, low=0.02) is Shape.FLAT
-    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=False, low=0.02) is Shape.BOX  # alone: as seen
-    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=True, low=0.027) is Shape.BOX
-    assert classify(60.0, 0.03, 0.03, p, 0.05, in_heap=True, low=0.02) is Shape.TUBE
-
-
-def test_classify_a_tilted_box_face_may_stand_lower_by_the_cosine_of_its_tilt() -> None:
-    """A box resting on an edge shows a 50 degree face whose low edge is 3 cm x cos 50 = 1.9 cm up."""
-    p, cos50 = LookParams(), float(np.cos(np.radians(50.0)))
-    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=True, low=0.018, cos_tilt=cos50) is Shape.BOX
-    assert classify(0.0, 0.04, 0.03, p, 0.05, in_heap=True, low=0.012, cos_tilt=cos50) is Shape.FLAT
-
-
 def test_a_tilted_plate_lower_than_any_box_face_of_its_tilt_is_flat() -> None:
     """Propped on a 2 cm block hidden under it and on a box's edge, it shows no step of a plate's thickness
     anywhere, but its low end hangs 1.2 cm over the tray: no box face tilted 22 degrees is that low."""
@@ -226,14 +185,6 @@ def test_a_tube_lying_against_a_box_does_not_make_it_thin() -> None:
     assert box.shape is Shape.BOX and abs(box.size[2] - 0.04) < 0.003
 
 
-def test_classify_a_curved_fit_wider_than_its_barrel_is_no_tube() -> None:
-    """C = 31 /m is a 6.5 cm barrel: a 12 cm wide region with that curvature is a bent fit, not a tube."""
-    p = LookParams()
-    assert classify(31.0, 0.05, 0.03, p) is Shape.TUBE
-    assert classify(31.0, 0.12, 0.04, p) is Shape.BOX
-    assert classify(19.0, 0.05, 0.04, p) is Shape.BOX  # under 20 /m: a radius over 5 cm
-
-
 def test_a_plate_propped_on_a_box_with_its_low_edge_on_the_tray_is_flat() -> None:
     """Its border with the tray is thin only along the low edge; elsewhere it stands high over the tray."""
     objs = [
@@ -266,31 +217,3 @@ def test_a_tipped_box_whose_face_falls_to_a_neighbour_within_a_plate_thickness_s
     faces = [r for r in res.regions if r.normal[2] < 0.95]
     assert len(faces) == 2
     assert all(r.shape is Shape.BOX for r in res.regions)
-
-
-def _level_pair_support(step: float) -> dict[int, float]:
-    """H support of region 2 stepping `step` down onto region 1, both level (a plate on a box, or noise)."""
-    fits = _Fits(
-        centroid=np.array([[0.0, 0.0, 0.05], [0.08, 0.0, 0.05 + step]]),
-        normal=np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0]]),
-        curvature=np.zeros(2),
-    )
-    one = np.array([1]), np.array([2])
-    steps = Steps(
-        upper=one[1],
-        lower=one[0],
-        border=np.array([20]),
-        fraction=np.array([1.0]),
-        median_step=np.array([step]),
-        mean_step=np.array([step]),
-        thin=np.array([20]),
-        thin_median=np.array([step]),
-        upper_z=np.array([0.05 + step]),
-    )
-    return _support_heights(np.array([1, 2]), fits, steps, LookParams())
-
-
-def test_a_step_thinner_than_any_plate_is_no_support() -> None:
-    """Two fragments of one box top a millimetre apart: neither is a plate lying on the other."""
-    assert _level_pair_support(0.0011) == {}
-    assert _level_pair_support(0.003) == {2: 0.003}

@@ -5,11 +5,12 @@ range images as well as simulated ones.
 """
 
 from heapseg.perception.draw import draw_regions
-from heapseg.perception.features import Region, Shape
 from heapseg.perception.image import CameraModel, RangeImage, Workspace
 from heapseg.perception.look import LookResult, perceive
 from heapseg.perception.params import LookParams
+from heapseg.perception.region import Region
 from heapseg.perception.state import SceneState, scene_state
+from heapseg.vocabulary import Shape
 
 __all__ = [
     "CameraModel",

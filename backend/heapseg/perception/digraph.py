@@ -11,7 +11,7 @@ from __future__ import annotations
 import networkx as nx
 
 from heapseg.perception.borders import Steps
-from heapseg.perception.features import Region
+from heapseg.perception.region import Region
 
 
 def on_top_of(regions: tuple[Region, ...], steps: Steps, pixel_m: float = 0.0) -> nx.DiGraph:

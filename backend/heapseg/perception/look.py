@@ -11,9 +11,10 @@ import numpy as np
 
 from heapseg.perception.borders import border_evidence, reclaim, voronoi
 from heapseg.perception.digraph import on_top_of
-from heapseg.perception.features import Region, measure_regions
+from heapseg.perception.features import measure_regions
 from heapseg.perception.image import RangeImage
 from heapseg.perception.params import LookParams
+from heapseg.perception.region import Region
 from heapseg.perception.regions import Labels, segment
 from heapseg.perception.state import SceneState, scene_state
 from heapseg.perception.surface import compute_surface
