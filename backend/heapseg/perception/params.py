@@ -31,8 +31,7 @@ class LookParams:
     """Normals steeper than this from vertical are side walls seen at grazing angles, never region pixels."""
     min_region_px: int = 20
     """Regions smaller than this (at 320x240; scaled by area) are dropped as noise: about 9 x 9 mm, enough
-    points for a plane fit. (At 30 the visible strips of objects deep in a layered heap, between the edge
-    lines of the objects over them, were dropped, and with them their On-Top-Of relations.)"""
+    points for a plane fit, and no more, or the strips of objects deep in a heap go (see TUNING.md)."""
     reclaim_px: float = 2.0
     """Edge pixels this close to a region and on its local plane are given back to it (for its true size)."""
     reclaim_tol_m: float = 0.0012
@@ -55,30 +54,23 @@ class LookParams:
     max_fit_points: int = 150
     """Points per region used for the quadric (curvature) fit, a regular subsample of larger regions."""
     tube_min_curvature: float = 20.0
-    """Maximum curvature (1/m) above which a region is a tube: a radius under 5 cm. The mail stream's tubes
-    are at most 7 cm thick (C >= 28 /m, and the fit reads a barrel a little more curved still), while a box
-    face or a plate whose fit runs across a fold or a crease can read up to about 20."""
+    """Maximum curvature (1/m) above which a region is a tube: a radius under 5 cm. Tubes are at most 7 cm
+    thick (C >= 28), while a fit across a fold or a crease of a box or plate reads up to about 20."""
     tube_max_width_diameters: float = 1.6
     """... and no wider than this many diameters (2 / C): seen from above, a barrel is never wider than it is
-    thick. The fitted curvature of a barrel cut off at `steep_deg` on both flanks reads up to a third too
-    high (so W reaches 1.37 "diameters" on real tubes); a wide planar region whose fit bends reads far
-    more."""
+    thick (with margin for a fit that reads a barrel cut off at `steep_deg` too curved)."""
     tube_min_width_m: float = 0.024
     tube_noise_curvature: float = 10.0
     """The curvature of a quadric fitted across a width W has a noise of about sigma / W^2, so a region
     narrower than `tube_min_width_m` must be more strongly curved still: at W the threshold is
-    tube_noise_curvature * (tube_min_width_m / W)^2 when that exceeds `tube_min_curvature`. Measured on the
-    planar regions 12-24 mm wide of 140 heaps (paper-heap seeds 0-49 and 100-149, a parcel/flat mix 0-39):
-    C (W / 24 mm)^2 has a 99th percentile of 9.4 on flats and 28 on boxes, but only 3 of 282 regions reach
-    10, the same 3 that reach 12; 27 of 33 narrow tube regions reach 10, 25 reach 12."""
+    tube_noise_curvature * (tube_min_width_m / W)^2 when that exceeds `tube_min_curvature`."""
     tube_min_fit_width_m: float = 0.012
     """Below this width (about six pixels) curvature is never trusted."""
     flat_max_height_m: float = 0.009
     """A region standing less than this above its support is a flat."""
     flat_min_step_m: float = 0.0015
-    """... but a step down to another region thinner than this is no support: the thinnest flat is 3 mm, and
-    of about 1,000 flat regions in 250 heaps only 4 measure under 1.5 mm. Thinner steps are noise between
-    fragments of one box top cut apart by a depth edge (each fragment then read as a plate on the other)."""
+    """... but a step down to another region thinner than this is no support: it is noise between fragments
+    of one top cut apart by a depth edge, and no plate measures that thin."""
     tray_thin_min_px: int = 4
     """A region is that thin where it comes down to the tray within `flat_max_height_m` over at least this
     many border points (at 320x240; scaled with width), whatever the rest of its border to the tray shows: a
@@ -90,17 +82,12 @@ class LookParams:
     rest_edge_drop_m: float = 0.008
     """... or over any surface along the region's low edge: where the region's centroid stands more than this
     above the border (a plate propped up with its low edge on another object), unless the region meets
-    another face at a crease. A box leaning on something shows two faces meeting at a ridge, and either may
-    fall to a neighbour within a plate's thickness; a propped plate has no second face. (At 4 mm two more
-    tilted boxes read as flats on seeds 0-49; at 8 and 12 mm the results are the same.)"""
+    another face at a crease, as a leaning box's faces do at its ridge."""
     parcel_min_size_m: float = 0.03
     box_low_margin_m: float = 0.005
-    """No parcel is thinner than 3 cm on any axis, so no face of a box stands lower above the tray than that
-    times the cosine of its tilt: a box resting on one edge shows a face tilted by b whose low edge is a whole
-    box side (3 cm or more) times cos b above the tray (lying flat, b = 0, its top is 3 cm up; resting on
-    anything else, higher still). Within a heap, a surface whose lowest part (5th percentile) stands lower
-    than that, less this margin for noise, is a flat whatever step it shows: a plate fragment deep in the heap
-    measures the drop past its raised edge, not its thickness."""
+    """No parcel is thinner than 3 cm on any axis, so no box face tilted by b stands lower above the tray
+    than 3 cm times cos b (a box resting on one edge; anything else stands higher). Within a heap, a surface
+    whose lowest part (5th percentile) is lower than that, less this margin for noise, is a flat."""
     box_max_length_m: float = 0.152
     box_max_width_m: float = 0.112
     """No face of a parcel is longer or wider than these (the mail stream's parcels are at most 15 x 11 cm
