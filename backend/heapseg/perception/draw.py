@@ -8,8 +8,10 @@ from numpy.typing import NDArray
 
 from heapseg.perception.image import RangeImage
 from heapseg.perception.look import LookResult
+from heapseg.vocabulary import Shape
 
-_SHAPE_COLOUR = {"flat": (255, 255, 255), "box": (0, 255, 255), "tube": (255, 0, 255)}
+_SHAPE_COLOUR = {Shape.FLAT: (255, 255, 255), Shape.BOX: (0, 255, 255), Shape.TUBE: (255, 0, 255)}
+"""BGR colour of the label of a region of each shape."""
 
 
 def draw_regions(image: RangeImage, result: LookResult, scale: int = 2) -> NDArray[np.uint8]:
@@ -34,7 +36,7 @@ def draw_regions(image: RangeImage, result: LookResult, scale: int = 2) -> NDArr
     for r in result.regions:
         u, v = int(r.image_centroid[0] * scale), int(r.image_centroid[1] * scale)
         text = f"{r.id}:{r.shape.value}"
-        colour = _SHAPE_COLOUR.get(r.shape.value, (255, 255, 255))
+        colour = _SHAPE_COLOUR[r.shape]
         cv2.putText(
             bgr, text, (u - 4 * len(text), v + 4), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (0, 0, 0), 3, cv2.LINE_AA
         )
