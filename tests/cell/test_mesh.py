@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
+from heapseg.cell.build.convex import convex_parts
 from heapseg.cell.cell import Cell
-from heapseg.cell.convex import convex_parts
 from heapseg.errors import SceneError
 from heapseg.scene import load_scene
 

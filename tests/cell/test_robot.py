@@ -6,11 +6,11 @@ import mujoco
 import numpy as np
 import pytest
 
+from heapseg.cell.build.robot import FINGER_TIP
+from heapseg.cell.build.tools import HANDLE_WIDTH, TOOL_MASS, TOOLS, rack_pose
 from heapseg.cell.cell import Cell
 from heapseg.cell.config import CellConfig, SensorConfig
 from heapseg.cell.physics import set_free_pose
-from heapseg.cell.robot import FINGER_TIP
-from heapseg.cell.tools import HANDLE_WIDTH, TOOL_MASS, TOOLS, rack_pose
 from heapseg.scene.spec import ObjectSpec, RandomSpec, SceneSpec
 
 RAYCAST = CellConfig(sensor=SensorConfig(backend="raycast"))
@@ -31,8 +31,6 @@ def test_range_sensor_does_not_see_the_robot_over_the_tray() -> None:
     before = c.sensor.clean(c.d)
     c.robot.set_target(np.array([0.0, 0.0, FINGER_TIP + 0.05]), 0.0)
     for _ in range(300):
-        import mujoco
-
         mujoco.mj_step(c.m, c.d)
     assert abs(c.robot.wrist_pos()[2] - (FINGER_TIP + 0.05)) < 0.01
     assert np.allclose(c.sensor.clean(c.d), before, atol=1e-4)

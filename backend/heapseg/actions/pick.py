@@ -19,7 +19,7 @@ from heapseg.actions.context import ActionContext
 from heapseg.actions.place import place_in_bin
 from heapseg.actions.push import TOOL_SETTLE
 from heapseg.actions.toolchange import change_tool
-from heapseg.cell.manipulator import GRAVITY
+from heapseg.cell.robot import GRAVITY
 
 TEST_LIFT = 0.02
 FLOOR_CLEARANCE = 0.008

@@ -13,7 +13,7 @@ from heapseg.actions import primitives as p
 from heapseg.actions import supervision as sv
 from heapseg.actions.automaton import ANY, ActionAutomaton, Final, run
 from heapseg.actions.context import ActionContext
-from heapseg.cell.tools import HANDLE_WIDTH, TOOL_MASS, rack_pose
+from heapseg.cell.build.tools import HANDLE_WIDTH, TOOL_MASS, rack_pose
 
 TOOL_WEIGHT = TOOL_MASS * 9.81
 

@@ -9,11 +9,12 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from heapseg.cell.build.objects import ObjectEntry
+from heapseg.cell.build.spec import build_spec
 from heapseg.cell.config import CellConfig
 from heapseg.cell.heap import SettleReport, in_tray, place, pour, settle
-from heapseg.cell.manipulator import Robot
-from heapseg.cell.model import ObjectEntry, build_spec
 from heapseg.cell.objects import sample_objects
+from heapseg.cell.robot import Robot
 from heapseg.cell.sensor import RangeSensor
 from heapseg.perception.image import RangeImage
 from heapseg.scene.spec import SceneSpec

@@ -8,8 +8,9 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from heapseg.cell.model import GROUP_OBJECT, GROUP_TRAY, ObjectEntry, rpy_to_quat
-from heapseg.cell.physics import free_qpos_adr, is_asleep, max_speed, set_free_pose, wake_all
+from heapseg.cell.build.groups import GROUP_OBJECT, GROUP_TRAY
+from heapseg.cell.build.objects import ObjectEntry
+from heapseg.cell.physics import free_qpos_adr, is_asleep, max_speed, rpy_to_quat, set_free_pose, wake_all
 from heapseg.errors import HeapsegError
 
 

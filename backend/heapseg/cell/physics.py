@@ -2,8 +2,18 @@
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
+
+
+def rpy_to_quat(rpy_deg: tuple[float, float, float]) -> np.ndarray:
+    """Quaternion (w, x, y, z) of R = Rz(yaw) Ry(pitch) Rx(roll), angles in degrees."""
+    r, p, y = (math.radians(a) for a in rpy_deg)
+    q = np.zeros(4)
+    mujoco.mju_euler2Quat(q, np.array([r, p, y]), "XYZ")
+    return q
 
 
 def free_qpos_adr(m: mujoco.MjModel, body: int) -> int:

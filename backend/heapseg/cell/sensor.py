@@ -15,8 +15,8 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from heapseg.cell.build.groups import CAMERA, GROUP_OBJECT, GROUP_TRAY
 from heapseg.cell.config import CellConfig, SensorConfig
-from heapseg.cell.model import CAMERA, GROUP_OBJECT, GROUP_TRAY
 from heapseg.perception.image import CameraModel, RangeImage, Workspace
 from heapseg.threads import name_os_thread
 

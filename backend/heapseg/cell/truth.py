@@ -12,8 +12,9 @@ import mujoco
 import networkx as nx
 import numpy as np
 
+from heapseg.cell.build.groups import GROUP_OBJECT, GROUP_TRAY
+from heapseg.cell.build.objects import ObjectEntry
 from heapseg.cell.cell import Cell
-from heapseg.cell.model import GROUP_OBJECT, GROUP_TRAY, ObjectEntry
 from heapseg.perception.state import SceneState, scene_state
 
 SHAPE_OF_KIND = {"parcel": "box", "flat": "flat", "tube": "tube"}

@@ -14,7 +14,7 @@ import numpy as np
 import trimesh
 from numpy.typing import NDArray
 
-from heapseg.cell.model import CAMERA, GROUP_FIXTURE
+from heapseg.cell.build.groups import CAMERA, GROUP_FIXTURE
 from heapseg.server.overlays import contacts
 
 SELECTED = np.array([255, 214, 0], np.uint8)
