@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import fields
+
 import mujoco
 import numpy as np
 import pytest
@@ -11,7 +13,9 @@ from heapseg.cell.build.tools import HANDLE_WIDTH, TOOL_MASS, TOOLS, rack_pose
 from heapseg.cell.cell import Cell
 from heapseg.cell.config import CellConfig, SensorConfig
 from heapseg.cell.physics import set_free_pose
+from heapseg.cell.robot import RobotState
 from heapseg.scene.spec import ObjectSpec, RandomSpec, SceneSpec
+from heapseg.vocabulary import Tool
 
 RAYCAST = CellConfig(sensor=SensorConfig(backend="raycast"))
 
@@ -69,3 +73,27 @@ def test_jaws_opened_off_the_handle_let_the_tool_fall(tool: str) -> None:
     assert r.tools.coupled() is None
     assert r.wrist_pos()[2] - c.d.xpos[body][2] > 0.1  # fallen off the hand
     assert r.wrench()[0][2] == pytest.approx(r.bare_force[2], abs=0.05)  # the bare hand's weight again
+
+
+MODEL_INDICES = {"m", "d", "config", "rc", "mocap", "wrist", "hand", "site", "jaw_act", "_adr", "bare_force"}
+"""What the robot looks up or calibrates once, at construction: nothing to snapshot."""
+
+
+def test_restore_returns_the_robots_beliefs_and_counts() -> None:
+    c = Cell(SceneSpec("t"), RAYCAST)
+    r = c.robot
+    snap = r.snapshot()
+    r.tool, r.tool_weight, r.damaged, r.vacuum, r.placed = Tool.SUCTION, 1.2, True, 70.0, 3
+    r.set_target(r.target, 45.0)
+    r.tools.set_vacuum(True)
+    assert r.snapshot() != snap
+    r.restore(snap)
+    assert r.snapshot() == snap
+    assert (r.tool, r.damaged, r.yaw, r.placed, r.tools.vacuum_on) == (Tool.GRIPPER, False, 0.0, 0, False)
+
+
+def test_the_snapshot_covers_every_attribute_the_robot_changes() -> None:
+    """An attribute added to the robot is either a model lookup or part of its snapshot (else a restore
+    would silently keep its changed value)."""
+    r = Cell(SceneSpec("t"), RAYCAST).robot
+    assert set(vars(r)) == MODEL_INDICES | {f.name for f in fields(RobotState)}

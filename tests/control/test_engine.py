@@ -309,7 +309,7 @@ def test_snapshot_restore_roundtrip() -> None:
     e = Engine(strategy(RANDOM), 3)
     world = obs("DISPERSED", [box(1), box(2, 0.2)])
     run(e, [("DISPERSED", world)] * 5)
-    snap = json.loads(json.dumps(e.snapshot()))
+    snap = e.snapshot()
     after = []
     for _ in range(10):
         d = e.decide(world)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from dataclasses import replace
 
 import pytest
@@ -112,7 +111,7 @@ def test_after_a_failed_push_another_target_goes_first() -> None:
     look = e.decide(world)
     assert look.request.kind == "look"
     e.advance(look, "OVERLAPPED", world)
-    snap = json.loads(json.dumps(e.snapshot()))
+    snap = e.snapshot()
     again = e.decide(world).request
     assert again.target_region == 3
     assert "a push failed on it: other regions first" in again.notes
@@ -174,7 +173,7 @@ def test_failed_picks_are_not_repeated_the_same_way() -> None:
     assert tried == [(1, "gripper"), (1, "suction"), (2, "gripper"), (2, "suction")]
     d = e.decide(world)  # every way failed: rule 2 order again
     assert d.request.target_region == 1
-    snap = json.loads(json.dumps(e.snapshot()))
+    snap = e.snapshot()
     e.restore(snap)
     assert e.decide(world).request == d.request
     e.advance(d, "DISPERSED", world)  # a pick that did not fail: the slate is clean

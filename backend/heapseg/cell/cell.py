@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import copy
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -14,7 +17,8 @@ from heapseg.cell.build.spec import build_spec
 from heapseg.cell.config import CellConfig
 from heapseg.cell.heap import SettleReport, in_tray, place, pour, settle
 from heapseg.cell.objects import sample_objects
-from heapseg.cell.robot import Robot
+from heapseg.cell.physics import PhysicsState
+from heapseg.cell.robot import Robot, RobotState
 from heapseg.cell.sensor import RangeSensor
 from heapseg.perception.image import RangeImage
 from heapseg.scene.spec import SceneSpec
@@ -30,6 +34,19 @@ class ObjectState:
     position: tuple[float, float, float]
     quat: tuple[float, float, float, float]
     in_tray: bool
+
+
+@dataclass(frozen=True)
+class CellState:
+    """A snapshot of the cell: MuJoCo's state, the robot's (with its tool rack) and the random generator's.
+
+    The sensor and the heap keep nothing between steps outside these (the heap's sleeping bodies are
+    MuJoCo's); the model is not changed once the heap is built."""
+
+    physics: PhysicsState
+    robot: RobotState
+    rng: Mapping[str, Any]
+    """The state of the generator behind the sensor's noise (a private copy)."""
 
 
 class Cell:
@@ -84,6 +101,19 @@ class Cell:
 
     def close(self) -> None:
         self.sensor.close()
+
+    def snapshot(self) -> CellState:
+        return CellState(
+            PhysicsState.capture(self.m, self.d),
+            self.robot.snapshot(),
+            copy.deepcopy(self.rng.bit_generator.state),
+        )
+
+    def restore(self, state: CellState) -> None:
+        """Return to `state` exactly: stepping on from here repeats what followed the snapshot."""
+        state.physics.restore_into(self.m, self.d)
+        self.robot.restore(state.robot)
+        self.rng.bit_generator.state = copy.deepcopy(dict(state.rng))
 
     def __enter__(self) -> Cell:
         return self

@@ -1,11 +1,35 @@
-"""Small MuJoCo helpers shared by the cell's parts: poses, waking, rest detection."""
+"""Small MuJoCo helpers shared by the cell's parts: poses, waking, rest detection, physics snapshots."""
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
+
+
+@dataclass(frozen=True, eq=False)
+class PhysicsState:
+    """Everything MuJoCo holds for a cell at one instant, in a private `MjData` that nothing steps.
+
+    A whole copy, not `mj_getState`'s integration state: that leaves out the sleep state (which trees are
+    asleep, and their countdowns) and the quantities the last step computed (sensor readings, poses,
+    contacts), which the robot reads before the next step; restored without them, a run goes on
+    differently. The copy costs about 0.6 MB resident (the arena is allocated but mostly untouched).
+    """
+
+    data: mujoco.MjData
+
+    @staticmethod
+    def capture(m: mujoco.MjModel, d: mujoco.MjData) -> PhysicsState:
+        copy = mujoco.MjData(m)
+        mujoco.mj_copyData(copy, m, d)
+        return PhysicsState(copy)
+
+    def restore_into(self, m: mujoco.MjModel, d: mujoco.MjData) -> None:
+        """Overwrite `d` in place: whatever holds views of its arrays sees the restored values."""
+        mujoco.mj_copyData(d, m, self.data)
 
 
 def rpy_to_quat(rpy_deg: tuple[float, float, float]) -> np.ndarray:

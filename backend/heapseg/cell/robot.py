@@ -7,6 +7,7 @@ everything it reports comes from sensors (`d.sensordata`) and its own commands, 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -16,7 +17,7 @@ from heapseg.cell.build.objects import ObjectEntry
 from heapseg.cell.build.robot import FINGER_TIP, HAND, JAWS, SENSORS, WRIST, WRIST_SITE, WRIST_TARGET
 from heapseg.cell.build.tools import HANDLE_WIDTH, TOOL_LENGTH
 from heapseg.cell.config import CellConfig
-from heapseg.cell.tools import ToolRack
+from heapseg.cell.tools import ToolRack, ToolRackState
 from heapseg.vocabulary import Tool
 
 GRAVITY = 9.81
@@ -29,6 +30,19 @@ Readings = dict[str, float]
 def yaw_quat(yaw_deg: float) -> NDArray[np.float64]:
     half = math.radians(yaw_deg) / 2
     return np.array([math.cos(half), 0.0, 0.0, math.sin(half)])
+
+
+@dataclass(frozen=True)
+class RobotState:
+    """A snapshot of the robot's own state (its beliefs and counts) and its tool rack's."""
+
+    tool: str
+    tool_weight: float
+    damaged: bool
+    yaw: float
+    vacuum: float
+    placed: int
+    tools: ToolRackState
 
 
 class Robot:
@@ -62,6 +76,23 @@ class Robot:
         self.park()
         self.bare_force = np.array([0.0, 0.0, float(m.body_subtreemass[self.hand]) * GRAVITY])
         """Wrist force of the bare hand at rest (its calibrated weight): the tare of every weighing."""
+
+    # --- snapshots --------------------------------------------------------------------------------------
+    def snapshot(self) -> RobotState:
+        return RobotState(
+            self.tool,
+            self.tool_weight,
+            self.damaged,
+            self.yaw,
+            self.vacuum,
+            self.placed,
+            self.tools.snapshot(),
+        )
+
+    def restore(self, state: RobotState) -> None:
+        self.tool, self.tool_weight, self.damaged = state.tool, state.tool_weight, state.damaged
+        self.yaw, self.vacuum, self.placed = state.yaw, state.vacuum, state.placed
+        self.tools.restore(state.tools)
 
     # --- commands ---------------------------------------------------------------------------------------
     def park(self) -> None:

@@ -85,7 +85,10 @@ class _DepthRenderer:
 
 
 class RangeSensor:
-    """Takes range images of the tray. `capture` is the noisy reading; `clean` and `labels` are truths."""
+    """Takes range images of the tray. `capture` is the noisy reading; `clean` and `labels` are truths.
+
+    It keeps no state between images that a snapshot would need: the noise comes from the generator it is
+    given (the cell's), and its renderers and thread pools are redrawn from `MjData` each time."""
 
     def __init__(self, m: mujoco.MjModel, config: CellConfig) -> None:
         self.m = m

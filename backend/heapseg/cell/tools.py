@@ -14,7 +14,9 @@ that still holds).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
+from types import MappingProxyType
 
 import mujoco
 import numpy as np
@@ -36,6 +38,14 @@ class ToolState:
     racked: bool = True
     coupled: bool = False
     spares: int = 0
+
+
+@dataclass(frozen=True)
+class ToolRackState:
+    """A snapshot of the rack's Python-side state (its welds are MuJoCo's, in the cell's physics state)."""
+
+    tools: Mapping[str, ToolState]
+    vacuum_on: bool
 
 
 class ToolRack:
@@ -64,6 +74,14 @@ class ToolRack:
             for g in np.flatnonzero(m.geom_bodyid == b):
                 self.material[int(g)] = kind
         self.vacuum_on = False
+
+    # --- snapshots --------------------------------------------------------------------------------------
+    def snapshot(self) -> ToolRackState:
+        return ToolRackState(MappingProxyType(dict(self.state)), self.vacuum_on)
+
+    def restore(self, state: ToolRackState) -> None:
+        self.state = dict(state.tools)
+        self.vacuum_on = state.vacuum_on
 
     # --- couplings and rack -----------------------------------------------------------------------------
     def coupled(self) -> str | None:

@@ -24,9 +24,9 @@ from __future__ import annotations
 
 import math
 import random
-from typing import Any
 
 from heapseg.control.diagram import Diagram, diagram
+from heapseg.control.engine_state import EngineState
 from heapseg.control.guards import GuardEvalError, Value
 from heapseg.control.model import (
     ActionRequest,
@@ -281,60 +281,37 @@ class Engine:
 
     # ------------------------------------------------------------ timeline
 
-    def snapshot(self) -> dict[str, Any]:
-        """The engine's whole state as plain (JSON-able) data."""
+    def snapshot(self) -> EngineState:
+        """The engine's whole state, to `restore` later."""
+        return EngineState(
+            self.state,
+            self.step,
+            frozen_map(self.counters),
+            frozen_map(self.visits),
+            self.scene,
+            self.previous_scene,
+            self._last,
+            tuple(self._failed_picks),
+            tuple(self._failed_pushes),
+            self._last_tool,
+            self._rng.getstate(),
+        )
 
-        def last(a: LastAction | None) -> dict[str, Any] | None:
-            if a is None:
-                return None
-            return {
-                "kind": a.kind,
-                "target": a.target,
-                "centroid": list(a.centroid) if a.centroid else None,
-                "tool": a.tool,
-            }
-
-        version, internal, gauss = self._rng.getstate()
-        return {
-            "state": self.state,
-            "step": self.step,
-            "counters": dict(self.counters),
-            "visits": dict(self.visits),
-            "scene": self.scene,
-            "previous_scene": self.previous_scene,
-            "last": last(self._last),
-            "failed_picks": [last(a) for a in self._failed_picks],
-            "failed_pushes": [last(a) for a in self._failed_pushes],
-            "last_tool": self._last_tool,
-            "rng": [version, list(internal), gauss],
-        }
-
-    def restore(self, snap: dict[str, Any]) -> None:
+    def restore(self, snap: EngineState) -> None:
         """Return to a `snapshot`."""
-
-        def last(d: dict[str, Any] | None) -> LastAction | None:
-            if d is None:
-                return None
-            centroid = tuple(d["centroid"]) if d["centroid"] is not None else None
-            return LastAction(d["kind"], d["target"], centroid, d["tool"])
-
-        if snap["state"] not in self.strategy.states:
-            raise EngineError(f"unknown state {snap['state']!r}")
-        self.state = snap["state"]
-        self.step = int(snap["step"])
-        self.counters = {k: int(snap["counters"].get(k, 0)) for k in COUNTERS}
-        self.visits = {k: int(v) for k, v in snap["visits"].items()}
-        self.scene = snap["scene"]
-        self.previous_scene = snap["previous_scene"]
-        self._last = last(snap["last"])
-        if "failed_picks" in snap:
-            self._failed_picks = [a for a in map(last, snap["failed_picks"]) if a is not None]
-        else:  # a snapshot from before the engine remembered every failed pick
-            self._failed_picks = [a for a in (last(snap.get("failed_pick")),) if a is not None]
-        self._failed_pushes = [a for a in map(last, snap.get("failed_pushes", [])) if a is not None]
-        self._last_tool = snap["last_tool"]
-        version, internal, gauss = snap["rng"]
-        self._rng.setstate((version, tuple(internal), gauss))
+        if snap.state not in self.strategy.states:
+            raise EngineError(f"unknown state {snap.state!r}")
+        self.state = snap.state
+        self.step = snap.step
+        self.counters = {k: int(snap.counters.get(k, 0)) for k in COUNTERS}
+        self.visits = dict(snap.visits)
+        self.scene = snap.scene
+        self.previous_scene = snap.previous_scene
+        self._last = snap.last
+        self._failed_picks = list(snap.failed_picks)
+        self._failed_pushes = list(snap.failed_pushes)
+        self._last_tool = snap.last_tool
+        self._rng.setstate(snap.rng)
 
     def diagram(self) -> Diagram:
         """The strategy's automaton with the current state marked active."""

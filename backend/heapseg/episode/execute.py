@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
-
-import numpy as np
 
 from heapseg.actions.observer import ActionObserver
 from heapseg.actions.outcome import ActionOutcome
@@ -16,16 +14,13 @@ from heapseg.control.model import ActionRequest, RegionInfo
 from heapseg.episode.observe import region_infos
 from heapseg.perception.look import LookResult
 
-_PLAIN = (bool, int, float, str, type(None), dict, list, tuple, set, frozenset, np.ndarray, np.generic)
 
+@dataclass(frozen=True)
+class ExecutorState:
+    """A snapshot of what the executor remembers between actions (the cell keeps its own snapshot)."""
 
-def _plain_state(obj: object) -> dict[str, Any]:
-    """The Python-side state of a robot or tool rack: its plain attributes (not the MuJoCo model/data)."""
-    return {
-        k: copy.deepcopy(v)
-        for k, v in vars(obj).items()
-        if isinstance(v, _PLAIN) or hasattr(v, "__dataclass_fields__")
-    }
+    holding: str | None
+    """What the robot believes it holds an object with: 'gripper', 'suction' or nothing."""
 
 
 class Executor:
@@ -71,23 +66,11 @@ class Executor:
                 out.append(e.id)
         return out
 
-    def snapshot(self) -> dict[str, Any]:
-        robot = self.cell.robot
-        snap: dict[str, Any] = {"holding": self.runner.holding, "robot": _plain_state(robot)}
-        rack = getattr(robot, "rack", None)
-        if rack is not None:
-            snap["rack"] = _plain_state(rack)
-        return snap
+    def snapshot(self) -> ExecutorState:
+        return ExecutorState(self.runner.holding)
 
-    def restore(self, snap: dict[str, Any]) -> None:
-        robot = self.cell.robot
-        self.runner.holding = snap["holding"]
-        for k, v in snap["robot"].items():
-            setattr(robot, k, copy.deepcopy(v))
-        rack = getattr(robot, "rack", None)
-        if rack is not None and "rack" in snap:
-            for k, v in snap["rack"].items():
-                setattr(rack, k, copy.deepcopy(v))
+    def restore(self, state: ExecutorState) -> None:
+        self.runner.holding = state.holding
 
     @staticmethod
     def _region(request: ActionRequest, look: LookResult | None) -> RegionInfo | None:

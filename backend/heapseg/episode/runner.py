@@ -14,16 +14,13 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-import mujoco
-import numpy as np
-
 from heapseg.actions.outcome import ActionOutcome
-from heapseg.cell.cell import Cell
+from heapseg.cell.cell import Cell, CellState
 from heapseg.cell.config import CellConfig
-from heapseg.cell.physics import wake_all
 from heapseg.control.engine import Engine
+from heapseg.control.engine_state import EngineState
 from heapseg.control.model import ActionRequest, Decision, Observation, Strategy
-from heapseg.episode.execute import Executor
+from heapseg.episode.execute import Executor, ExecutorState
 from heapseg.episode.observe import observation
 from heapseg.episode.record import StepRecord
 from heapseg.perception.image import RangeImage
@@ -63,10 +60,10 @@ class Snapshot:
     """Everything needed to return to a step and go on from there (a fork)."""
 
     step: int
-    physics: np.ndarray
-    engine: dict[str, Any]
-    executor: dict[str, Any]
-    rng: dict[str, Any]
+    cell: CellState
+    """MuJoCo's state, the robot's and its tool rack's, the sensor noise generator's."""
+    engine: EngineState
+    executor: ExecutorState
     look: LookResult | None
     image: RangeImage | None
     obs: Observation
@@ -312,34 +309,26 @@ class Episode:
     # ------------------------------------------------------------------ timeline
 
     def snapshot(self) -> Snapshot:
-        m, d = self.cell.m, self.cell.d
-        spec = int(mujoco.mjtState.mjSTATE_INTEGRATION)
-        physics = np.empty(mujoco.mj_stateSize(m, spec))
-        mujoco.mj_getState(m, d, physics, spec)
         return Snapshot(
             len(self.history),
-            physics,
+            self.cell.snapshot(),
             self.engine.snapshot(),
             self.executor.snapshot(),
-            copy.deepcopy(dict(self.cell.rng.bit_generator.state)),
             self.look,
             self.image,
             self.obs,
             copy.deepcopy(self.tally),
             self.done,
             self.end_reason,
-            d.time,
+            self.cell.d.time,
         )
 
     def restore(self, snap: Snapshot) -> None:
-        """Return to `snap`; the steps after it are dropped, so the run goes on from there (a fork)."""
-        m, d = self.cell.m, self.cell.d
-        mujoco.mj_setState(m, d, snap.physics, int(mujoco.mjtState.mjSTATE_INTEGRATION))
-        mujoco.mj_forward(m, d)
-        wake_all(m, d)
+        """Return to `snap`; the steps after it are dropped, so the run goes on from there (a fork) exactly
+        as it went on from the snapshot the first time."""
+        self.cell.restore(snap.cell)
         self.engine.restore(snap.engine)
         self.executor.restore(snap.executor)
-        self.cell.rng.bit_generator.state = copy.deepcopy(snap.rng)
         self.look, self.image, self.obs = snap.look, snap.image, snap.obs
         self.tally = copy.deepcopy(snap.tally)
         self.done, self.end_reason = snap.done, snap.end_reason
