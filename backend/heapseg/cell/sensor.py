@@ -15,8 +15,8 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from heapseg.cell.build.groups import CAMERA, GROUP_OBJECT, GROUP_TRAY
 from heapseg.cell.config import CellConfig, SensorConfig
-from heapseg.cell.model import CAMERA, GROUP_OBJECT, GROUP_TRAY
 from heapseg.perception.image import CameraModel, RangeImage, Workspace
 from heapseg.threads import name_os_thread
 
@@ -85,7 +85,10 @@ class _DepthRenderer:
 
 
 class RangeSensor:
-    """Takes range images of the tray. `capture` is the noisy reading; `clean` and `labels` are truths."""
+    """Takes range images of the tray. `capture` is the noisy reading; `clean` and `labels` are truths.
+
+    It keeps no state between images that a snapshot would need: the noise comes from the generator it is
+    given (the cell's), and its renderers and thread pools are redrawn from `MjData` each time."""
 
     def __init__(self, m: mujoco.MjModel, config: CellConfig) -> None:
         self.m = m
