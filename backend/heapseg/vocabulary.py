@@ -4,7 +4,8 @@ Tsikos & Bajcsy (1987), section STATES: "The states of the environment as percei
 Empty, Dispersed, Overlapped, Ambiguous, and Unstable"; "The pathological states are listed in order of
 severity (most severe first)". Section INPUTS: regions are classified "into one of three generic shapes such
 as: flat, box, and tube/roll". Section OUTPUTS: the actions pick, push and shake, with tools (gripper,
-suction tool, push tool); Fig. 1 adds look and stop.
+suction tool, push tool); Fig. 1 adds look and stop. "The manipulation actions are: Acquisition (pick), Local
+displacement (push), and Global displacement (shake)"; the rules speak of actions by these roles.
 
 Every member is a `StrEnum`, so it equals, hashes and serialises as its value: files, traces and messages
 keep the plain strings. This module imports nothing of the project: every package may import it.
@@ -76,6 +77,30 @@ class ActionKind(StrEnum):
     RELEASE_TOOL = "release_tool"
     STOP = "stop"
     PLACE = "place"
+
+
+class Role(StrEnum):
+    """What an action does, in the words the paper's rules use ("acquisition has priority over displacement",
+    "ambiguous scenes are first displaced globally then locally")."""
+
+    ACQUISITION = "acquisition"
+    LOCAL_DISPLACEMENT = "local_displacement"
+    GLOBAL_DISPLACEMENT = "global_displacement"
+    SENSING = "sensing"
+    TOOL_CHANGE = "tool_change"
+    END = "end"
+
+    @property
+    def manipulation(self) -> bool:
+        """The paper's manipulation actions, the ones that act on the heap: acquisition, local and global
+        displacement."""
+        return self in (Role.ACQUISITION, Role.LOCAL_DISPLACEMENT, Role.GLOBAL_DISPLACEMENT)
+
+    @property
+    def moves_robot(self) -> bool:
+        """Whether the robot acts in the cell: a manipulation or a tool change (a look parks the arm and a
+        stop ends the run; neither counts as acting)."""
+        return self.manipulation or self is Role.TOOL_CHANGE
 
 
 class Tool(StrEnum):

@@ -7,8 +7,11 @@ Public API::
     Engine(strategy, seed).decide(obs) -> Decision; .advance(decision, next_state, obs)
     Engine.snapshot() / .restore(snap) / .diagram()
     verify(strategy) -> VerifyReport; verify_command(path) -> int
+    ACTIONS, register(ActionSpec(...))        # the action catalogue (`heapseg.control.catalogue`)
+    RULES                                     # the paper's rules with their behaviour
 """
 
+from heapseg.control.catalogue import ACTIONS, ActionSpec, register
 from heapseg.control.diagram import Diagram, DiagramEdge, DiagramState, diagram
 from heapseg.control.engine import Engine, EngineError
 from heapseg.control.guards import Guard, GuardError, Namespace, parse_guard
@@ -27,8 +30,10 @@ from heapseg.control.rules import RULES, RuleConfig, RuleSpec
 from heapseg.control.verify import Check, VerifyReport, verify, verify_command
 
 __all__ = [
+    "ACTIONS",
     "RULES",
     "ActionRequest",
+    "ActionSpec",
     "Alternative",
     "Check",
     "Decision",
@@ -52,6 +57,7 @@ __all__ = [
     "load_strategy",
     "parse_guard",
     "parse_strategy",
+    "register",
     "verify",
     "verify_command",
 ]

@@ -10,24 +10,31 @@ A run, as the runner drives it::
         engine.advance(decision, next_state, obs)  # obs: the new Look, outcome, sensors, tool
 
 `decide` evaluates every outgoing transition of the current state: its guard (recording the values it
-read), then its target and tool (rules 1, 2, 4, 7-10, in `heapseg.control.resolve`), then rules 5 and 6 (shake
-before local displacement in AMBIGUOUS / UNSTABLE, at most ``max_shakes``) and rule 3 (a pick beats a push).
+read), then its target and tool (rules 1, 2, 4, 7-10, in `heapseg.control.resolve`), then the rules that
+choose between actions (`heapseg.control.rules.gates`): first those that say what the scene allows now (rules
+5 and 6: shake before local displacement in AMBIGUOUS / UNSTABLE, at most ``max_shakes``), then those that
+rank what is left (rule 3: a pick beats a push). Each rule acts on the kinds that consult it
+(`heapseg.control.catalogue`).
 Among the enabled transitions, ``choice: priority`` takes the highest priority, then file order; ``choice:
 random`` draws uniformly with the engine's seeded generator. When nothing is enabled the decision has no
 transition and asks for a stop (fatal unless at the goal); the verifier warns about states where this can
 happen.
 
-Counter semantics are in `heapseg.control.vocabulary.COUNTERS`.
+Counter semantics are in `heapseg.control.vocabulary.COUNTERS`; which counter an action moves, and whether it
+breaks a run of shakes, its catalogue entry says (its `counter` and its role).
 """
 
 from __future__ import annotations
 
 import math
 import random
+from collections.abc import Callable
 from typing import Any
 
+from heapseg.control.catalogue import ACTIONS
 from heapseg.control.diagram import Diagram, diagram
 from heapseg.control.guards import GuardEvalError, Value
+from heapseg.control.memory import Context, LastAction
 from heapseg.control.model import (
     ActionRequest,
     Alternative,
@@ -38,12 +45,12 @@ from heapseg.control.model import (
     Transition,
     frozen_map,
 )
-from heapseg.control.resolve import Context, LastAction, request_for, resolve
+from heapseg.control.resolve import request_for, resolve
+from heapseg.control.rules import RULES, RuleConfig, RuleSpec
+from heapseg.control.rules.spec import Gate
+from heapseg.control.rules.targets import same_object_tolerance
 from heapseg.control.vocabulary import COUNTERS
-
-_MANIPULATIONS = ("pick", "push", "get_tool", "release_tool")
-FAILED_PICK = ("unable_to_pick", "lost_object_above_workspace")
-"""A pick that ends here failed and left its object in the tray (refused, slipped, blocked, dropped back)."""
+from heapseg.vocabulary import ActionKind, Pathological, Role, Tool
 
 
 class EngineError(ValueError):
@@ -90,8 +97,12 @@ class _Inputs:
 
 
 class _Alt:
+    """One outgoing transition while the engine decides (a `heapseg.control.rules.spec.Candidate`)."""
+
     def __init__(self, t: Transition) -> None:
         self.t = t
+        self.kind = t.action
+        self.role = ACTIONS[t.action].role
         self.reason = ""
         self.reads: dict[str, Value] = {}
         self.request: ActionRequest | None = None
@@ -99,6 +110,9 @@ class _Alt:
     @property
     def enabled(self) -> bool:
         return not self.reason
+
+    def disable(self, reason: str) -> None:
+        self.reason = reason
 
     def freeze(self) -> Alternative:
         return Alternative(
@@ -160,20 +174,16 @@ class Engine:
             alt.request, why = resolve(alt.t, strategy, obs, ctx)
             if alt.request is None:
                 alt.reason = why
-        self._global_first(alts)
+        self._gate(alts, lambda rule: rule.allow)
+        self._gate(alts, lambda rule: rule.prioritise)
         enabled = [a for a in alts if a.enabled]
-        if strategy.rule("acquisition_priority") and any(a.t.action == "pick" for a in enabled):
-            for a in enabled:
-                if a.t.action == "push":
-                    a.reason = "rule 3 (acquisition_priority): a pick is enabled"
-            enabled = [a for a in enabled if a.enabled]
         frozen = tuple(a.freeze() for a in alts)
         if not enabled:
             return Decision(
                 self.step,
                 self.state,
                 None,
-                ActionRequest("stop", notes=("no enabled transition",)),
+                ActionRequest(ActionKind.STOP, notes=("no enabled transition",)),
                 frozen_map(),
                 frozen,
                 "none",
@@ -197,23 +207,15 @@ class Engine:
             reason,
         )
 
-    def _global_first(self, alts: list[_Alt]) -> None:
-        """Rules 5 and 6: shake first (at most max_shakes in a row), then local actions."""
-        rule_name = {"AMBIGUOUS": "ambiguous_global_then_local", "UNSTABLE": "unstable_global"}.get(
-            self.state
-        )
-        rule = self.strategy.rule(rule_name) if rule_name else None
-        if rule is None:
-            return
-        limit = int(rule.params["max_shakes"])
-        shakes = [a for a in alts if a.enabled and a.t.action == "shake"]
-        if self.counters["shakes"] >= limit:
-            for a in shakes:
-                a.reason = f"rule {rule.number} ({rule.name}): {limit} shakes done"
-        elif shakes:
-            for a in alts:
-                if a.enabled and a.t.action in ("pick", "push"):
-                    a.reason = f"rule {rule.number} ({rule.name}): displace globally (shake) first"
+    def _gate(self, alts: list[_Alt], hook: Callable[[RuleSpec], Gate | None]) -> None:
+        """Apply one kind of gate of every enabled rule, in the paper's order, to the alternatives of the
+        kinds that consult it."""
+        for name, rule in RULES.items():
+            gate = hook(rule)
+            cfg: RuleConfig | None = self.strategy.rule(name)
+            if gate is None or cfg is None:
+                continue
+            gate(cfg, self.state, self.counters, [a for a in alts if name in ACTIONS[a.kind].rules])
 
     # ------------------------------------------------------------ advancing
 
@@ -229,39 +231,36 @@ class Engine:
             raise EngineError(f"decision of step {decision.step} in {decision.state} is not the current one")
         req = decision.request
         kind = req.kind
+        spec = ACTIONS[kind]
         c = self.counters
         c["actions"] += 1
-        if kind == "pick":
-            c["picks"] += 1
-        elif kind == "push":
-            c["pushes"] += 1
-        elif kind == "look":
-            c["looks"] += 1
-        if kind == "shake":
+        if spec.counter is not None:
+            c[spec.counter] += 1
+        if spec.role is Role.GLOBAL_DISPLACEMENT:
             c["shakes"] += 1
-        elif kind in _MANIPULATIONS:
+        elif spec.role.moves_robot:
             c["shakes"] = 0
-        if kind not in ("look", "stop"):
+        if spec.role.moves_robot:
             current = LastAction(kind, req.target_region, req.target_centroid, req.tool)
-            tolerance = float(strategy.rules["no_repeat"].params["tolerance"])
-            c["repeats"] = c["repeats"] + 1 if self._same(current, tolerance) else 1
+            same = self._same(current, same_object_tolerance(strategy.rules))
+            c["repeats"] = c["repeats"] + 1 if same else 1
             self._last = current
-            if kind == "pick":
-                self._failed_picks = [*self._failed_picks, current] if next_state in FAILED_PICK else []
-            elif kind == "push":
-                failed = next_state == "unable_to_push"
+            failed = next_state in spec.failures
+            if spec.role is Role.ACQUISITION:
+                self._failed_picks = [*self._failed_picks, current] if failed else []
+            elif spec.role is Role.LOCAL_DISPLACEMENT:
                 self._failed_pushes = [*self._failed_pushes, current] if failed else []
-            if req.tool not in (None, "gripper") and kind in ("pick", "push", "get_tool"):
+            if req.tool not in (None, Tool.GRIPPER) and "tool" in spec.args:
                 self._last_tool = req.tool  # a tool from the rack: what get_tool(auto) fetches again
         kind_next = strategy.states[next_state].kind
         if kind_next == "pathological":
             c["failures"] += 1
         elif kind_next in ("scene", "goal"):
             c["failures"] = 0
-        if next_state == "lost_object_away_from_workspace":
+        if next_state == Pathological.LOST_OBJECT_AWAY_FROM_WORKSPACE:
             c["lost"] += 1
         self.visits[next_state] = self.visits.get(next_state, 0) + 1
-        if obs.scene is not None and kind != "stop":
+        if obs.scene is not None and spec.role is not Role.END:
             self.previous_scene, self.scene = self.scene, obs.scene
         self.state = next_state
         self.step += 1

@@ -18,18 +18,14 @@ from typing import Any
 import jsonschema
 import yaml
 
+from heapseg.control.catalogue import ACTIONS, default_targets
 from heapseg.control.guards import GuardError, Namespace, parse_guard
 from heapseg.control.model import StateSpec, Strategy, Transition, frozen_map
 from heapseg.control.rules import RULES, RuleConfig
-from heapseg.control.schema import FORMAT, load_published_schema
-from heapseg.control.vocabulary import (
-    ACTIONS,
-    DEFAULT_STOPPED,
-    PATHOLOGICAL_STATES,
-    SCENE_STATES,
-    default_targets,
-)
+from heapseg.control.schema import FORMAT, validator
+from heapseg.control.vocabulary import DEFAULT_STOPPED, PATHOLOGICAL_STATES, SCENE_STATES
 from heapseg.errors import StrategyError
+from heapseg.vocabulary import Role, SceneState
 
 PathT = tuple[str | int, ...]
 GROUPS = ("@scene", "@pathological", "@any")
@@ -126,8 +122,7 @@ def _schema_error(err: jsonschema.ValidationError, marks: _Marks) -> StrategyErr
 
 
 def _validate(data: dict[str, Any], marks: _Marks) -> None:
-    validator = jsonschema.Draft202012Validator(load_published_schema())
-    best = jsonschema.exceptions.best_match(validator.iter_errors(data))
+    best = jsonschema.exceptions.best_match(validator().iter_errors(data))
     if best is not None:
         raise _schema_error(best, marks)
 
@@ -194,7 +189,7 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
     data, marks = _read(path, text)
     _validate(data, marks)
 
-    goal = data.get("goal", "EMPTY")
+    goal = data.get("goal", SceneState.EMPTY.value)
     if goal not in SCENE_STATES:
         raise marks.error(
             ["goal"], f"the goal must be a scene state ({', '.join(SCENE_STATES)}), got {goal!r}"
@@ -224,7 +219,7 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
             ["initial"], f"the initial state must have kind 'start', {initial} is {states[initial].kind}"
         )
     raw_transitions: list[dict[str, Any]] = data["transitions"]
-    if any(t["action"] == "stop" for t in raw_transitions) and not any(
+    if any(ACTIONS[t["action"]].role is Role.END for t in raw_transitions) and not any(
         s.kind == "stopped" for s in states.values()
     ):
         states[DEFAULT_STOPPED] = StateSpec(DEFAULT_STOPPED, "stopped", declared=False)
@@ -235,7 +230,7 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
     for i, raw in enumerate(raw_transitions):
         action = raw["action"]
         possible = default_targets(action, stopped[0] if stopped else DEFAULT_STOPPED)
-        if action == "stop":
+        if ACTIONS[action].role is Role.END:
             possible = tuple(stopped)
         if "to" in raw:
             targets = tuple(dict.fromkeys(_names(raw["to"])))
@@ -284,14 +279,13 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
         for source in dict.fromkeys(sources):
             if states[source].kind == "stopped":
                 raise marks.error((*at, "from"), f"{source} is a stopped state: nothing can follow it")
-            if (
-                action == "push"
-                and source == "unable_to_pick"
-                and rules["displace_non_graspable"].enabled is False
-            ):
-                raise marks.error(
-                    (*at, "from"), "a push from unable_to_pick needs rule displace_non_graspable (rule 4)"
-                )
+            spec = ACTIONS[action]
+            for rule in RULES.values():
+                needed = rule.required_for is not None and rule.required_for(source, spec.role)
+                if needed and rule.name in spec.rules and not rules[rule.name].enabled:
+                    raise marks.error(
+                        (*at, "from"), f"a {action} from {source} needs rule {rule.name} (rule {rule.number})"
+                    )
             transitions.append(
                 Transition(
                     index=len(transitions),

@@ -1,19 +1,26 @@
-"""The JSON Schema of ``heapseg-strategy/1``, generated from the vocabulary and the rule registry.
+"""The JSON Schema of ``heapseg-strategy/1``, generated from the vocabulary, the action catalogue and the rule
+registry.
 
-The published copy lives at ``heapseg/schemas/strategy.schema.json``; a test fails when it drifts from
-`strategy_schema()`. Regenerate with
-``python -m heapseg.control.schema > backend/heapseg/schemas/strategy.schema.json``.
+The loader validates against `strategy_schema()` of the catalogue as it is (an action kind registered at run
+time is valid at once). The published copy, for editors and other tools, lives at
+``heapseg/schemas/strategy.schema.json``; a test fails when it drifts from the built-in catalogue's schema.
+Regenerate with ``python -m heapseg.control.schema > backend/heapseg/schemas/strategy.schema.json``.
 """
 
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
+from functools import cache
 from pathlib import Path
 from typing import Any
 
+import jsonschema
+
+from heapseg.control import catalogue
+from heapseg.control.catalogue import ACTIONS, ActionSpec
 from heapseg.control.rules import RULES
 from heapseg.control.vocabulary import (
-    ACTIONS,
     COUNTERS,
     KINDS,
     KNOWN_PARAMS,
@@ -25,6 +32,7 @@ from heapseg.control.vocabulary import (
     TOOL_ARGS,
     TOOLS,
 )
+from heapseg.vocabulary import SceneState
 
 SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "strategy.schema.json"
 FORMAT = "heapseg-strategy/1"
@@ -39,6 +47,13 @@ _ARG_SCHEMAS: dict[str, dict[str, Any]] = {
     "frequency": {"type": "number", "exclusiveMinimum": 0, "description": "shake frequency, Hz"},
     "duration": {"type": "number", "exclusiveMinimum": 0, "description": "shake duration, s"},
 }
+
+
+def _arg_schema(spec: ActionSpec, arg: str) -> Mapping[str, Any]:
+    schema = spec.arg_schemas.get(arg, _ARG_SCHEMAS.get(arg))
+    if schema is None:
+        raise ValueError(f"action {spec.name!r}: argument {arg!r} has no schema (give it in arg_schemas)")
+    return schema
 
 
 def _guard_vocabulary() -> str:
@@ -111,7 +126,7 @@ def strategy_schema() -> dict[str, Any]:
                     "properties": {
                         "args": {
                             "type": "object",
-                            "properties": {a: _ARG_SCHEMAS[a] for a in spec.args},
+                            "properties": {a: _arg_schema(spec, a) for a in spec.args},
                             "additionalProperties": False,
                         }
                     }
@@ -155,7 +170,7 @@ def strategy_schema() -> dict[str, Any]:
             "name": {"type": "string", "minLength": 1},
             "description": {"type": "string"},
             "initial": {**_STATE_NAME, "description": "the start state"},
-            "goal": {**_STATE_NAME, "default": "EMPTY"},
+            "goal": {**_STATE_NAME, "default": SceneState.EMPTY.value},
             "choice": {"enum": ["priority", "random"], "default": "priority"},
             "seed": {"type": "integer", "minimum": 0},
             "params": {
@@ -182,10 +197,16 @@ def strategy_schema() -> dict[str, Any]:
     }
 
 
-def load_published_schema() -> dict[str, Any]:
-    """The published schema file (what the loader validates against)."""
-    data: dict[str, Any] = json.loads(SCHEMA_PATH.read_text(encoding="utf-8"))
-    return data
+def validator() -> jsonschema.Draft202012Validator:
+    """A validator of strategy files against the catalogue as it is now (built again when a kind is
+    registered or removed)."""
+    return _validator(catalogue.revision())
+
+
+@cache
+def _validator(revision: int) -> jsonschema.Draft202012Validator:
+    """One validator per `revision` of the catalogue."""
+    return jsonschema.Draft202012Validator(strategy_schema())
 
 
 def render_schema() -> str:

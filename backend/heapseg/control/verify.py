@@ -35,12 +35,14 @@ from dataclasses import dataclass, field
 
 import networkx as nx
 
+from heapseg.control.catalogue import ACTIONS
 from heapseg.control.guards import Call, GuardError, Name, Namespace, leaves, name_type
 from heapseg.control.loader import load_strategy
 from heapseg.control.model import Strategy, Transition
 from heapseg.control.rules import RULES
-from heapseg.control.vocabulary import ACTIONS, KINDS, REGION_FUNCTIONS
+from heapseg.control.vocabulary import KINDS, REGION_FUNCTIONS
 from heapseg.errors import StrategyError
+from heapseg.vocabulary import Pathological, Role
 
 
 @dataclass(frozen=True)
@@ -144,28 +146,36 @@ def _reach(start: str, adj: dict[str, set[str]]) -> set[str]:
 
 
 def _bounded(s: Strategy, t: Transition) -> str:
-    """Why `t` is bounded ('' when it is not)."""
+    """Why `t` is bounded ('' when it is not): a guard bounding a counter, or an enabled rule its action
+    consults (rule 1 bounds targeted actions, rules 5 and 6 shakes in AMBIGUOUS and UNSTABLE)."""
     if t.when is not None and (counters := t.when.bounded_counters()):
         return "guard bounds " + ", ".join(f"counters.{c}" for c in sorted(counters))
-    if t.action in ACTIONS and ACTIONS[t.action].targeted and s.rule("no_repeat"):
-        return "rule 1"
-    if t.action == "shake":
-        if t.source == "AMBIGUOUS" and s.rule("ambiguous_global_then_local"):
-            return "rule 5"
-        if t.source == "UNSTABLE" and s.rule("unstable_global"):
-            return "rule 6"
+    spec = ACTIONS.get(t.action)
+    if spec is None:
+        return ""
+    for name, rule in RULES.items():
+        if rule.bounds is None or name not in spec.rules or not s.rule(name):
+            continue
+        if rule.bounds(t.source, spec.role, spec.targeted):
+            return f"rule {rule.number}"
     return ""
 
 
 def _progress(s: Strategy, t: Transition, target: str) -> bool:
+    """An acquisition that reaches a scene state, or loses its object away from the workspace, removes a
+    vertex of the on-top-of digraph."""
     kind = s.states[target].kind if target in s.states else ""
-    return t.action == "pick" and (kind in ("scene", "goal") or target == "lost_object_away_from_workspace")
+    spec = ACTIONS.get(t.action)
+    if spec is None or spec.role is not Role.ACQUISITION:
+        return False
+    return kind in ("scene", "goal") or target == Pathological.LOST_OBJECT_AWAY_FROM_WORKSPACE
 
 
 def _unconditional(s: Strategy, t: Transition) -> bool:
+    """No guard, no target to lack, no rule to disable it."""
     if t.when is not None or t.action not in ACTIONS or ACTIONS[t.action].targeted:
         return False
-    return not (t.action == "shake" and _bounded(s, t))
+    return not _bounded(s, t)
 
 
 def verify(strategy: Strategy) -> VerifyReport:
@@ -214,7 +224,7 @@ def verify(strategy: Strategy) -> VerifyReport:
         for n in s.states
         if s.states[n].kind == "pathological"
         and s.outgoing(n)
-        and all(t.action == "stop" for t in s.outgoing(n))
+        and all(t.action in ACTIONS and ACTIONS[t.action].role is Role.END for t in s.outgoing(n))
     )
     to_goal = _reach(s.goal, radj) if s.goal in s.states else set()
     stuck = [n for n in s.states if n not in terminal and n not in fatal and n not in to_goal]

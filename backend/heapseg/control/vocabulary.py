@@ -1,7 +1,7 @@
-"""The fixed vocabulary of the automaton: states, kinds, the action catalogue, guard inputs.
+"""The fixed vocabulary of the strategy language: states, state kinds, arguments, guard inputs, parameters.
 
-State names follow the paper (Tsikos & Bajcsy 1987, section STATES): the five scene states as perceived by the
-range sensor in upper case, the nine pathological states in snake_case, listed most severe first. A strategy
+State names are the paper's (`heapseg.vocabulary`): the five scene states as perceived by the range sensor in
+upper case, the nine pathological states in snake_case, listed most severe first. A strategy
 file may add one or more states of kind ``start`` and ``stopped`` under names of its choosing; it cannot
 invent scene or pathological states (new sensors would need new code here, as the paper says).
 
@@ -30,27 +30,17 @@ Guard inputs (what a ``when:`` expression may read):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Final
 
-SCENE_STATES: Final = ("EMPTY", "DISPERSED", "OVERLAPPED", "AMBIGUOUS", "UNSTABLE")
+from heapseg.vocabulary import Pathological, SceneState, Shape, Tool
+
+# The tuples below hold the words as plain strings: messages quote them with repr() as a file spells them.
+
+SCENE_STATES: Final = tuple(s.value for s in SceneState)
 """The states of the environment as perceived by the sensors; EMPTY is the goal."""
 
-PATHOLOGICAL_STATES: Final = (
-    "sensor_damaged",
-    "unable_to_get_tool",
-    "tool_and_object_lost",
-    "lost_tool",
-    "lost_object_above_workspace",
-    "lost_object_away_from_workspace",
-    "unable_to_reach_object",
-    "unable_to_pick",
-    "unable_to_push",
-)
+PATHOLOGICAL_STATES: Final = tuple(p.value for p in Pathological)
 """The paper's nine pathological states, most severe first."""
-
-SEVERITY: Final = {name: i for i, name in enumerate(PATHOLOGICAL_STATES)}
-"""0 is the most severe."""
 
 KINDS: Final = ("start", "scene", "pathological", "goal", "stopped")
 """State kinds. ``goal`` is the scene state named by the file's ``goal:`` (EMPTY); ``stopped`` is terminal."""
@@ -58,84 +48,15 @@ KINDS: Final = ("start", "scene", "pathological", "goal", "stopped")
 DEFAULT_STOPPED: Final = "STOPPED"
 """The stopped state added when a file uses ``stop`` without declaring a state of kind ``stopped``."""
 
-TOOLS: Final = ("gripper", "suction", "push_tool")
+TOOLS: Final = tuple(t.value for t in Tool)
 TOOL_ARGS: Final = (*TOOLS, "auto")
 TARGETS: Final = ("topmost", "partially_visible", "outermost", "largest", "any", "another", "last")
 """Target selectors. Extensions to the paper's vocabulary: ``another``: any region but the previous action's
 target (to try a different object); ``last``: the previous action's target, if still visible (to push an
 object that could not be reached or picked)."""
-SHAPES: Final = ("flat", "box", "tube")
+SHAPES: Final = tuple(s.value for s in Shape)
 PUSH_DIRECTIONS: Final = ("outward", "inward")
 """``outward``: radially away from the heap centroid; ``inward``: toward the tray centre (back into reach)."""
-
-
-@dataclass(frozen=True)
-class ActionSpec:
-    """One entry of the action catalogue."""
-
-    name: str
-    args: tuple[str, ...]
-    """Argument names the action accepts."""
-    pathological: tuple[str, ...]
-    """Pathological states the runner may detect after the action."""
-    looks_after: bool
-    """Whether the runner Looks after the action, so that any scene state can follow."""
-    targeted: bool
-    """Whether the action applies to one region (rule 1 counts repeats on the same target)."""
-    doc: str
-
-
-ACTIONS: Final = {
-    a.name: a
-    for a in (
-        ActionSpec(
-            "look", (), (), True, False, "Take a range image; the next state is the perceived scene state."
-        ),
-        ActionSpec(
-            "pick",
-            ("tool", "target"),
-            (
-                "sensor_damaged",
-                "tool_and_object_lost",
-                "lost_tool",
-                "lost_object_above_workspace",
-                "lost_object_away_from_workspace",
-                "unable_to_reach_object",
-                "unable_to_pick",
-            ),
-            True,
-            True,
-            "Acquisition: remove one region's object from the scene (vertex removal).",
-        ),
-        ActionSpec(
-            "push",
-            ("tool", "target", "distance", "direction"),
-            ("sensor_damaged", "lost_tool", "unable_to_reach_object", "unable_to_push"),
-            True,
-            True,
-            "Local displacement: slide one object (edge removal).",
-        ),
-        ActionSpec(
-            "shake",
-            ("amplitude", "frequency", "duration"),
-            (),
-            True,
-            False,
-            "Global displacement: vibrate the tray with the linear stage.",
-        ),
-        ActionSpec(
-            "get_tool",
-            ("tool",),
-            ("sensor_damaged", "unable_to_get_tool"),
-            True,
-            False,
-            "Fetch a tool from its fixture (auto: the last tool used, the suction tool if none was).",
-        ),
-        ActionSpec("release_tool", (), ("lost_tool",), True, False, "Put the held tool back in its fixture."),
-        ActionSpec("stop", (), (), False, False, "End the run: success at the goal, fatal anywhere else."),
-    )
-}
-"""The action catalogue: name -> spec, in the order the paper introduces them."""
 
 COUNTERS: Final = {
     "shakes": "consecutive shakes (reset by any other manipulation: pick, push, get_tool, release_tool)",
@@ -191,12 +112,10 @@ KNOWN_PARAMS: Final = {
 """Conventional ``params`` names the runner reads; files may define others for their own guards."""
 
 DEFAULT_PUSH_DISTANCE: Final = 0.05
-DEFAULT_SHAKE: Final = {"amplitude": 0.01, "frequency": 5.0, "duration": 1.0}
-
-
-def default_targets(action: str, stopped: str) -> tuple[str, ...]:
-    """The states an action may lead to when a transition does not narrow ``to:``."""
-    spec = ACTIONS[action]
-    if action == "stop":
-        return (stopped,)
-    return (*SCENE_STATES, *spec.pathological) if spec.looks_after else spec.pathological
+"""m: how far a push moves an object when neither its ``distance`` nor ``params.push_distance`` says."""
+DEFAULT_SHAKE_AMPLITUDE: Final = 0.01
+"""m: the shake's amplitude when neither its ``amplitude`` nor ``params.shake_amplitude`` says."""
+DEFAULT_SHAKE_FREQUENCY: Final = 5.0
+"""Hz, likewise."""
+DEFAULT_SHAKE_DURATION: Final = 1.0
+"""s, likewise."""

@@ -1,0 +1,152 @@
+"""The rules that choose an action's target: 1 (no repeats), 2 (topological acquisition), 4 (non-graspable
+objects are displaced), 7 (partially visible objects are displaced) and 8 (outermost first)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from heapseg.control.geometry import outermost_first, topological_generations
+from heapseg.control.memory import nearest_first, same_target
+from heapseg.control.rules.spec import Regions, RuleConfig, RuleSpec, Situation
+from heapseg.vocabulary import Pathological, Role
+
+# ------------------------------------------------------------------ rule 1
+
+
+def _no_repeat(cfg: RuleConfig, ordered: Regions, sit: Situation, notes: list[str]) -> tuple[Regions, str]:
+    x = int(cfg.params["x"])
+    last = sit.memory.last
+    if last is None or last.kind != sit.kind or sit.memory.repeats < x:
+        return ordered, ""
+    kept = [r for r in ordered if not same_target(r, last, sit.tolerance)]
+    if len(kept) == len(ordered):
+        return ordered, ""
+    notes.append(f"rule 1: not a {x + 1}th {sit.kind} on region {last.target}")
+    if not kept:
+        return kept, f"rule 1 (no_repeat): {sit.kind} already repeated {x} times on that target"
+    return kept, ""
+
+
+NO_REPEAT = RuleSpec(
+    "no_repeat",
+    1,
+    {"x": 3, "tolerance": 0.02},
+    "No action is allowed to be repeated on the same object, consecutively, more than x number of times.",
+    "A pick or push that would be the (x+1)-th consecutive one on the same target moves to the next "
+    "candidate target, or is disabled when there is none. Two targets are the same when their "
+    "centroids lie within `tolerance` m (or, without centroids, when their ids match). Exposes "
+    "counters.repeats. The verifier counts every pick and push as bounded by it.",
+    exclude=_no_repeat,
+    bounds=lambda source, role, targeted: targeted,
+)
+
+
+def same_object_tolerance(rules: Mapping[str, RuleConfig]) -> float:
+    """Metres within which two centroids are the same object: rule 1's ``tolerance``, which the engine's
+    repeat count and the recovery use too (switched on or not)."""
+    return float(rules[NO_REPEAT.name].params["tolerance"])
+
+
+# ------------------------------------------------------------------ rule 2
+
+
+def _topological(cfg: RuleConfig, pool: Regions, sit: Situation, notes: list[str]) -> Regions | None:
+    if sit.role is not Role.ACQUISITION:
+        return None
+    gens = topological_generations(sit.obs)
+    notes.append("rule 2: topological order")
+    return sorted(pool, key=lambda r: (gens.get(r.id, 0), -r.centroid[2], r.id))
+
+
+TOPOLOGICAL_ACQUISITION = RuleSpec(
+    "topological_acquisition",
+    2,
+    {},
+    "Acquisition follows topological order.",
+    "Pick candidates are ordered by the topological generations of the condensation of the on-top-of "
+    "digraph (top-most first; inside a cycle, the whole strongly connected component counts as one); "
+    "ties: higher first, then by id.",
+    order=_topological,
+)
+
+# ------------------------------------------------------------------ rule 4
+
+
+def _graspable_only(cfg: RuleConfig, pool: Regions, sit: Situation, notes: list[str]) -> Regions:
+    if sit.role is not Role.ACQUISITION:
+        return pool
+    graspable = [r for r in pool if r.graspable]
+    if len(graspable) < len(pool):
+        notes.append("rule 4: non-graspable regions are not picked")
+    return graspable
+
+
+def _failed_pick_first(cfg: RuleConfig, ordered: Regions, sit: Situation, notes: list[str]) -> Regions:
+    failed_pick = sit.memory.failed_pick
+    if sit.role is not Role.LOCAL_DISPLACEMENT or sit.memory.state != Pathological.UNABLE_TO_PICK:
+        return ordered
+    if failed_pick is None:
+        return ordered
+    failed = nearest_first([r for r in ordered if same_target(r, failed_pick, sit.tolerance)], failed_pick)
+    if not failed:
+        return ordered
+    notes.append("rule 4: displacing the region the pick failed on")
+    return failed + [r for r in ordered if r not in failed]
+
+
+DISPLACE_NON_GRASPABLE = RuleSpec(
+    "displace_non_graspable",
+    4,
+    {},
+    "Non-graspable objects are displaced.",
+    "Pick candidates exclude regions not judged graspable; a push is allowed from unable_to_pick "
+    "(the loader rejects it otherwise) and then pushes the region the failed pick aimed at first.",
+    candidates=_graspable_only,
+    prefer=_failed_pick_first,
+    required_for=lambda source, role: (
+        source == Pathological.UNABLE_TO_PICK and role is Role.LOCAL_DISPLACEMENT
+    ),
+)
+
+# ------------------------------------------------------------------ rule 7
+
+
+def _partially_visible(cfg: RuleConfig, pool: Regions, sit: Situation, notes: list[str]) -> Regions:
+    if sit.role is not Role.LOCAL_DISPLACEMENT:
+        return pool
+    partial = [r for r in pool if r.partially_visible]
+    if not partial and not cfg.params["strict"]:
+        return pool
+    notes.append("rule 7: partially visible regions")
+    return partial
+
+
+DISPLACE_PARTIALLY_VISIBLE = RuleSpec(
+    "displace_partially_visible",
+    7,
+    {"strict": False},
+    "Partially visible objects are displaced.",
+    "Push candidates are restricted to partially visible regions when there are any (strict: only "
+    "those; with none, the push is disabled).",
+    candidates=_partially_visible,
+)
+
+# ------------------------------------------------------------------ rule 8
+
+
+def _outermost(cfg: RuleConfig, pool: Regions, sit: Situation, notes: list[str]) -> Regions | None:
+    if sit.role is not Role.LOCAL_DISPLACEMENT:
+        return None
+    notes.append("rule 8: outermost first")
+    return outermost_first(pool, sit.obs)
+
+
+OUTERMOST_FIRST = RuleSpec(
+    "outermost_first",
+    8,
+    {},
+    "Displacement proceeds in an outermost first order.",
+    "Push candidates are ordered farthest from the heap centroid (mean of region centroids) first, "
+    "and pushed radially outward.",
+    order=_outermost,
+)
