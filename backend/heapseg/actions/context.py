@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
+from heapseg.actions.automaton import ActionAutomaton
 from heapseg.actions.outcome import StepRecord
 from heapseg.actions.params import ActionParams
 from heapseg.control.model import ActionRequest, frozen_map
@@ -39,7 +41,6 @@ class ActionContext:
         self.measured: dict[str, float] = {}
         self.holding: str | None = None
         """'gripper' or 'suction' while the robot believes it holds an object."""
-        self.held_weight = 0.0
         self.tare: NDArray[np.float64] = self.robot.wrench()[0]
         self.lost_over_tray = False
         self.peak_force = 0.0
@@ -61,3 +62,9 @@ class ActionContext:
     def base_force(self) -> NDArray[np.float64]:
         """The wrist force of the hand and its tool alone (the tare for weighing a held object)."""
         return self.robot.base_force()
+
+
+Handlers = Mapping[str, Callable[[ActionContext], str]]
+"""The code of an action automaton's states: state -> handler (runs a primitive, returns its result)."""
+Selection = tuple[ActionAutomaton, Handlers]
+"""An action automaton with its handlers, ready to run."""

@@ -14,6 +14,13 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from typing import Any
 
+from heapseg.control.vocabulary import (
+    DEFAULT_PUSH_DISTANCE,
+    DEFAULT_SHAKE_AMPLITUDE,
+    DEFAULT_SHAKE_DURATION,
+    DEFAULT_SHAKE_FREQUENCY,
+)
+
 
 @dataclass(frozen=True)
 class ActionParams:
@@ -25,10 +32,11 @@ class ActionParams:
     """N: a change of wrist force during a move that counts as a collision."""
     grip_force: float = 12.0
     """N: the jaw force set point of force-servoed grasping."""
-    push_distance: float = 0.05
-    shake_amplitude: float = 0.01
-    shake_frequency: float = 5.0
-    shake_duration: float = 1.0
+    push_distance: float = DEFAULT_PUSH_DISTANCE
+    """m: a push request's travel when it names none (the engine always names one)."""
+    shake_amplitude: float = DEFAULT_SHAKE_AMPLITUDE
+    shake_frequency: float = DEFAULT_SHAKE_FREQUENCY
+    shake_duration: float = DEFAULT_SHAKE_DURATION
 
     @staticmethod
     def from_params(params: Mapping[str, Any] | None) -> ActionParams:

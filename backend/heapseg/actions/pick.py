@@ -15,33 +15,43 @@ import numpy as np
 from heapseg.actions import primitives as p
 from heapseg.actions import supervision as sv
 from heapseg.actions.automaton import ANY, ActionAutomaton, Final
-from heapseg.actions.context import ActionContext
-from heapseg.actions.place import place_in_bin
+from heapseg.actions.context import ActionContext, Selection
+from heapseg.actions.place import PLACE, place_in_bin
 from heapseg.actions.push import TOOL_SETTLE
 from heapseg.actions.toolchange import change_tool
 from heapseg.cell.manipulator import GRAVITY
+from heapseg.control.model import ActionRequest
+from heapseg.vocabulary import ActionKind, Pathological, Shape, Tool
 
 TEST_LIFT = 0.02
 FLOOR_CLEARANCE = 0.008
 """Metres above the tray floor (z = 0, a cell constant) the fingertips stop: a finger pressed into the floor
 while the jaws close drags on it and overloads the wrist."""
+OPEN_CLEARANCE = 0.04
+"""Metres the jaws open beyond the object's expected width before a grasp (and when letting it go)."""
+TOO_WIDE_MARGIN = 0.01
+"""An object is refused when its width comes within this of the jaws' full opening (``max_opening``)."""
 MIN_WEIGHT = 0.08
 """N: less than this after the test lift means nothing was lifted (objects weigh at least 0.2 N)."""
 
+PICKED = "picked"
+"""The outcome event of a pick that let its object go over the bin."""
+
+P = Pathological
 _COMMON_FINALS = {
-    "PICKED": Final("picked"),
-    "UNREACHABLE": Final("unreachable", "unable_to_reach_object"),
-    "REFUSED": Final("refused", "unable_to_pick"),
-    "SLIPPED": Final("slipped", "unable_to_pick"),
-    "NO_CONTACT": Final("no_contact", "unable_to_pick"),
-    "BLOCKED": Final("collision", "unable_to_pick"),
-    "LEAK": Final("leak", "unable_to_pick"),
-    "NO_TOOL": Final("no_tool", "unable_to_get_tool"),
-    "LOST_ABOVE": Final("dropped", "lost_object_above_workspace"),
-    "LOST_AWAY": Final("dropped", "lost_object_away_from_workspace"),
-    "TOOL_LOST": Final("tool_lost", "lost_tool"),
-    "TOOL_AND_OBJECT_LOST": Final("tool_lost", "tool_and_object_lost"),
-    "DAMAGED": Final("damaged", "sensor_damaged"),
+    "PICKED": Final(PICKED),
+    "UNREACHABLE": Final("unreachable", P.UNABLE_TO_REACH_OBJECT),
+    "REFUSED": Final("refused", P.UNABLE_TO_PICK),
+    "SLIPPED": Final("slipped", P.UNABLE_TO_PICK),
+    "NO_CONTACT": Final("no_contact", P.UNABLE_TO_PICK),
+    "BLOCKED": Final("collision", P.UNABLE_TO_PICK),
+    "LEAK": Final("leak", P.UNABLE_TO_PICK),
+    "NO_TOOL": Final("no_tool", P.UNABLE_TO_GET_TOOL),
+    "LOST_ABOVE": Final("dropped", P.LOST_OBJECT_ABOVE_WORKSPACE),
+    "LOST_AWAY": Final("dropped", P.LOST_OBJECT_AWAY_FROM_WORKSPACE),
+    "TOOL_LOST": Final("tool_lost", P.LOST_TOOL),
+    "TOOL_AND_OBJECT_LOST": Final("tool_lost", P.TOOL_AND_OBJECT_LOST),
+    "DAMAGED": Final("damaged", P.SENSOR_DAMAGED),
 }
 
 _CARRY = (
@@ -57,7 +67,7 @@ _CARRY = (
     ("RETREAT_LEAK", "done", "LEAK"),
     (ANY, "dropped_above", "LOST_ABOVE"),
     (ANY, "dropped_away", "LOST_AWAY"),
-    (ANY, "tool_and_object_lost", "TOOL_AND_OBJECT_LOST"),
+    (ANY, P.TOOL_AND_OBJECT_LOST, "TOOL_AND_OBJECT_LOST"),
     (ANY, "tool_lost", "TOOL_LOST"),
     (ANY, "unreachable", "UNREACHABLE"),
     (ANY, "no_tool", "NO_TOOL"),
@@ -70,14 +80,14 @@ PICK_GRIPPER = ActionAutomaton(
     initial="CHECK_REACH",
     states={
         "CHECK_REACH": "(reach envelope)",
-        "CHANGE_TOOL": "release_tool",
+        "CHANGE_TOOL": ActionKind.RELEASE_TOOL,
         "OPEN": "open",
         "ABOVE": "move_to",
         "DESCEND": "descend_until_contact",
         "GRASP": "close",
         "TEST_LIFT": "lift",
         "WEIGH": "wait",
-        "PLACE": "place",
+        "PLACE": ActionKind.PLACE,
         "PUT_BACK": "approach+open+lift",
         "RETREAT_EMPTY": "open+lift",
         "RETREAT_SLIPPED": "open+lift",
@@ -106,13 +116,13 @@ PICK_SUCTION = ActionAutomaton(
     initial="CHECK_REACH",
     states={
         "CHECK_REACH": "(reach envelope)",
-        "CHANGE_TOOL": "get_tool",
+        "CHANGE_TOOL": ActionKind.GET_TOOL,
         "ABOVE": "move_to",
         "DESCEND": "descend_until_contact",
         "GRASP": "vacuum_on",
         "TEST_LIFT": "lift",
         "WEIGH": "wait",
-        "PLACE": "place",
+        "PLACE": ActionKind.PLACE,
         "PUT_BACK": "approach+vacuum_off+lift",
         "RETREAT_EMPTY": "lift",
         "RETREAT_SLIPPED": "vacuum_off+lift",
@@ -149,10 +159,10 @@ def _loss(ctx: ActionContext, result: str) -> str:
     if result != "dropped":
         return result
     sv.wait(ctx, 0.04)
-    if ctx.robot.tool != "gripper" and sv.tool_lost(ctx):
-        ctx.robot.tool, ctx.robot.tool_weight = "gripper", 0.0
+    if ctx.robot.tool != Tool.GRIPPER and sv.tool_lost(ctx):
+        ctx.robot.tool, ctx.robot.tool_weight = Tool.GRIPPER, 0.0
         ctx.holding = None
-        return "tool_and_object_lost"
+        return P.TOOL_AND_OBJECT_LOST
     ctx.holding = None
     return "dropped_above" if ctx.lost_over_tray else "dropped_away"
 
@@ -162,7 +172,7 @@ def grasp_depth(plan: dict[str, float]) -> float:
     squeezes the object out or wedges it against what it lies on. A tube's visible height undershoots its
     diameter (its flanks turn away from the sensor), its width does not: a tube's depth uses the larger."""
     height = plan.get("height", 0.04)
-    if plan.get("tube"):
+    if plan.get(Shape.TUBE):
         height = max(height, plan.get("width", height))
     return float(np.clip(0.75 * height, 0.008, 0.045))
 
@@ -171,13 +181,13 @@ def _tool_check(ctx: ActionContext, held: bool) -> str:
     """After a failed pick, up at the travel height: 'done', or the tool is gone (a torque peak past the
     coupling's limit, e.g. a held object swinging into the fingers, shook it off), with the object if it
     was held. Weighed hanging free and at rest, as a push's retreat does (on the heap it may bear on it)."""
-    if ctx.robot.tool == "gripper":
+    if ctx.robot.tool == Tool.GRIPPER:
         return "done"
     p.wait(ctx, TOOL_SETTLE)
     if not sv.tool_lost(ctx):
         return "done"
-    ctx.robot.tool, ctx.robot.tool_weight = "gripper", 0.0
-    return ctx.record("weigh", "tool_and_object_lost" if held else "tool_lost")
+    ctx.robot.tool, ctx.robot.tool_weight = Tool.GRIPPER, 0.0
+    return ctx.record("weigh", P.TOOL_AND_OBJECT_LOST if held else "tool_lost")
 
 
 def _torque_guard(ctx: ActionContext) -> str | None:
@@ -192,7 +202,7 @@ def _torque_guard(ctx: ActionContext) -> str | None:
 
 
 def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
-    gripper = tool == "gripper"
+    gripper = tool == Tool.GRIPPER
 
     def check_reach(ctx: ActionContext) -> str:
         x, y, z = _target(ctx)
@@ -203,14 +213,13 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
         )
 
     def change(ctx: ActionContext) -> str:
-        res = change_tool(ctx, tool)
-        return res if res != "lost_tool" else "tool_lost"
+        return change_tool(ctx, tool)
 
     def open_(ctx: ActionContext) -> str:
         width = ctx.plan.get("width", ctx.rc.max_opening)
-        if width + 0.01 > ctx.rc.max_opening:
+        if width + TOO_WIDE_MARGIN > ctx.rc.max_opening:
             return ctx.record("open", "too_wide")
-        return p.open_jaws(ctx, min(width + 0.04, ctx.rc.max_opening))
+        return p.open_jaws(ctx, min(width + OPEN_CLEARANCE, ctx.rc.max_opening))
 
     def above(ctx: ActionContext) -> str:
         x, y, z = _target(ctx)
@@ -233,7 +242,7 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
     def grasp(ctx: ActionContext) -> str:
         res = p.close(ctx) if gripper else p.vacuum_on(ctx)
         if res in ("gripped", "sealed", "cavity"):
-            ctx.holding = tool if gripper else "suction"
+            ctx.holding = tool if gripper else Tool.SUCTION
             if gripper:
                 ctx.measured["width"] = ctx.robot.opening()
                 if "width" in ctx.plan:
@@ -254,11 +263,10 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
         ctx.measured["mass"] = weight / GRAVITY
         ctx.measured["torque"] = float(np.linalg.norm(ctx.robot.wrench()[1]))
         if weight < MIN_WEIGHT:
-            if ctx.robot.tool != "gripper" and sv.tool_lost(ctx):
-                ctx.robot.tool, ctx.robot.tool_weight, ctx.holding = "gripper", 0.0, None
-                return ctx.record("weigh", "tool_and_object_lost")
+            if ctx.robot.tool != Tool.GRIPPER and sv.tool_lost(ctx):
+                ctx.robot.tool, ctx.robot.tool_weight, ctx.holding = Tool.GRIPPER, 0.0, None
+                return ctx.record("weigh", P.TOOL_AND_OBJECT_LOST)
             return ctx.record("weigh", "no_weight")
-        ctx.held_weight = weight
         return ctx.record("weigh", "held")
 
     def place(ctx: ActionContext) -> str:
@@ -266,7 +274,7 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
 
     def release(ctx: ActionContext) -> None:
         if gripper:
-            p.open_jaws(ctx, ctx.plan.get("width", ctx.rc.max_opening) + 0.04)
+            p.open_jaws(ctx, ctx.plan.get("width", ctx.rc.max_opening) + OPEN_CLEARANCE)
         else:
             p.vacuum_off(ctx)
         ctx.holding = None
@@ -300,3 +308,14 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
         "RETREAT_BLOCKED": retreat,
         "RETREAT_LEAK": retreat,
     }
+
+
+AUTOMATA = (PICK_GRIPPER, PICK_SUCTION, PLACE)
+"""The pick's automata, and its place sub-action's."""
+
+
+def select(request: ActionRequest, tool: str) -> Selection:
+    """By suction, or else with the gripper's jaws."""
+    if tool == Tool.SUCTION:
+        return PICK_SUCTION, handlers(Tool.SUCTION)
+    return PICK_GRIPPER, handlers(Tool.GRIPPER)

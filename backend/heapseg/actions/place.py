@@ -1,4 +1,7 @@
-"""Release of a held object over the release bin (site ``bin``): a released object counts as removed."""
+"""Release of a held object over the release bin (site ``bin``): a released object counts as removed.
+
+`PLACE` is the pick's sub-action as an automaton, for diagrams; the pick runs it as `place_in_bin`.
+"""
 
 from __future__ import annotations
 
@@ -9,12 +12,13 @@ from heapseg.actions import primitives as p
 from heapseg.actions.automaton import ANY, ActionAutomaton, Final
 from heapseg.actions.context import ActionContext
 from heapseg.actions.push import TOOL_SETTLE
+from heapseg.vocabulary import ActionKind, Pathological, Tool
 
 RELEASE_CLEARANCE = 0.03
 """Metres between the tip and the bin's rim level (z = 0) when letting go."""
 
 PLACE = ActionAutomaton(
-    name="place",
+    name=ActionKind.PLACE,
     initial="CHECK",
     states={"CHECK": "(holding?)", "TRANSPORT": "move_to", "RELEASE": "open | vacuum_off"},
     transitions=(
@@ -29,8 +33,8 @@ PLACE = ActionAutomaton(
     finals={
         "PLACED": Final("placed"),
         "NOTHING": Final("nothing_held"),
-        "LOST": Final("dropped", "lost_object_away_from_workspace"),
-        "DAMAGED": Final("damaged", "sensor_damaged"),
+        "LOST": Final("dropped", Pathological.LOST_OBJECT_AWAY_FROM_WORKSPACE),
+        "DAMAGED": Final("damaged", Pathological.SENSOR_DAMAGED),
     },
 )
 
@@ -61,14 +65,13 @@ def place_in_bin(ctx: ActionContext) -> str:
         res = ctx.record("move_to", "arrived")  # the object touched what is already in the bin: let go here
     if res != "arrived":
         return res
-    res = p.vacuum_off(ctx) if ctx.holding == "suction" else p.open_jaws(ctx)
+    res = p.vacuum_off(ctx) if ctx.holding == Tool.SUCTION else p.open_jaws(ctx)
     ctx.robot.placed += 1
     ctx.holding = None
     if res != "damaged":
         res = p.wait(ctx, FALL_WAIT)  # let it fall clear of the hand before the next move
     if res != "damaged":
         res = _clear_of_the_bin(ctx)
-    ctx.held_weight = 0.0
     return "damaged" if res == "damaged" else "placed"
 
 
@@ -84,22 +87,3 @@ def _over_bin(ctx: ActionContext) -> bool:
     """The wrist is inside the bin's plan, below the travel height (on the way down into it)."""
     w = ctx.robot.wrist_pos()
     return ctx.cell.config.in_bin_plan(float(w[0]), float(w[1])) and w[2] < ctx.rc.travel_z - 0.02
-
-
-def handlers() -> dict:
-    def check(ctx: ActionContext) -> str:
-        return "holding" if ctx.holding is not None else "empty"
-
-    def transport(ctx: ActionContext) -> str:
-        return p.move_to(ctx, bin_pose(ctx), bin_yaw(ctx))
-
-    def release(ctx: ActionContext) -> str:
-        res = p.vacuum_off(ctx) if ctx.holding == "suction" else p.open_jaws(ctx)
-        ctx.holding = None
-        if res != "damaged":
-            res = p.wait(ctx, FALL_WAIT)
-        if res != "damaged":
-            res = _clear_of_the_bin(ctx)
-        return "damaged" if res == "damaged" else "placed"
-
-    return {"CHECK": check, "TRANSPORT": transport, "RELEASE": release}

@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 
 from heapseg.actions import supervision as sv
 from heapseg.actions.context import ActionContext
+from heapseg.vocabulary import Tool
 
 Vec = NDArray[np.float64]
 NEAR_ZONE = 0.06
@@ -22,7 +23,7 @@ PUSH_SPEED = 0.12
 
 
 def _fast(ctx: ActionContext) -> tuple[float, float]:
-    loaded = ctx.holding is not None or ctx.robot.tool != "gripper"
+    loaded = ctx.holding is not None or ctx.robot.tool != Tool.GRIPPER
     return ctx.rc.speed, ctx.rc.loaded_accel if loaded else ctx.rc.accel
 
 

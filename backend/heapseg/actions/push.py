@@ -15,9 +15,11 @@ import numpy as np
 from heapseg.actions import primitives as p
 from heapseg.actions import supervision as sv
 from heapseg.actions.automaton import ANY, ActionAutomaton, Final
-from heapseg.actions.context import ActionContext
+from heapseg.actions.context import ActionContext, Selection
 from heapseg.actions.toolchange import change_tool
+from heapseg.control.model import ActionRequest
 from heapseg.control.walls import EDGE_CLEARANCE, MIN_PUSH, room
+from heapseg.vocabulary import ActionKind, Pathological, Tool
 
 CLEARANCE = EDGE_CLEARANCE
 """Metres behind the contact point where an edge push starts (the resolver keeps that inside the tray)."""
@@ -39,7 +41,7 @@ SETBACKS = 2
 well above the goal (a flat overhanging the object, a neighbour, the occluded part of the object itself)."""
 
 PUSH = ActionAutomaton(
-    name="push",
+    name=ActionKind.PUSH,
     initial="CHECK_REACH",
     states={
         "CHECK_REACH": "(reach envelope)",
@@ -75,11 +77,11 @@ PUSH = ActionAutomaton(
     ),
     finals={
         "PUSHED": Final("pushed"),
-        "NOT_PUSHED": Final("blocked", "unable_to_push"),
-        "UNREACHABLE": Final("unreachable", "unable_to_reach_object"),
-        "NO_TOOL": Final("no_tool", "unable_to_get_tool"),
-        "TOOL_LOST": Final("tool_lost", "lost_tool"),
-        "DAMAGED": Final("damaged", "sensor_damaged"),
+        "NOT_PUSHED": Final("blocked", Pathological.UNABLE_TO_PUSH),
+        "UNREACHABLE": Final("unreachable", Pathological.UNABLE_TO_REACH_OBJECT),
+        "NO_TOOL": Final("no_tool", Pathological.UNABLE_TO_GET_TOOL),
+        "TOOL_LOST": Final("tool_lost", Pathological.LOST_TOOL),
+        "DAMAGED": Final("damaged", Pathological.SENSOR_DAMAGED),
     },
 )
 
@@ -113,7 +115,7 @@ def _room(ctx: ActionContext, u: np.ndarray) -> float:
 
 
 def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
-    by_suction = tool == "suction"
+    by_suction = tool == Tool.SUCTION
 
     def start(ctx: ActionContext, setback: float | None = None) -> np.ndarray:
         point, u, _ = _geometry(ctx)
@@ -121,7 +123,7 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
             return point
         tip_z = max(0.008, point[2] - 0.012)
         extra = ctx.plan.get("setback", 0.0) if setback is None else setback
-        back = CLEARANCE + (0.012 if tool == "gripper" else 0.006) + extra
+        back = CLEARANCE + (0.012 if tool == Tool.GRIPPER else 0.006) + extra
         return np.array([point[0] - back * u[0], point[1] - back * u[1], tip_z])
 
     def check_reach(ctx: ActionContext) -> str:
@@ -135,7 +137,7 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
 
     def change(ctx: ActionContext) -> str:
         res = change_tool(ctx, tool)
-        if res == "ok" and tool == "gripper":
+        if res == "ok" and tool == Tool.GRIPPER:
             p.open_jaws(ctx, 0.01)
         return res
 
@@ -182,7 +184,7 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
             return "not_needed"
         res = p.vacuum_on(ctx)
         if res in ("sealed", "cavity"):
-            ctx.holding = "suction"
+            ctx.holding = Tool.SUCTION
             return "sealed"
         return res
 
@@ -234,10 +236,10 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
         # Weigh for a slipped tool only now, hanging free and at rest: right after the push the tool still
         # bears on the heap (a sealed cup pressed onto a flat, a blade against a box), which carries part
         # of its weight and reads as a loss while the coupling holds.
-        if ctx.robot.tool != "gripper":
+        if ctx.robot.tool != Tool.GRIPPER:
             p.wait(ctx, TOOL_SETTLE)
             if sv.tool_lost(ctx):
-                ctx.robot.tool, ctx.robot.tool_weight = "gripper", 0.0
+                ctx.robot.tool, ctx.robot.tool_weight = Tool.GRIPPER, 0.0
                 return "tool_lost"
         return "done"
 
@@ -251,3 +253,10 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
         "RETREAT": retreat,
         "RETREAT_FAILED": retreat,
     }
+
+
+AUTOMATA = (PUSH,)
+
+
+def select(request: ActionRequest, tool: str) -> Selection:
+    return PUSH, handlers(tool)

@@ -1,41 +1,50 @@
-"""Executes an `ActionRequest` in a cell: picks the action automaton, runs it, returns an `ActionOutcome`."""
+"""Executes an `ActionRequest` in a cell: the action automaton its kind's catalogue entry names, run to an
+`ActionOutcome`."""
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Callable, Mapping
+from functools import cache
 from typing import Any
 
-from heapseg.actions import pick, place, push, scene, toolchange
 from heapseg.actions.automaton import ActionAutomaton, Final, run
-from heapseg.actions.context import ActionContext
+from heapseg.actions.context import ActionContext, Selection
 from heapseg.actions.observer import ActionObserver
 from heapseg.actions.outcome import ActionOutcome
 from heapseg.actions.params import ActionParams
 from heapseg.cell.cell import Cell
+from heapseg.control.catalogue import ACTIONS, ActionSpec
 from heapseg.control.model import ActionRequest, RegionInfo, frozen_map
+from heapseg.control.rules.tools import AUTO, by_shape
+from heapseg.vocabulary import Pathological, Role, Shape
 
-Handlers = Mapping[str, Callable[[ActionContext], str]]
+Selector = Callable[[ActionRequest, str], Selection]
+"""(request, the tool to act with) -> the action automaton and the handlers of its states. An action kind's
+catalogue entry names its selector (`heapseg.control.catalogue.ActionSpec.automaton`)."""
 
-TOOL_FOR_SHAPE = {"flat": "suction", "box": "gripper", "tube": "gripper"}
-"""Rules 9 and 10 for a request whose tool is 'auto' or None."""
+
+@cache
+def selector(entry: str) -> Selector:
+    """The selector an entry ``module:function`` names."""
+    module, _, name = entry.partition(":")
+    found: Selector = getattr(importlib.import_module(module), name)
+    return found
 
 
 def automata() -> dict[str, ActionAutomaton]:
-    """Every action automaton, by name (for diagrams)."""
-    return {
-        a.name: a
-        for a in (
-            pick.PICK_GRIPPER,
-            pick.PICK_SUCTION,
-            push.PUSH,
-            scene.LOOK,
-            scene.SHAKE,
-            scene.STOP,
-            toolchange.GET_TOOL,
-            toolchange.RELEASE_TOOL,
-            place.PLACE,
-        )
-    }
+    """Every action automaton, by name (for diagrams): each catalogued kind's module lists its own in
+    ``AUTOMATA`` (a pick's with its place sub-action)."""
+    modules = dict.fromkeys(spec.automaton.partition(":")[0] for spec in ACTIONS.values())
+    return {a.name: a for m in modules for a in getattr(importlib.import_module(m), "AUTOMATA", ())}
+
+
+def tool_for(request: ActionRequest, region: RegionInfo | None) -> str:
+    """The request's tool; without one (a request made by hand), what rules 9 and 10 choose by the target's
+    shape."""
+    if request.tool not in (None, AUTO):
+        return str(request.tool)
+    return by_shape(ACTIONS[request.kind].role, region.shape if region is not None else None)
 
 
 class ActionRunner:
@@ -63,11 +72,12 @@ class ActionRunner:
             ctx.plan.update(
                 width=region.size[1], length=region.size[0], height=region.size[2], yaw=region.yaw_deg
             )
-            if region.shape == "tube":
-                ctx.plan["tube"] = 1.0
-        auto, handlers = self._select(request, region)
-        if self.cell.robot.damaged and request.kind != "stop":
-            final_name, final = "DAMAGED", Final("damaged", "sensor_damaged")
+            if region.shape == Shape.TUBE:
+                ctx.plan[Shape.TUBE] = 1.0
+        spec = self._spec(request)
+        auto, handlers = selector(spec.automaton)(request, tool_for(request, region))
+        if self.cell.robot.damaged and spec.role is not Role.END:
+            final_name, final = "DAMAGED", Final("damaged", Pathological.SENSOR_DAMAGED)
         else:
             final_name = run(auto, handlers, ctx)
             final = auto.finals[final_name]
@@ -85,33 +95,9 @@ class ActionRunner:
             final_state=final_name,
         )
 
-    def _select(self, request: ActionRequest, region: RegionInfo | None) -> tuple[ActionAutomaton, Handlers]:
-        kind = request.kind
-        tool = request.tool
-        if tool in (None, "auto"):
-            tool = TOOL_FOR_SHAPE.get(region.shape, "gripper") if region is not None else "gripper"
-        if kind == "pick":
-            auto = pick.PICK_SUCTION if tool == "suction" else pick.PICK_GRIPPER
-            return auto, pick.handlers("suction" if tool == "suction" else "gripper")
-        if kind == "push":
-            return push.PUSH, push.handlers(tool)
-        if kind == "look":
-            return scene.LOOK, scene.look_handlers()
-        if kind == "shake":
-            return scene.SHAKE, scene.shake_handlers()
-        if kind == "stop":
-            return scene.STOP, scene.stop_handlers()
-        if kind == "place":
-            return place.PLACE, place.handlers()
-        if kind == "get_tool" and tool == "gripper":  # the bare gripper is had by putting the tool away
-            return toolchange.RELEASE_TOOL, toolchange._release_handlers()
-        if kind == "get_tool":
-            wanted = (
-                request.tool
-                if request.tool not in (None, "auto")
-                else (self.cell.robot.tool if self.cell.robot.tool != "gripper" else "suction")
-            )
-            return toolchange.GET_TOOL, toolchange._get_handlers(str(wanted))
-        if kind == "release_tool":
-            return toolchange.RELEASE_TOOL, toolchange._release_handlers()
-        raise ValueError(f"unknown action kind {kind!r}")
+    @staticmethod
+    def _spec(request: ActionRequest) -> ActionSpec:
+        spec = ACTIONS.get(request.kind)
+        if spec is None:
+            raise ValueError(f"unknown action kind {request.kind!r}")
+        return spec

@@ -11,15 +11,17 @@ import numpy as np
 from heapseg.actions import primitives as p
 from heapseg.actions import supervision as sv
 from heapseg.actions.automaton import ANY, ActionAutomaton, Final
-from heapseg.actions.context import ActionContext
+from heapseg.actions.context import ActionContext, Selection
 from heapseg.cell.physics import wake_all
+from heapseg.control.model import ActionRequest
+from heapseg.vocabulary import ActionKind, Pathological
 
 VIEW_MARGIN = 0.12
 """Metres outside the view frustum the wrist must be to count as parked (the hand's half size and more)."""
 SHAKE_SETTLE = 0.15
 
 LOOK = ActionAutomaton(
-    name="look",
+    name=ActionKind.LOOK,
     initial="CHECK",
     states={"CHECK": "(in view?)", "PARK": "move_to"},
     transitions=(
@@ -29,11 +31,11 @@ LOOK = ActionAutomaton(
         (ANY, "damaged", "DAMAGED"),
         ("PARK", ANY, "PARKED"),
     ),
-    finals={"PARKED": Final("parked"), "DAMAGED": Final("damaged", "sensor_damaged")},
+    finals={"PARKED": Final("parked"), "DAMAGED": Final("damaged", Pathological.SENSOR_DAMAGED)},
 )
 
 SHAKE = ActionAutomaton(
-    name="shake",
+    name=ActionKind.SHAKE,
     initial="CLEAR",
     states={"CLEAR": "move_to (home, if in the way)", "VIBRATE": "stage", "SETTLE": "wait"},
     transitions=(
@@ -42,11 +44,11 @@ SHAKE = ActionAutomaton(
         ("SETTLE", "waited", "SHAKEN"),
         (ANY, "damaged", "DAMAGED"),
     ),
-    finals={"SHAKEN": Final("shaken"), "DAMAGED": Final("damaged", "sensor_damaged")},
+    finals={"SHAKEN": Final("shaken"), "DAMAGED": Final("damaged", Pathological.SENSOR_DAMAGED)},
 )
 
 STOP = ActionAutomaton(
-    name="stop",
+    name=ActionKind.STOP,
     initial="SAFE",
     states={"SAFE": "vacuum_off", "PARK": "move_to"},
     transitions=(("SAFE", ANY, "PARK"), ("PARK", ANY, "STOPPED")),
@@ -101,7 +103,7 @@ def shake_handlers() -> dict[str, Callable[[ActionContext], str]]:
                 ctx.observer.stepped(ctx.d)
         ctx.d.ctrl[ax[0]] = ctx.d.ctrl[ax[1]] = 0.0
         ctx.measured.update(amplitude=amp, frequency=float(freq), duration=float(ctx.d.time - t0))
-        return ctx.record("shake", "done")
+        return ctx.record(ActionKind.SHAKE, "done")
 
     def settle(ctx: ActionContext) -> str:
         return p.wait(ctx, SHAKE_SETTLE)
@@ -123,4 +125,32 @@ def stop_handlers() -> dict[str, Callable[[ActionContext], str]]:
     return {"SAFE": safe, "PARK": park}
 
 
-__all__ = ["LOOK", "SHAKE", "STOP", "in_view", "look_handlers", "shake_handlers", "stop_handlers", "sv"]
+AUTOMATA = (LOOK, SHAKE, STOP)
+
+
+def select_look(request: ActionRequest, tool: str) -> Selection:
+    return LOOK, look_handlers()
+
+
+def select_shake(request: ActionRequest, tool: str) -> Selection:
+    return SHAKE, shake_handlers()
+
+
+def select_stop(request: ActionRequest, tool: str) -> Selection:
+    return STOP, stop_handlers()
+
+
+__all__ = [
+    "AUTOMATA",
+    "LOOK",
+    "SHAKE",
+    "STOP",
+    "in_view",
+    "look_handlers",
+    "select_look",
+    "select_shake",
+    "select_stop",
+    "shake_handlers",
+    "stop_handlers",
+    "sv",
+]

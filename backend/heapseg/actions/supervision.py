@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heapseg.actions.context import ActionContext
+from heapseg.vocabulary import Tool
 
 Guard = Callable[[ActionContext], str | None]
 CHECK_EVERY = 2
@@ -142,10 +143,10 @@ def holding_lost(ctx: ActionContext) -> bool:
     chatter) or closed, or the vacuum fell."""
     robot = ctx.robot
     gone = False
-    if ctx.holding == "gripper":
+    if ctx.holding == Tool.GRIPPER:
         left, right = robot.jaw_forces()
         gone = min(left, right) < 0.25 * ctx.params.grip_force or robot.opening() < 0.003
-    elif ctx.holding == "suction":
+    elif ctx.holding == Tool.SUCTION:
         gone = robot.vacuum < ctx.rc.vacuum_hold
     ctx.lost_checks = ctx.lost_checks + 1 if gone else 0
     return ctx.lost_checks >= LOST_CHECKS
@@ -153,7 +154,7 @@ def holding_lost(ctx: ActionContext) -> bool:
 
 def tool_lost(ctx: ActionContext) -> bool:
     """At rest: the load no longer includes the tool's weight."""
-    if ctx.robot.tool == "gripper":
+    if ctx.robot.tool == Tool.GRIPPER:
         return False
     load = ctx.robot.wrench()[0][2] - ctx.robot.bare_force[2]
     return bool(load < 0.5 * ctx.robot.tool_weight)

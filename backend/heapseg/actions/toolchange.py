@@ -12,17 +12,19 @@ import numpy as np
 from heapseg.actions import primitives as p
 from heapseg.actions import supervision as sv
 from heapseg.actions.automaton import ANY, ActionAutomaton, Final, run
-from heapseg.actions.context import ActionContext
+from heapseg.actions.context import ActionContext, Selection
 from heapseg.cell.tools import HANDLE_WIDTH, TOOL_MASS, rack_pose
+from heapseg.control.model import ActionRequest
+from heapseg.vocabulary import ActionKind, Pathological, Tool
 
 TOOL_WEIGHT = TOOL_MASS * 9.81
 
 GET_TOOL = ActionAutomaton(
-    name="get_tool",
+    name=ActionKind.GET_TOOL,
     initial="CHECK",
     states={
         "CHECK": "(held tool?)",
-        "RELEASE_OTHER": "release_tool",
+        "RELEASE_OTHER": ActionKind.RELEASE_TOOL,
         "ABOVE_RACK": "move_to",
         "GRASP_HANDLE": "close",
         "LIFT_OUT": "lift",
@@ -34,7 +36,7 @@ GET_TOOL = ActionAutomaton(
         ("CHECK", "free", "ABOVE_RACK"),
         ("CHECK", "unreachable", "NO_TOOL"),
         ("RELEASE_OTHER", "released", "ABOVE_RACK"),
-        ("RELEASE_OTHER", "lost_tool", "ABOVE_RACK"),
+        ("RELEASE_OTHER", Pathological.LOST_TOOL, "ABOVE_RACK"),
         ("ABOVE_RACK", "arrived", "GRASP_HANDLE"),
         ("ABOVE_RACK", ANY, "NO_TOOL"),
         ("GRASP_HANDLE", "coupled", "LIFT_OUT"),
@@ -48,13 +50,13 @@ GET_TOOL = ActionAutomaton(
     finals={
         "HAS_TOOL": Final("has_tool"),
         "GOT_TOOL": Final("got_tool"),
-        "NO_TOOL": Final("no_tool", "unable_to_get_tool"),
-        "DAMAGED": Final("damaged", "sensor_damaged"),
+        "NO_TOOL": Final("no_tool", Pathological.UNABLE_TO_GET_TOOL),
+        "DAMAGED": Final("damaged", Pathological.SENSOR_DAMAGED),
     },
 )
 
 RELEASE_TOOL = ActionAutomaton(
-    name="release_tool",
+    name=ActionKind.RELEASE_TOOL,
     initial="CHECK",
     states={
         "CHECK": "(held tool?)",
@@ -81,14 +83,14 @@ RELEASE_TOOL = ActionAutomaton(
     finals={
         "NOTHING": Final("no_tool"),
         "RELEASED": Final("released"),
-        "LOST": Final("tool_lost", "lost_tool"),
-        "DAMAGED": Final("damaged", "sensor_damaged"),
+        "LOST": Final("tool_lost", Pathological.LOST_TOOL),
+        "DAMAGED": Final("damaged", Pathological.SENSOR_DAMAGED),
     },
 )
 
 
 def _forget_tool(ctx: ActionContext) -> None:
-    ctx.robot.tool = "gripper"
+    ctx.robot.tool = Tool.GRIPPER
     ctx.robot.tool_weight = 0.0
 
 
@@ -103,13 +105,15 @@ def _get_handlers(tool: str) -> dict:
             return "held"
         if not ctx.robot.reachable(x, y, z - 0.16):
             return "unreachable"
-        if ctx.robot.tool != "gripper":
+        if ctx.robot.tool != Tool.GRIPPER:
             return "other"
         return "free"
 
     def release_other(ctx: ActionContext) -> str:
         final = run(RELEASE_TOOL, _release_handlers(), ctx)
-        return "damaged" if final == "DAMAGED" else ("released" if final == "RELEASED" else "lost_tool")
+        if final == "DAMAGED":
+            return "damaged"
+        return "released" if final == "RELEASED" else Pathological.LOST_TOOL
 
     def above_rack(ctx: ActionContext) -> str:
         # Open first: a tool still on the hand though believed lost falls off here, and the magazine
@@ -156,7 +160,7 @@ def _get_handlers(tool: str) -> dict:
 
 def _release_handlers() -> dict:
     def check(ctx: ActionContext) -> str:
-        if ctx.robot.tool == "gripper":
+        if ctx.robot.tool == Tool.GRIPPER:
             return "none"
         if sv.tool_lost(ctx):
             _forget_tool(ctx)
@@ -196,9 +200,24 @@ def release_tool(ctx: ActionContext) -> str:
 
 
 def change_tool(ctx: ActionContext, tool: str) -> str:
-    """Make `tool` (gripper, suction, push_tool) the one held: ok, no_tool, lost_tool or damaged."""
-    if tool == "gripper":
+    """Make `tool` (gripper, suction, push_tool) the one held: ok, no_tool or damaged (a tool that is lost
+    on the way back to the rack leaves the bare gripper, which is what a gripper action wants)."""
+    if tool == Tool.GRIPPER:
         final = release_tool(ctx)
         return {"DAMAGED": "damaged"}.get(final, "ok")
     final = get_tool(ctx, tool)
     return {"HAS_TOOL": "ok", "GOT_TOOL": "ok", "DAMAGED": "damaged"}.get(final, "no_tool")
+
+
+AUTOMATA = (GET_TOOL, RELEASE_TOOL)
+
+
+def select_get(request: ActionRequest, tool: str) -> Selection:
+    """Fetch `tool`; the bare gripper is had by putting the held tool away."""
+    if tool == Tool.GRIPPER:
+        return RELEASE_TOOL, _release_handlers()
+    return GET_TOOL, _get_handlers(tool)
+
+
+def select_release(request: ActionRequest, tool: str) -> Selection:
+    return RELEASE_TOOL, _release_handlers()
