@@ -48,7 +48,7 @@ def main() -> None:
             looks: list[float] = []
             t0 = time.perf_counter()
             with Episode(scene, strategy, seed=seed, max_actions=a.max_actions) as ep:
-                s = ep.run()
+                s = ep.run().to_dict()
                 for r in ep.history:
                     per_kind[r.request.kind].append(r.wall_ms / 1e3)
                     if r.look_ms:

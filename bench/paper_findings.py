@@ -67,7 +67,7 @@ def episode_with_steps(job: Job) -> dict[str, Any]:
                 row[2] += int(rec.pathological in LOSSES)
             if rec.look is not None:
                 last_scene_state = rec.look.state.value
-        return {**ep.summary(), "acts": acts}
+        return {**ep.summary().to_dict(), "acts": acts}
 
 
 def acts(records: list[dict[str, Any]], kind: str, states: tuple[str, ...]) -> list[int]:

@@ -10,6 +10,7 @@ import cv2
 import numpy as np
 
 from heapseg.evaluation.look_report import LookReport
+from heapseg.vocabulary import ActionKind
 
 DEPTH_PNG_UNIT = 1e-4
 """The 16-bit range PNG stores depth in units of 0.1 mm (so up to 6.5 m); 0 = no return."""
@@ -81,7 +82,7 @@ def format_report(report: LookReport) -> str:
     tm = j["timing_ms"]
     lines.append(
         f"timing: sense {tm['sense']:.1f} ms ({j['sensor']['backend']}), perceive {tm['perceive']:.1f} ms, "
-        f"look {tm['look']:.1f} ms; settle {j['settle']['sim_seconds']:.2f} s simulated in "
+        f"look {tm[ActionKind.LOOK]:.1f} ms; settle {j['settle']['sim_seconds']:.2f} s simulated in "
         f"{j['settle']['wall_seconds']:.2f} s"
     )
     return "\n".join(lines)

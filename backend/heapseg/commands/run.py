@@ -6,7 +6,10 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from heapseg.episode.summary import EpisodeSummary
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -46,11 +49,11 @@ def run(args: argparse.Namespace) -> int:
         if trace is not None:
             trace.close()
     if args.json:
-        print(json.dumps(summary))
+        print(json.dumps(summary.to_dict()))
     else:
         print(_summary_text(summary))
-    if not summary["converged"]:
-        print(f"heapseg run: did not converge: {summary['why']}", file=sys.stderr)
+    if not summary.converged:
+        print(f"heapseg run: did not converge: {summary.why}", file=sys.stderr)
     return 0
 
 
@@ -66,15 +69,15 @@ def _line(step: dict[str, Any]) -> str:
     )
 
 
-def _summary_text(s: dict[str, Any]) -> str:
-    acts = ", ".join(f"{k} {v}" for k, v in s["actions"].items())
-    patho = ", ".join(f"{k} {v}" for k, v in s["pathological"].items()) or "none"
+def _summary_text(s: EpisodeSummary) -> str:
+    acts = ", ".join(f"{k} {v}" for k, v in s.actions.items())
+    patho = ", ".join(f"{k} {v}" for k, v in s.pathological.items()) or "none"
     return "\n".join(
         [
-            f"{'converged' if s['converged'] else 'did not converge'}: {s['why']}",
+            f"{'converged' if s.converged else 'did not converge'}: {s.why}",
             f"actions: {acts}",
-            f"objects removed {s['objects_removed']} of {s['objects']}, lost {s['objects_lost']}, "
-            f"tool losses {s['tool_losses']}; pathological: {patho}",
-            f"{s['steps']} steps, {s['sim_seconds']:.1f} s simulated in {s['wall_seconds']:.1f} s",
+            f"objects removed {s.objects_removed} of {s.objects}, lost {s.objects_lost}, "
+            f"tool losses {s.tool_losses}; pathological: {patho}",
+            f"{s.steps} steps, {s.sim_seconds:.1f} s simulated in {s.wall_seconds:.1f} s",
         ]
     )

@@ -3,5 +3,6 @@ the action budget; every step is recorded and can be explained."""
 
 from heapseg.episode.record import StepRecord
 from heapseg.episode.runner import Episode
+from heapseg.episode.summary import EpisodeSummary
 
-__all__ = ["Episode", "StepRecord"]
+__all__ = ["Episode", "EpisodeSummary", "StepRecord"]

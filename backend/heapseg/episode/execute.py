@@ -15,6 +15,7 @@ from heapseg.cell.cell import Cell
 from heapseg.control.model import ActionRequest, RegionInfo
 from heapseg.episode.observe import region_infos
 from heapseg.perception.look import LookResult
+from heapseg.vocabulary import ActionKind
 
 _PLAIN = (bool, int, float, str, type(None), dict, list, tuple, set, frozenset, np.ndarray, np.generic)
 
@@ -51,7 +52,7 @@ class Executor:
 
     def park(self) -> ActionOutcome:
         """Move the arm out of the sensor's view (the first half of every Look)."""
-        self.last_park = self.runner.execute(ActionRequest("look"))
+        self.last_park = self.runner.execute(ActionRequest(ActionKind.LOOK))
         return self.last_park
 
     @property

@@ -18,27 +18,33 @@ import mujoco
 import numpy as np
 
 from heapseg.actions.outcome import ActionOutcome
+from heapseg.actions.pick import PICKED
 from heapseg.cell.cell import Cell
 from heapseg.cell.config import CellConfig
 from heapseg.cell.physics import wake_all
+from heapseg.control.catalogue import ACTIONS
 from heapseg.control.engine import Engine
 from heapseg.control.model import ActionRequest, Decision, Observation, Strategy
+from heapseg.control.vocabulary import DEFAULT_STOPPED
 from heapseg.episode.execute import Executor
 from heapseg.episode.observe import observation
 from heapseg.episode.record import StepRecord
+from heapseg.episode.summary import EpisodeSummary, RobotCounts, TruthCounts, summary_actions
 from heapseg.perception.image import RangeImage
 from heapseg.perception.look import LookResult, perceive
 from heapseg.scene.spec import SceneSpec
+from heapseg.vocabulary import ActionKind, Pathological, Role, Tool
 
-TOOL_CHANGES = ("get_tool", "release_tool")
-BARE = "gripper"
+OBJECT_LOST = (Pathological.LOST_OBJECT_AWAY_FROM_WORKSPACE, Pathological.TOOL_AND_OBJECT_LOST)
+"""Reports of an object lost to the robot (out of the workspace, or with the tool)."""
+TOOL_LOST = (Pathological.LOST_TOOL, Pathological.TOOL_AND_OBJECT_LOST)
 
 
 def tool_changes(before: str, after: str) -> int:
     """Tool changes a pick or push made on the way: a release, an acquisition, or both."""
     if before == after:
         return 0
-    return 1 if BARE in (before, after) else 2
+    return 1 if Tool.GRIPPER in (before, after) else 2
 
 
 @dataclass
@@ -171,16 +177,17 @@ class Episode:
         t0 = time.perf_counter()
         outcome: ActionOutcome | None = None
         pathological: str | None = None
-        if req.kind == "stop":
+        role = ACTIONS[req.kind].role
+        if role is Role.END:
             next_state = self._stopped_state()
             look = self.look
         else:
-            if req.kind != "look":
+            if role is not Role.SENSING:  # a look's Look is the one every step takes
                 tool_before = self.executor.tool
                 outcome = self.executor.execute(req, self.look)
                 self._count(req, outcome, tool_before)
                 pathological = outcome.pathological
-            self.tally.actions["look"] += 1
+            self.tally.actions[ActionKind.LOOK] += 1
             look = self.take_look()
             next_state = look.state.value
             if pathological is not None:
@@ -208,35 +215,37 @@ class Episode:
             sensors,
             self.cell.d.time - self._sim_start,
             (time.perf_counter() - t0) * 1e3,
-            0.0 if req.kind == "stop" else self.last_look_ms,
+            0.0 if role is Role.END else self.last_look_ms,
         )
         self.history.append(record)
         self._check_end(decision)
-        if self._pending_strategy is not None and req.kind != "stop":
+        if self._pending_strategy is not None and role is not Role.END:
             self._swap_strategy()
         return record
 
     def _observation(
         self, look: LookResult, outcome: str, sensors: Mapping[str, float], tool: str
     ) -> Observation:
-        return observation(look, outcome, sensors, tool, self.cell.config.inner_half)
+        config = self.cell.config
+        return observation(look, outcome, sensors, tool, config.inner_half, config.robot.max_opening)
 
     def _count(self, req: ActionRequest, outcome: ActionOutcome, tool_before: str) -> None:
         t = self.tally
-        if req.kind in TOOL_CHANGES:
-            t.actions["tool_change"] += 1
+        role = ACTIONS[req.kind].role
+        if role is Role.TOOL_CHANGE:
+            t.actions[Role.TOOL_CHANGE] += 1
         else:
             t.actions[req.kind] += 1
-            t.actions["tool_change"] += tool_changes(tool_before, outcome.tool)
-        if req.kind == "pick":
+            t.actions[Role.TOOL_CHANGE] += tool_changes(tool_before, outcome.tool)
+        if role is Role.ACQUISITION:
             t.pick_attempts += 1
-            if outcome.event == "picked":
+            if outcome.event == PICKED:
                 t.picks_ok += 1
-        if outcome.event == "picked":
+        if outcome.event == PICKED:
             t.removed += 1
-        if outcome.pathological in ("lost_object_away_from_workspace", "tool_and_object_lost"):
+        if outcome.pathological in OBJECT_LOST:
             t.lost += 1
-        if outcome.pathological in ("lost_tool", "tool_and_object_lost"):
+        if outcome.pathological in TOOL_LOST:
             t.tool_losses += 1
         t.failed_streak = t.failed_streak + 1 if outcome.pathological else 0
         t.max_failed_streak = max(t.max_failed_streak, t.failed_streak)
@@ -245,11 +254,11 @@ class Episode:
         for name, s in self.strategy.states.items():
             if s.kind == "stopped":
                 return name
-        return "STOPPED"
+        return DEFAULT_STOPPED
 
     def _check_end(self, decision: Decision) -> None:
         s = self.strategy
-        if decision.request.kind == "stop" or s.is_terminal(self.engine.state):
+        if ACTIONS[decision.request.kind].role is Role.END or s.is_terminal(self.engine.state):
             self.done = True
             if decision.state == s.goal:
                 self.end_reason = f"goal {s.goal} reached"
@@ -266,7 +275,7 @@ class Episode:
 
     # ------------------------------------------------------------------ runs
 
-    def run(self, max_steps: int = 10_000) -> dict[str, Any]:
+    def run(self, max_steps: int = 10_000) -> EpisodeSummary:
         while not self.done and len(self.history) < max_steps:
             self.step()
         return self.summary()
@@ -275,39 +284,37 @@ class Episode:
     def converged(self) -> bool:
         return self.done and self.end_reason.startswith("goal")
 
-    def summary(self) -> dict[str, Any]:
+    def summary(self) -> EpisodeSummary:
         t = self.tally
         # Removals and losses are counted in the simulation (evaluation may use truth, control never does):
         # a pick can carry two objects, a push can knock one out of the tray unseen by the robot.
         in_bin = len(self.executor.binned_objects())
         in_tray = len(self.cell.objects_in_tray())
-        return {
-            "scene": self.scene.name,
-            "strategy": self.strategy.name,
-            "seed": self.seed,
-            "converged": self.converged,
-            "final_state": self.engine.state,
-            "last_scene_state": self.look.state.value if self.look else None,
-            "why": self.end_reason or "still running",
-            "actions": {
-                k: int(t.actions.get(k, 0)) for k in ("look", "pick", "push", "shake", "tool_change")
-            },
-            "objects": len(self.cell.objects),
-            "objects_removed": in_bin,
-            "objects_lost": len(self.cell.objects) - in_bin - in_tray,
-            "tool_losses": t.tool_losses,
-            "pathological": dict(sorted(t.pathological.items())),
-            "states_visited": dict(sorted(t.states.items())),
-            "scene_states_seen": dict(sorted(t.scene_states.items())),
-            "pick_attempts": t.pick_attempts,
-            "picks_succeeded": t.picks_ok,
-            "max_consecutive_failures": t.max_failed_streak,
-            "steps": len(self.history),
-            "sim_seconds": round(self.cell.d.time - self._sim_start, 3),
-            "wall_seconds": round(self._wall, 3),
-            "truth": {"objects_in_bin": in_bin, "objects_in_tray": in_tray},
-            "robot": {"objects_picked": t.removed, "objects_reported_lost": t.lost},
-        }
+        return EpisodeSummary(
+            scene=self.scene.name,
+            strategy=self.strategy.name,
+            seed=self.seed,
+            converged=self.converged,
+            final_state=self.engine.state,
+            last_scene_state=self.look.state.value if self.look else None,
+            why=self.end_reason or "still running",
+            actions={k: int(t.actions.get(k, 0)) for k in summary_actions()},
+            objects=len(self.cell.objects),
+            objects_removed=in_bin,
+            objects_lost=len(self.cell.objects) - in_bin - in_tray,
+            tool_losses=t.tool_losses,
+            pathological=dict(sorted(t.pathological.items())),
+            states_visited=dict(sorted(t.states.items())),
+            scene_states_seen=dict(sorted(t.scene_states.items())),
+            pick_attempts=t.pick_attempts,
+            picks_succeeded=t.picks_ok,
+            max_consecutive_failures=t.max_failed_streak,
+            steps=len(self.history),
+            sim_seconds=round(self.cell.d.time - self._sim_start, 3),
+            wall_seconds=round(self._wall, 3),
+            truth=TruthCounts(objects_in_bin=in_bin, objects_in_tray=in_tray),
+            robot=RobotCounts(objects_picked=t.removed, objects_reported_lost=t.lost),
+        )
 
     # ------------------------------------------------------------------ timeline
 

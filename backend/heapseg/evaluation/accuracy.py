@@ -21,9 +21,9 @@ from dataclasses import dataclass, field
 
 import networkx as nx
 
-from heapseg.cell.truth import SHAPE_OF_KIND
 from heapseg.evaluation.look_report import LookReport
 from heapseg.evaluation.matching import adjacent_objects, object_edges
+from heapseg.vocabulary import MailClass, Shape
 
 UNDER_SEGMENTED_PURITY = 0.8
 
@@ -69,7 +69,7 @@ def score(report: LookReport) -> LookScore:
             continue
         if m.object in covers_hidden:
             continue
-        want = SHAPE_OF_KIND[tg.nodes[m.object]["kind"]]
+        want = MailClass(tg.nodes[m.object]["kind"]).shape
         shape_checked += 1
         if str(r.shape) == want:
             shape_right += 1
@@ -150,7 +150,7 @@ class Totals:
         self.hidden.extend(s.hidden)
         if not s.state_agrees:
             causes = [f"no region for {', '.join(s.unmatched)}"] if s.unmatched else []
-            causes += [e for e in s.shape_errors if "tube" in e]  # what makes UNSTABLE, or fails to
+            causes += [e for e in s.shape_errors if Shape.TUBE in e]  # what makes UNSTABLE, or fails to
             why = f" ({'; '.join(causes)})" if causes else ""
             self.disagreements.append(f"{label}: vision {vision}, truth {true_state}{why}")
 

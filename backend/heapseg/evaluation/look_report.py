@@ -14,6 +14,7 @@ from heapseg.evaluation.matching import RegionMatch, match_regions, object_edges
 from heapseg.perception.image import RangeImage
 from heapseg.perception.look import LookResult, perceive
 from heapseg.scene.spec import SceneSpec
+from heapseg.vocabulary import ActionKind
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,7 +70,7 @@ class LookReport:
             "timing_ms": {
                 "sense": round(self.sense_ms, 3),
                 "perceive": round(self.perceive_ms, 3),
-                "look": round(self.sense_ms + self.perceive_ms, 3),
+                ActionKind.LOOK: round(self.sense_ms + self.perceive_ms, 3),
             },
             "settle": {
                 "sim_seconds": round(self.settle_seconds, 3),

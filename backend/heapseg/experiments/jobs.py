@@ -18,7 +18,7 @@ from typing import Any
 from heapseg.experiments.plan import Job, scene_class
 
 JobFn = Callable[[Job], dict[str, Any]]
-"""Runs one episode and returns its summary (the dict `Episode.run()` returns)."""
+"""Runs one episode and returns its summary as a dict (`EpisodeSummary.to_dict()`)."""
 
 THREAD_VARS = (
     "OMP_NUM_THREADS",
@@ -54,7 +54,7 @@ def episode_summary(job: Job) -> dict[str, Any]:
     strategy = load_strategy(job.strategy_file)
     ep = Episode(scene, strategy, seed=job.seed, max_actions=job.max_actions)
     try:
-        return ep.run()
+        return ep.run().to_dict()
     finally:
         ep.close()
 

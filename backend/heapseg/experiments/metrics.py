@@ -18,12 +18,18 @@ from dataclasses import dataclass, field
 from statistics import fmean
 from typing import Any
 
-Summary = Mapping[str, Any]
+from heapseg.control.catalogue import manipulations as catalogued_manipulations
+from heapseg.control.vocabulary import SCENE_STATES
+from heapseg.episode.summary import summary_actions
+from heapseg.vocabulary import Pathological
 
-ACTION_KINDS = ("look", "pick", "push", "shake", "tool_change")
-MANIPULATIONS = ("pick", "push", "shake")
-"""The actions that touch the heap; Looks and tool changes are not counted as actions on the scene."""
-SCENE_STATES = ("EMPTY", "DISPERSED", "OVERLAPPED", "AMBIGUOUS", "UNSTABLE")
+Summary = Mapping[str, Any]
+"""A line of ``episodes.jsonl``: `heapseg.episode.summary.EpisodeSummary.to_dict()` and the job's header."""
+
+ACTION_KINDS = summary_actions()
+MANIPULATIONS = catalogued_manipulations()
+"""The paper's manipulation actions, which touch the heap; Looks and tool changes are not actions on the
+scene."""
 COMPLETION_MAX_FAILURES = 10
 """Completion allows at most this many consecutive failed actions (as in the grasping literature)."""
 
@@ -34,7 +40,7 @@ def converged(s: Summary) -> bool:
 
 
 def manipulations(s: Summary) -> int:
-    """Actions on the heap: picks + pushes + shakes."""
+    """Actions on the heap: picks + pushes + shakes (`MANIPULATIONS`)."""
     return sum(int(s["actions"].get(k, 0)) for k in MANIPULATIONS)
 
 
@@ -67,7 +73,7 @@ def actions_per_object(s: Summary) -> float | None:
 
 def sensor_damage(s: Summary) -> int:
     """Times the action sensors reported the pathological state ``sensor_damaged``."""
-    return int(s.get("pathological", {}).get("sensor_damaged", 0))
+    return int(s.get("pathological", {}).get(Pathological.SENSOR_DAMAGED, 0))
 
 
 def entered(s: Summary, state: str) -> bool:

@@ -12,9 +12,10 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
+from heapseg.control.vocabulary import DEFAULT_STOPPED, SCENE_STATES
+from heapseg.episode.summary import EpisodeSummary, RobotCounts, TruthCounts
 from heapseg.experiments.plan import Job
-
-SCENE_STATES = ("EMPTY", "DISPERSED", "OVERLAPPED", "AMBIGUOUS", "UNSTABLE")
+from heapseg.vocabulary import ActionKind, Pathological, Role, SceneState
 
 
 @dataclass(frozen=True)
@@ -27,6 +28,9 @@ class Synthetic:
     """Seeds whose episode raises, to exercise failure lines."""
 
     def __call__(self, job: Job) -> dict[str, Any]:
+        return self.summary(job).to_dict()
+
+    def summary(self, job: Job) -> EpisodeSummary:
         t0 = time.perf_counter()
         if job.seed in self.crash_seeds:
             raise RuntimeError(f"synthetic crash on seed {job.seed}")
@@ -42,31 +46,36 @@ class Synthetic:
         looks = 1 + picks + pushes + shakes
         seen = {s: rng.randint(0, 3) for s in SCENE_STATES}
         converged = removed == objects
-        return {
-            "scene": job.scene,
-            "strategy": job.strategy,
-            "seed": job.seed,
-            "converged": converged,
-            "final_state": "EMPTY" if converged else "STOPPED",
-            "why": "goal EMPTY reached" if converged else "stopped by the failure budget",
-            "actions": {
-                "look": looks,
-                "pick": picks,
-                "push": pushes,
-                "shake": shakes,
-                "tool_change": rng.randint(0, 2),
+        tool_changes = rng.randint(0, 2)
+        lost = rng.randint(0, 1)
+        return EpisodeSummary(
+            scene=job.scene,
+            strategy=job.strategy,
+            seed=job.seed,
+            converged=converged,
+            final_state=SceneState.EMPTY if converged else DEFAULT_STOPPED,
+            last_scene_state=SceneState.EMPTY if converged else SceneState.OVERLAPPED,
+            why="goal EMPTY reached" if converged else "stopped by the failure budget",
+            actions={
+                ActionKind.LOOK: looks,
+                ActionKind.PICK: picks,
+                ActionKind.PUSH: pushes,
+                ActionKind.SHAKE: shakes,
+                Role.TOOL_CHANGE: tool_changes,
             },
-            "objects": objects,
-            "objects_removed": removed,
-            "objects_lost": rng.randint(0, 1),
-            "tool_losses": rng.randint(0, 1),
-            "pathological": {"unable_to_pick": picks - removed} if picks > removed else {},
-            "states_visited": {s: n for s, n in seen.items() if n},
-            "scene_states_seen": {s: n for s, n in seen.items() if n},
-            "pick_attempts": picks,
-            "picks_succeeded": removed,
-            "max_consecutive_failures": rng.randint(0, 12),
-            "steps": looks,
-            "sim_seconds": round(rng.uniform(10, 100), 3),
-            "wall_seconds": round(time.perf_counter() - t0, 3),
-        }
+            objects=objects,
+            objects_removed=removed,
+            objects_lost=lost,
+            tool_losses=rng.randint(0, 1),
+            pathological={Pathological.UNABLE_TO_PICK: picks - removed} if picks > removed else {},
+            states_visited={s: n for s, n in seen.items() if n},
+            scene_states_seen={s: n for s, n in seen.items() if n},
+            pick_attempts=picks,
+            picks_succeeded=removed,
+            max_consecutive_failures=rng.randint(0, 12),
+            steps=looks,
+            sim_seconds=round(rng.uniform(10, 100), 3),
+            wall_seconds=round(time.perf_counter() - t0, 3),
+            truth=TruthCounts(objects_in_bin=removed, objects_in_tray=max(0, objects - removed - lost)),
+            robot=RobotCounts(objects_picked=removed, objects_reported_lost=lost),
+        )
