@@ -16,7 +16,8 @@ from heapseg.actions.params import ActionParams
 from heapseg.cell.cell import Cell
 from heapseg.control.catalogue import ACTIONS, ActionSpec
 from heapseg.control.model import ActionRequest, RegionInfo, frozen_map
-from heapseg.control.rules.tools import AUTO, by_shape
+from heapseg.control.rules.tools import by_shape
+from heapseg.control.vocabulary import AUTO
 from heapseg.vocabulary import Pathological, Role, Shape
 
 Selector = Callable[[ActionRequest, str], Selection]

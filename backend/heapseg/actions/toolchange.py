@@ -13,11 +13,12 @@ from heapseg.actions import primitives as p
 from heapseg.actions import supervision as sv
 from heapseg.actions.automaton import ANY, ActionAutomaton, Final, run
 from heapseg.actions.context import ActionContext, Selection
-from heapseg.cell.tools import HANDLE_WIDTH, TOOL_MASS, rack_pose
+from heapseg.cell.manipulator import GRAVITY
+from heapseg.cell.tools import HANDLE_WIDTH, TOOL_LENGTH, TOOL_MASS, rack_pose
 from heapseg.control.model import ActionRequest
 from heapseg.vocabulary import ActionKind, Pathological, Tool
 
-TOOL_WEIGHT = TOOL_MASS * 9.81
+TOOL_WEIGHT = TOOL_MASS * GRAVITY
 
 GET_TOOL = ActionAutomaton(
     name=ActionKind.GET_TOOL,
@@ -103,7 +104,7 @@ def _get_handlers(tool: str) -> dict:
         x, y, z = rack_pose(ctx.cell.config, tool)
         if ctx.robot.tool == tool and not sv.tool_lost(ctx):
             return "held"
-        if not ctx.robot.reachable(x, y, z - 0.16):
+        if not ctx.robot.reachable(x, y, z - TOOL_LENGTH):
             return "unreachable"
         if ctx.robot.tool != Tool.GRIPPER:
             return "other"
@@ -166,7 +167,7 @@ def _release_handlers() -> dict:
             _forget_tool(ctx)
             return "lost"
         x, y, z = rack_pose(ctx.cell.config, ctx.robot.tool)
-        return "held" if ctx.robot.reachable(x, y, z - 0.16) else "unreachable"
+        return "held" if ctx.robot.reachable(x, y, z - TOOL_LENGTH) else "unreachable"
 
     def above_rack(ctx: ActionContext) -> str:
         return p.move_to(ctx, _rack_wrist(ctx, ctx.robot.tool), 0.0)

@@ -18,9 +18,7 @@ import networkx as nx
 
 from heapseg.control import walls
 from heapseg.control.observation import Observation, RegionInfo, Vec3
-
-OUTWARD = "outward"
-INWARD = "inward"
+from heapseg.control.vocabulary import INWARD
 
 
 def heap_centroid(regions: Sequence[RegionInfo]) -> tuple[float, float]:

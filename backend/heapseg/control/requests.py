@@ -10,15 +10,17 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 
-from heapseg.control.geometry import OUTWARD, edge_point, push_direction, push_plan
+from heapseg.control.geometry import edge_point, push_direction, push_plan
 from heapseg.control.observation import ActionRequest, RegionInfo
 from heapseg.control.rules.spec import Situation
-from heapseg.control.rules.tools import AUTO, at_edge, choose_tool
+from heapseg.control.rules.tools import at_edge, choose_tool
 from heapseg.control.vocabulary import (
+    AUTO,
     DEFAULT_PUSH_DISTANCE,
     DEFAULT_SHAKE_AMPLITUDE,
     DEFAULT_SHAKE_DURATION,
     DEFAULT_SHAKE_FREQUENCY,
+    OUTWARD,
 )
 from heapseg.vocabulary import Tool
 

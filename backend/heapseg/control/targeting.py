@@ -15,23 +15,23 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 
-from heapseg.control.geometry import OUTWARD, outermost_first, push_plan, topological_generations
+from heapseg.control.geometry import outermost_first, push_plan, topological_generations
 from heapseg.control.memory import nearest_first, same_target
 from heapseg.control.observation import RegionInfo
 from heapseg.control.requests import push_distance
 from heapseg.control.rules.spec import Regions, Situation
 from heapseg.control.rules.tools import at_edge, choose_tool
-from heapseg.vocabulary import Role
-
-TOPMOST, PARTIALLY_VISIBLE, OUTERMOST, LARGEST, ANY, ANOTHER, LAST = (
-    "topmost",
-    "partially_visible",
-    "outermost",
-    "largest",
-    "any",
-    "another",
-    "last",
+from heapseg.control.vocabulary import (
+    ANOTHER,
+    ANY,
+    LARGEST,
+    LAST,
+    OUTERMOST,
+    OUTWARD,
+    PARTIALLY_VISIBLE,
+    TOPMOST,
 )
+from heapseg.vocabulary import Role
 
 
 def default_selector(role: Role) -> str:

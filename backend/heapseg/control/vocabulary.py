@@ -3,7 +3,8 @@
 State names are the paper's (`heapseg.vocabulary`): the five scene states as perceived by the range sensor in
 upper case, the nine pathological states in snake_case, listed most severe first. A strategy
 file may add one or more states of kind ``start`` and ``stopped`` under names of its choosing; it cannot
-invent scene or pathological states (new sensors would need new code here, as the paper says).
+invent scene or pathological states (new sensors would need new code here, as the paper says). The actions
+are in the catalogue (`heapseg.control.catalogue`), the rules in `heapseg.control.rules`.
 
 Guard inputs (what a ``when:`` expression may read):
 
@@ -49,14 +50,18 @@ DEFAULT_STOPPED: Final = "STOPPED"
 """The stopped state added when a file uses ``stop`` without declaring a state of kind ``stopped``."""
 
 TOOLS: Final = tuple(t.value for t in Tool)
-TOOL_ARGS: Final = (*TOOLS, "auto")
+AUTO: Final = "auto"
+"""The ``tool`` argument that leaves the choice to rules 9 and 10."""
+TOOL_ARGS: Final = (*TOOLS, AUTO)
 TARGETS: Final = ("topmost", "partially_visible", "outermost", "largest", "any", "another", "last")
 """Target selectors. Extensions to the paper's vocabulary: ``another``: any region but the previous action's
 target (to try a different object); ``last``: the previous action's target, if still visible (to push an
 object that could not be reached or picked)."""
+TOPMOST, PARTIALLY_VISIBLE, OUTERMOST, LARGEST, ANY, ANOTHER, LAST = TARGETS
 SHAPES: Final = tuple(s.value for s in Shape)
 PUSH_DIRECTIONS: Final = ("outward", "inward")
 """``outward``: radially away from the heap centroid; ``inward``: toward the tray centre (back into reach)."""
+OUTWARD, INWARD = PUSH_DIRECTIONS
 
 COUNTERS: Final = {
     "shakes": "consecutive shakes (reset by any other manipulation: pick, push, get_tool, release_tool)",

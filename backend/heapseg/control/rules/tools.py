@@ -12,10 +12,8 @@ from collections.abc import Mapping
 from heapseg.control.memory import same_target
 from heapseg.control.observation import RegionInfo
 from heapseg.control.rules.spec import RuleConfig, RuleSpec, Situation
+from heapseg.control.vocabulary import AUTO
 from heapseg.vocabulary import Role, Shape, Tool
-
-AUTO = "auto"
-"""The ``tool`` argument that leaves the choice to rules 9 and 10."""
 
 
 def default_tool(role: Role) -> Tool:
