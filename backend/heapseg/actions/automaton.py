@@ -28,6 +28,11 @@ class Final:
     event: str
     pathological: str | None = None
 
+    def __post_init__(self) -> None:
+        # A plain string, as traces and strategy files spell the state (callers may pass the enum).
+        if self.pathological is not None:
+            object.__setattr__(self, "pathological", str(self.pathological))
+
 
 @dataclass(frozen=True)
 class ActionAutomaton:

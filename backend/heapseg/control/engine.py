@@ -49,7 +49,7 @@ from heapseg.control.resolve import request_for, resolve
 from heapseg.control.rules import RULES, RuleConfig, RuleSpec
 from heapseg.control.rules.spec import Gate
 from heapseg.control.rules.targets import same_object_tolerance
-from heapseg.control.vocabulary import COUNTERS
+from heapseg.control.vocabulary import COUNTERS, PERCEIVED, StateKind
 from heapseg.vocabulary import ActionKind, Pathological, Role, Tool
 
 
@@ -253,9 +253,9 @@ class Engine:
             if req.tool not in (None, Tool.GRIPPER) and "tool" in spec.args:
                 self._last_tool = req.tool  # a tool from the rack: what get_tool(auto) fetches again
         kind_next = strategy.states[next_state].kind
-        if kind_next == "pathological":
+        if kind_next == StateKind.PATHOLOGICAL:
             c["failures"] += 1
-        elif kind_next in ("scene", "goal"):
+        elif kind_next in PERCEIVED:
             c["failures"] = 0
         if next_state == Pathological.LOST_OBJECT_AWAY_FROM_WORKSPACE:
             c["lost"] += 1
@@ -265,7 +265,7 @@ class Engine:
         self.state = next_state
         self.step += 1
         if decision.transition is None:
-            return strategy.states[next_state].kind == "stopped"
+            return strategy.states[next_state].kind == StateKind.STOPPED
         return next_state in decision.transition.targets
 
     def _same(self, current: LastAction, tolerance: float) -> bool:

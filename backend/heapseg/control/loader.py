@@ -23,7 +23,13 @@ from heapseg.control.guards import GuardError, Namespace, parse_guard
 from heapseg.control.model import StateSpec, Strategy, Transition, frozen_map
 from heapseg.control.rules import RULES, RuleConfig
 from heapseg.control.schema import FORMAT, validator
-from heapseg.control.vocabulary import DEFAULT_STOPPED, PATHOLOGICAL_STATES, SCENE_STATES
+from heapseg.control.vocabulary import (
+    DEFAULT_STOPPED,
+    PATHOLOGICAL_STATES,
+    PERCEIVED,
+    SCENE_STATES,
+    StateKind,
+)
 from heapseg.errors import StrategyError
 from heapseg.vocabulary import Role, SceneState
 
@@ -157,15 +163,15 @@ def _declared_states(data: Any, goal: str, marks: _Marks) -> dict[str, StateSpec
     for name, kind, note, at in entries:
         problem = ""
         if name in SCENE_STATES:
-            want = "goal" if name == goal else "scene"
+            want = (StateKind.GOAL if name == goal else StateKind.SCENE).value  # quoted as a file spells it
             if kind != want:
-                role = "the goal" if want == "goal" else "a scene state"
+                role = "the goal" if want == StateKind.GOAL else "a scene state"
                 problem = f"{name} is {role}: kind must be {want!r}"
         elif name in PATHOLOGICAL_STATES:
-            if kind != "pathological":
+            if kind != StateKind.PATHOLOGICAL:
                 problem = f"{name} is a pathological state: kind must be 'pathological'"
-        elif kind in ("scene", "pathological", "goal"):
-            known = SCENE_STATES if kind in ("scene", "goal") else PATHOLOGICAL_STATES
+        elif kind in (*PERCEIVED, StateKind.PATHOLOGICAL):
+            known = SCENE_STATES if kind in PERCEIVED else PATHOLOGICAL_STATES
             close = difflib.get_close_matches(name, list(known), n=1)
             hint = f"did you mean {close[0]!r}?" if close else f"known: {', '.join(known)}"
             problem = f"unknown {kind} state {name!r}; {hint}"
@@ -199,7 +205,8 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
     states = _declared_states(data.get("states", []), goal, marks)
     for name in SCENE_STATES:
         if name not in states:
-            states[name] = StateSpec(name, "goal" if name == goal else "scene", declared=False)
+            kind = StateKind.GOAL if name == goal else StateKind.SCENE
+            states[name] = StateSpec(name, kind.value, declared=False)
     initial = data["initial"]
     if initial not in states:
         if initial in PATHOLOGICAL_STATES:
@@ -213,17 +220,18 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
             raise marks.error(
                 ["initial"], f"the initial state {initial} is not declared and no transition leaves it{hint}"
             )
-        states[initial] = StateSpec(initial, "start", declared=False, line=marks.lines.get(("initial",)))
-    elif states[initial].kind != "start":
+        line = marks.lines.get(("initial",))
+        states[initial] = StateSpec(initial, StateKind.START.value, declared=False, line=line)
+    elif states[initial].kind != StateKind.START:
         raise marks.error(
             ["initial"], f"the initial state must have kind 'start', {initial} is {states[initial].kind}"
         )
     raw_transitions: list[dict[str, Any]] = data["transitions"]
     if any(ACTIONS[t["action"]].role is Role.END for t in raw_transitions) and not any(
-        s.kind == "stopped" for s in states.values()
+        s.kind == StateKind.STOPPED for s in states.values()
     ):
-        states[DEFAULT_STOPPED] = StateSpec(DEFAULT_STOPPED, "stopped", declared=False)
-    stopped = [s.name for s in states.values() if s.kind == "stopped"]
+        states[DEFAULT_STOPPED] = StateSpec(DEFAULT_STOPPED, StateKind.STOPPED.value, declared=False)
+    stopped = [s.name for s in states.values() if s.kind == StateKind.STOPPED]
 
     # Outcomes of every transition (explicit or default) join the state set before groups are expanded.
     outcomes: list[tuple[str, ...]] = []
@@ -248,7 +256,7 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
         outcomes.append(targets)
         for name in targets:
             if name not in states:
-                states[name] = StateSpec(name, "pathological", declared=False)
+                states[name] = StateSpec(name, StateKind.PATHOLOGICAL.value, declared=False)
 
     groups: dict[str, list[str]] = {
         "@scene": [s for s in SCENE_STATES if s != goal],
@@ -277,7 +285,7 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
             except GuardError as exc:
                 raise marks.error((*at, "when"), f"bad guard {raw['when']!r}: {exc}") from None
         for source in dict.fromkeys(sources):
-            if states[source].kind == "stopped":
+            if states[source].kind == StateKind.STOPPED:
                 raise marks.error((*at, "from"), f"{source} is a stopped state: nothing can follow it")
             spec = ACTIONS[action]
             for rule in RULES.values():

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from heapseg.control.guards import Guard, Value
 from heapseg.control.observation import ActionRequest, Observation, RegionInfo, Vec3, frozen_map
 from heapseg.control.rules import RuleConfig
+from heapseg.control.vocabulary import StateKind
 
 __all__ = [
     "ActionRequest",
@@ -98,7 +99,7 @@ class Strategy:
     def is_terminal(self, state: str) -> bool:
         """Stopped states end a run; the goal ends it too when it has no outgoing transition."""
         spec = self.states[state]
-        return spec.kind == "stopped" or (spec.kind == "goal" and not self.outgoing(state))
+        return spec.kind == StateKind.STOPPED or (spec.kind == StateKind.GOAL and not self.outgoing(state))
 
 
 @dataclass(frozen=True)

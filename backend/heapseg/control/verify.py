@@ -40,7 +40,7 @@ from heapseg.control.guards import Call, GuardError, Name, Namespace, leaves, na
 from heapseg.control.loader import load_strategy
 from heapseg.control.model import Strategy, Transition
 from heapseg.control.rules import RULES
-from heapseg.control.vocabulary import KINDS, REGION_FUNCTIONS
+from heapseg.control.vocabulary import KINDS, PERCEIVED, REGION_FUNCTIONS, StateKind
 from heapseg.errors import StrategyError
 from heapseg.vocabulary import Pathological, Role
 
@@ -104,7 +104,7 @@ def _names_check(s: Strategy) -> Check:
     for what, name in (("initial", s.initial), ("goal", s.goal)):
         if name not in s.states:
             problems.append(f"{what}: unknown state {name!r}")
-    if s.initial in s.states and s.states[s.initial].kind != "start":
+    if s.initial in s.states and s.states[s.initial].kind != StateKind.START:
         problems.append(f"initial: {s.initial} has kind {s.states[s.initial].kind}, not start")
     for rule in s.rules:
         if rule not in RULES:
@@ -168,7 +168,7 @@ def _progress(s: Strategy, t: Transition, target: str) -> bool:
     spec = ACTIONS.get(t.action)
     if spec is None or spec.role is not Role.ACQUISITION:
         return False
-    return kind in ("scene", "goal") or target == Pathological.LOST_OBJECT_AWAY_FROM_WORKSPACE
+    return kind in PERCEIVED or target == Pathological.LOST_OBJECT_AWAY_FROM_WORKSPACE
 
 
 def _unconditional(s: Strategy, t: Transition) -> bool:
@@ -222,7 +222,7 @@ def verify(strategy: Strategy) -> VerifyReport:
     fatal = tuple(
         n
         for n in s.states
-        if s.states[n].kind == "pathological"
+        if s.states[n].kind == StateKind.PATHOLOGICAL
         and s.outgoing(n)
         and all(t.action in ACTIONS and ACTIONS[t.action].role is Role.END for t in s.outgoing(n))
     )

@@ -31,6 +31,7 @@ Guard inputs (what a ``when:`` expression may read):
 
 from __future__ import annotations
 
+from enum import StrEnum
 from typing import Final
 
 from heapseg.vocabulary import Pathological, SceneState, Shape, Tool
@@ -43,8 +44,22 @@ SCENE_STATES: Final = tuple(s.value for s in SceneState)
 PATHOLOGICAL_STATES: Final = tuple(p.value for p in Pathological)
 """The paper's nine pathological states, most severe first."""
 
-KINDS: Final = ("start", "scene", "pathological", "goal", "stopped")
-"""State kinds. ``goal`` is the scene state named by the file's ``goal:`` (EMPTY); ``stopped`` is terminal."""
+
+class StateKind(StrEnum):
+    """What an automaton state is. ``goal`` is the scene state named by the file's ``goal:`` (EMPTY);
+    ``stopped`` is terminal."""
+
+    START = "start"
+    SCENE = "scene"
+    PATHOLOGICAL = "pathological"
+    GOAL = "goal"
+    STOPPED = "stopped"
+
+
+KINDS: Final = tuple(k.value for k in StateKind)
+"""State kinds, as a file spells them."""
+PERCEIVED: Final = (StateKind.SCENE, StateKind.GOAL)
+"""The kinds of the states a Look can perceive."""
 
 DEFAULT_STOPPED: Final = "STOPPED"
 """The stopped state added when a file uses ``stop`` without declaring a state of kind ``stopped``."""

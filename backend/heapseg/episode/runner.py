@@ -25,7 +25,7 @@ from heapseg.cell.physics import wake_all
 from heapseg.control.catalogue import ACTIONS
 from heapseg.control.engine import Engine
 from heapseg.control.model import ActionRequest, Decision, Observation, Strategy
-from heapseg.control.vocabulary import DEFAULT_STOPPED
+from heapseg.control.vocabulary import DEFAULT_STOPPED, StateKind
 from heapseg.episode.execute import Executor
 from heapseg.episode.observe import observation
 from heapseg.episode.record import StepRecord
@@ -252,7 +252,7 @@ class Episode:
 
     def _stopped_state(self) -> str:
         for name, s in self.strategy.states.items():
-            if s.kind == "stopped":
+            if s.kind == StateKind.STOPPED:
                 return name
         return DEFAULT_STOPPED
 
