@@ -110,7 +110,9 @@ def test_strategy_validate_apply_save(client: TestClient, folders) -> None:  # t
     assert client.post("/api/strategies/save", json={"name": "strategy-1", "text": text}).status_code == 409
     saved = client.post("/api/strategies/save", json={"name": "mine", "text": text}).json()
     assert saved["file"] == "mine.yaml" and (folders[1] / "mine.yaml").read_text() == text
-    assert client.post("/api/strategies/save", json={"name": "../x", "text": text}).status_code == 409
+    # A bad name is a 400, not a 409: the page offers to overwrite on a 409, which a bad name cannot fix.
+    bad_name = client.post("/api/strategies/save", json={"name": "../x", "text": text})
+    assert bad_name.status_code == 400 and "a name is letters" in bad_name.json()["detail"]
 
 
 def test_save_scene_replays(client: TestClient, folders) -> None:  # type: ignore[no-untyped-def]
@@ -156,3 +158,46 @@ def test_breakpoints_on_unknown_states_or_transitions_are_refused(client: TestCl
     ok = client.post("/api/session/breakpoints", json={"transitions": [1], "states": ["EMPTY"]}, headers=H)
     assert ok.status_code == 200
     client.post("/api/session/breakpoints", json={}, headers=H)
+
+
+def test_manual_actions_are_refused_before_a_look_and_on_unknown_regions(client: TestClient) -> None:
+    client.post("/api/session/lease", json={"client_id": "tester", "force": True})
+    client.post("/api/session/reset", json={"seed": 0}, headers=H)
+    r = client.post("/api/session/manual", json={"kind": "shake"}, headers=H)
+    assert r.status_code == 400 and "no Look yet" in r.json()["detail"]
+    f = client.post("/api/session/step", headers=H).json()
+    r = client.post("/api/session/manual", json={"kind": "pick", "region": 9999}, headers=H)
+    assert r.status_code == 400 and "no region 9999" in r.json()["detail"]
+    shaken = client.post("/api/session/manual", json={"kind": "shake"}, headers=H).json()
+    assert shaken["step"] == f["step"] + 1 and shaken["request"]["kind"] == "shake"
+
+
+def test_summary_and_files_replies(client: TestClient) -> None:
+    summary = client.get("/api/session/summary").json()
+    assert summary["scene"] == "overlapped" and set(summary["actions"]) >= {"look", "pick"}
+    assert set(summary["truth"]) == {"objects_in_bin", "objects_in_tray"}
+    listing = client.get("/api/strategies").json()
+    assert {"name": "strategy-1", "file": "strategy-1.yaml", "shipped": True} in listing
+    assert client.get("/api/strategies/nope").status_code == 404
+    assert client.get("/api/strategies/a..b").status_code == 400
+    r = client.post("/api/scenes/save", json={"name": "../up"})
+    assert r.status_code == 400 and "a name is letters" in r.json()["detail"]
+    r = client.post("/api/session/reset", json={"scene": "no-such-scene"}, headers=H)
+    assert r.status_code == 400 and "no such file in scenes/" in r.json()["detail"]
+
+
+def test_a_failed_validation_reports_every_field(client: TestClient) -> None:
+    r = client.post("/api/strategies/validate", json={"text": "format: nope\n"}).json()
+    assert not r["loaded"] and r["name"] is None and r["params"] is None and r["errors"]
+
+
+def test_without_viser_the_overlays_are_refused_and_the_viewer_is_empty(client: TestClient) -> None:
+    r = client.post("/api/session/overlays", json={"contacts": True})
+    assert r.status_code == 400 and "no 3D view" in r.json()["detail"]
+    assert client.get("/api/debug/viewer").json() == {
+        "selected": 0,
+        "instances": [],
+        "updates": 0,
+        "proxied_frames": 0,
+        "overlays": {},
+    }

@@ -16,7 +16,7 @@ def test_unacknowledged_messages_are_capped_and_newest_wins() -> None:
         c.ack(0)  # this client acknowledges
         c.sent = H.WINDOW  # ... and has a full window in flight
         for i in range(20):
-            hub._deliver("frame", f"frame {i}", None)
+            hub.deliver("frame", f"frame {i}", None)
         waiter = asyncio.create_task(c.credit())
         await asyncio.sleep(0.05)
         blocked = not waiter.done()
@@ -24,7 +24,7 @@ def test_unacknowledged_messages_are_capped_and_newest_wins() -> None:
         await asyncio.wait_for(waiter, 1.0)
         assert blocked, "a full window waits for an acknowledgement"
         first = c.take()
-        hub._deliver("log", "a log line", None)
+        hub.deliver("log", "a log line", None)
         return first, c.take()
 
     first, second = asyncio.run(scenario())

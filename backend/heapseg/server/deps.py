@@ -1,14 +1,20 @@
-"""Dependencies of the routes: the session, the caller's client id, the access token check."""
+"""Dependencies of the routes, as `Annotated` aliases: what the app wired (settings, session, hub, 3D view,
+shipped files, the link to viser), the caller's client id, the access token check."""
 
 from __future__ import annotations
 
 import hmac
 from typing import Annotated
 
-from fastapi import Depends, Header, HTTPException, Request, WebSocket
+from fastapi import Depends, Header, HTTPException
+from starlette.requests import HTTPConnection
 
+from heapseg.server.files import Shipped
+from heapseg.server.hub import Hub
+from heapseg.server.scene3d import Scene3D
 from heapseg.server.session import Session
 from heapseg.server.settings import Settings
+from heapseg.server.viserhost import ViserLink
 
 COOKIE = "heapseg_token"
 
@@ -20,32 +26,56 @@ def token_ok(settings: Settings, cookie: str | None, header: str | None, query: 
     return hmac.compare_digest(given.encode(), settings.token.encode())
 
 
-def get_settings(request: Request) -> Settings:
-    settings: Settings = request.app.state.settings
+def connection_token_ok(conn: HTTPConnection) -> bool:
+    """Whether a request or a websocket carries the token (header, cookie or `?token=`)."""
+    return token_ok(
+        get_settings(conn),
+        conn.cookies.get(COOKIE),
+        conn.headers.get("authorization"),
+        conn.query_params.get("token"),
+    )
+
+
+def get_settings(conn: HTTPConnection) -> Settings:
+    settings: Settings = conn.app.state.settings
     return settings
 
 
-def get_session(request: Request) -> Session:
-    session: Session = request.app.state.session
+def get_session(conn: HTTPConnection) -> Session:
+    session: Session = conn.app.state.session
     return session
 
 
-def require_token(request: Request) -> None:
-    s = get_settings(request)
-    if not token_ok(
-        s,
-        request.cookies.get(COOKIE),
-        request.headers.get("authorization"),
-        request.query_params.get("token"),
-    ):
+def get_hub(conn: HTTPConnection) -> Hub:
+    hub: Hub = conn.app.state.hub
+    return hub
+
+
+def get_viewer(conn: HTTPConnection) -> Scene3D | None:
+    viewer: Scene3D | None = conn.app.state.viewer
+    return viewer
+
+
+def get_shipped(conn: HTTPConnection) -> Shipped:
+    shipped: Shipped = conn.app.state.shipped
+    return shipped
+
+
+def get_viser(conn: HTTPConnection) -> ViserLink | None:
+    link: ViserLink | None = conn.app.state.viser
+    return link
+
+
+def require_token(conn: HTTPConnection) -> None:
+    if not connection_token_ok(conn):
         raise HTTPException(401, "an access token is required (POST /api/auth)")
-
-
-def ws_token_ok(ws: WebSocket) -> bool:
-    s: Settings = ws.app.state.settings
-    return token_ok(s, ws.cookies.get(COOKIE), ws.headers.get("authorization"), ws.query_params.get("token"))
 
 
 SessionDep = Annotated[Session, Depends(get_session)]
 SettingsDep = Annotated[Settings, Depends(get_settings)]
+HubDep = Annotated[Hub, Depends(get_hub)]
+ViewerDep = Annotated[Scene3D | None, Depends(get_viewer)]
+ShippedDep = Annotated[Shipped, Depends(get_shipped)]
+ViserDep = Annotated[ViserLink | None, Depends(get_viser)]
 ClientId = Annotated[str | None, Header(alias="X-Client-Id")]
+"""The tab's id, sent with every control (the control lease)."""

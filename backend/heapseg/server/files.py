@@ -1,30 +1,64 @@
-"""Files the workbench reads and writes: strategies and scenes under their folders, written atomically."""
+"""Files the client names: scenes and strategies in their folders, never outside them, written atomically."""
 
 from __future__ import annotations
 
 import os
 import re
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
-from heapseg.control import parse_strategy, verify
-from heapseg.control.model import Strategy
-from heapseg.control.vocabulary import KNOWN_PARAMS
-from heapseg.errors import HeapsegError, StrategyError
+from heapseg.server.errors import FileExistsConflict, FileRequestError, NotFound
+from heapseg.server.replies import FileEntry
 
 NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
+SUFFIX = ".yaml"
 
 
-class FileRequestError(HeapsegError):
-    """A bad file name, or a write that needs confirmation."""
+@dataclass(frozen=True)
+class Shipped:
+    """The files that came with Heapseg (read at start: a user's saved files are not among them)."""
+
+    scenes: frozenset[str]
+    strategies: frozenset[str]
+
+    @classmethod
+    def read(cls, scenes_dir: Path, strategies_dir: Path) -> Shipped:
+        return cls(_names(scenes_dir), _names(strategies_dir))
+
+
+def _names(folder: Path) -> frozenset[str]:
+    return frozenset(p.name for p in folder.glob(f"*{SUFFIX}"))
 
 
 def checked_name(name: str) -> str:
-    stem = name[:-5] if name.endswith(".yaml") else name
+    """The file's stem, refused unless it is a plain name (no folder, no '..')."""
+    stem = name.removesuffix(SUFFIX)
     if not NAME.match(stem) or ".." in stem:
         raise FileRequestError(f"{name!r}: a name is letters, digits, '-', '_' or '.' (at most 64)")
     return stem
+
+
+def resolve(name: str, folder: Path) -> Path:
+    """A file named by the client: a bare name or a path inside `folder`, never outside it."""
+    p = Path(name)
+    if not p.suffix:
+        p = p.with_suffix(SUFFIX)
+    full = (folder / p.name) if len(p.parts) == 1 else p
+    full = full.resolve()
+    if full.parent != folder.resolve():
+        raise FileRequestError(f"{name}: only files in {folder.name}/ can be used")
+    if not full.is_file():
+        raise FileRequestError(f"{name}: no such file in {folder.name}/")
+    return full
+
+
+def named(folder: Path, name: str, what: str) -> Path:
+    """FOLDER/NAME.yaml, which must exist."""
+    path = folder / f"{checked_name(name)}{SUFFIX}"
+    if not path.is_file():
+        raise NotFound(f"no {what} {name!r} in {folder.name}/")
+    return path
 
 
 def _umask() -> int:
@@ -52,53 +86,18 @@ def atomic_write(path: Path, text: str) -> None:
         raise
 
 
-def listing(folder: Path, shipped: frozenset[str]) -> list[dict[str, Any]]:
+def listing(folder: Path, shipped: frozenset[str]) -> list[FileEntry]:
     return [
-        {"name": p.stem, "file": p.name, "shipped": p.name in shipped} for p in sorted(folder.glob("*.yaml"))
+        FileEntry(name=p.stem, file=p.name, shipped=p.name in shipped)
+        for p in sorted(folder.glob(f"*{SUFFIX}"))
     ]
 
 
 def save(folder: Path, name: str, text: str, shipped: frozenset[str], overwrite: bool) -> Path:
-    path = folder / f"{checked_name(name)}.yaml"
+    """Write FOLDER/NAME.yaml; an existing file only with `overwrite`."""
+    path = folder / f"{checked_name(name)}{SUFFIX}"
     if path.exists() and not overwrite:
         what = "a shipped file" if path.name in shipped else "an existing file"
-        raise FileRequestError(f"{path.name} is {what}: confirm to overwrite it")
+        raise FileExistsConflict(f"{path.name} is {what}: confirm to overwrite it")
     atomic_write(path, text)
     return path
-
-
-def line_of(where: str) -> int | None:
-    m = re.search(r"line (\d+)", where or "")
-    return int(m.group(1)) if m else None
-
-
-def validate(text: str, path: str) -> tuple[Strategy | None, dict[str, Any]]:
-    """Load `text` as a strategy and verify it: (the strategy or None, a JSON-ready report)."""
-    try:
-        strategy = parse_strategy(text, path)
-    except StrategyError as exc:
-        error = {"line": line_of(exc.where), "where": exc.where, "message": exc.detail}
-        return None, {"ok": False, "loaded": False, "errors": [error], "checks": []}
-    report = verify(strategy)
-    checks = [
-        {"name": c.name, "ok": c.ok, "warning": c.warning, "summary": c.summary, "details": list(c.details)}
-        for c in report.checks
-    ]
-    errors = [
-        {
-            "line": None,
-            "where": c.name,
-            "message": c.summary + (": " + "; ".join(c.details[:3]) if c.details else ""),
-        }
-        for c in report.checks
-        if not c.ok and not c.warning
-    ]
-    return strategy, {
-        "ok": report.ok,
-        "loaded": True,
-        "errors": errors,
-        "checks": checks,
-        "name": strategy.name,
-        "params": {k: v for k, v in strategy.params.items()},
-        "param_help": {k: KNOWN_PARAMS[k] for k in strategy.params if k in KNOWN_PARAMS},
-    }

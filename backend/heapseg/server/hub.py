@@ -88,9 +88,10 @@ class Hub:
         if loop is None or loop.is_closed():
             return
         with contextlib.suppress(RuntimeError):
-            loop.call_soon_threadsafe(self._deliver, key, payload, to)
+            loop.call_soon_threadsafe(self.deliver, key, payload, to)
 
-    def _deliver(self, key: str, payload: Payload, to: str | None) -> None:
+    def deliver(self, key: str, payload: Payload, to: str | None) -> None:
+        """Queue `payload` now: on the event loop's thread only (`publish` from any other)."""
         for c in list(self.clients.values()):
             if to is not None and c.id != to:
                 continue

@@ -84,17 +84,3 @@ def range_image(step: int, image: RangeImage | None, look: LookResult | None, li
     h, w = depth.shape
     labels = look.labels.astype("<u2") if look is not None else np.zeros((h, w), "<u2")
     return M.RangeImageMsg(step, w, h, depth.tobytes(), labels.tobytes(), live, time.time())
-
-
-def log_entry(rec: Any) -> M.LogEntry:
-    d = rec.decision
-    label = d.transition.label if d.transition is not None else rec.request.kind
-    manual = d.choice == "manual"
-    if manual:
-        kind: Any = "manual"
-        text = f"manual {rec.request.kind}: {label}"
-    elif rec.pathological:
-        kind, text = "pathological", f"{rec.state_before} --{label}--> {rec.state_after} ({rec.pathological})"
-    else:
-        kind, text = "transition", f"{rec.state_before} --{label}--> {rec.state_after}"
-    return M.LogEntry(rec.index + 1, kind, text, rec.state_before, rec.state_after)

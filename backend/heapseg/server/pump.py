@@ -1,0 +1,127 @@
+"""The live pump: while an action runs, a second thread sends the 3D view its poses and the page live range
+images, from the copy of the state the worker makes between physics steps (`StateMirror`), never from the
+MjData being stepped. Its range images come from its own sensor (own GL context, own noise generator)."""
+
+from __future__ import annotations
+
+import contextlib
+import threading
+import time
+import traceback
+from collections.abc import Callable, Iterator
+
+import mujoco
+import numpy as np
+
+from heapseg.actions.outcome import StepRecord
+from heapseg.cell.config import CellConfig
+from heapseg.cell.sensor import RangeSensor
+from heapseg.perception.image import RangeImage
+from heapseg.server.hub import Hub
+from heapseg.server.mirror import StateMirror
+from heapseg.server.scene3d import Scene3D
+from heapseg.server.stepping import PrimitiveGate
+from heapseg.threads import name_os_thread
+
+POSE_HZ = 60.0
+"""Rate at which the mirror copies the state for the pump (poses to the 3D view) while an action runs."""
+NOISE_SEED = 12345
+"""The live images' noise generator: the pump's own, so the episode's random stream never changes."""
+
+
+class Watcher:
+    """What the session watches in every action: physics steps (for the mirror), primitives (for the gate)."""
+
+    def __init__(self, mirror: StateMirror, gate: PrimitiveGate) -> None:
+        self.mirror, self.gate = mirror, gate
+
+    def stepped(self, d: mujoco.MjData) -> None:
+        self.mirror.offer(d)
+
+    def primitive_done(self, action: str, record: StepRecord) -> None:
+        self.gate.primitive_done(action, record)
+
+
+class LivePump:
+    def __init__(
+        self,
+        hub: Hub,
+        viewer: Scene3D | None,
+        live_hz: float,
+        held: Callable[[], bool],
+        message: Callable[[RangeImage], bytes],
+    ) -> None:
+        """`held()`: whether an action is held (every new state then gets an image); `message(image)`: the
+        live image's payload (the step and the labels of the last Look)."""
+        self.hub, self.viewer = hub, viewer
+        self._image_period = 1.0 / max(live_hz, 1e-3)
+        self._held, self._message = held, message
+        self._target: tuple[StateMirror, CellConfig] | None = None
+        self._busy = threading.Event()
+        self._image_lock = threading.Lock()
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._loop, name="heapseg-live", daemon=True)
+        self._sensor: RangeSensor | None = None
+        self._sensor_model: mujoco.MjModel | None = None
+        self._rng = np.random.default_rng(NOISE_SEED)
+
+    def attach(self, m: mujoco.MjModel, config: CellConfig) -> StateMirror:
+        """Follow a new episode's cell (on the worker); the mirror its actions offer their state to."""
+        mirror = StateMirror(m, POSE_HZ)
+        self._target = (mirror, config)
+        return mirror
+
+    @contextlib.contextmanager
+    def action(self) -> Iterator[None]:
+        """While an action runs: the pump sends; no live image is published after the block ends (the
+        step's own image comes next)."""
+        self._busy.set()
+        try:
+            yield
+        finally:
+            with self._image_lock:
+                self._busy.clear()
+
+    def start(self) -> None:
+        self._thread.start()
+
+    def stop(self, timeout: float = 5.0) -> None:
+        self._stop.set()
+        self._thread.join(timeout)
+
+    def _loop(self) -> None:
+        name_os_thread("heapseg-live")
+        next_image = 0.0
+        while not self._stop.is_set():
+            target = self._target
+            if target is None:
+                time.sleep(0.1)
+                continue
+            mirror, config = target
+            d = mirror.take(timeout=0.1)
+            if d is None or not self._busy.is_set():
+                continue
+            if self.viewer is not None:
+                with contextlib.suppress(Exception):
+                    self.viewer.update(d)  # sends nothing when nothing moved
+            t = time.monotonic()
+            if t >= next_image or self._held():
+                next_image = t + self._image_period
+                self._live_image(mirror.m, config, d)
+        if self._sensor is not None:
+            self._sensor.close()
+
+    def _live_image(self, m: mujoco.MjModel, config: CellConfig, d: mujoco.MjData) -> None:
+        try:
+            if self._sensor_model is not m:
+                if self._sensor is not None:
+                    self._sensor.close()
+                self._sensor = RangeSensor(m, config)
+                self._sensor_model = m
+            assert self._sensor is not None
+            payload = self._message(self._sensor.capture(d, self._rng))
+            with self._image_lock:
+                if self._busy.is_set():  # the action is still running: its final image comes after this one
+                    self.hub.publish("range_image", payload)
+        except Exception:
+            traceback.print_exc()
