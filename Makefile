@@ -28,7 +28,7 @@ $(FRONTEND)/node_modules/.package-lock.json: $(FRONTEND)/package-lock.json
 $(DIST): $(FRONTEND_SRC) $(FRONTEND)/node_modules/.package-lock.json
 	cd $(FRONTEND) && npm run build
 
-messages: setup  # regenerate frontend/src/generated/messages.ts from backend/heapseg/server/messages.py
+messages: setup  # regenerate frontend/src/generated/ (messages.ts from server/messages.py, rest.ts from the REST routes)
 	$(BIN)/python -m heapseg.server.tsgen
 
 chromium:

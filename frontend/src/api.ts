@@ -1,4 +1,9 @@
-// REST calls; controls carry the tab's client id (the control lease).
+// REST calls; controls carry the tab's client id (the control lease). The bodies and replies are typed by
+// `generated/rest.ts`, which the server writes from its routes (`make messages`).
+import type { RestRoutes } from "./generated/rest";
+
+export type * from "./generated/rest";
+
 export let clientId = "";
 export function setClientId(id: string): void {
   clientId = id;
@@ -22,7 +27,22 @@ function describe(detail: unknown): string {
   return JSON.stringify(detail);
 }
 
-export async function api<T = unknown>(method: string, path: string, body?: unknown): Promise<T> {
+export type Method = keyof RestRoutes;
+/** Every path the server has, of any method. */
+type KnownPath = { [M in Method]: keyof RestRoutes[M] }[Method];
+type Body<M extends Method, P extends keyof RestRoutes[M]> = RestRoutes[M][P] extends { body: infer B } ? B : never;
+type Reply<M extends Method, P extends keyof RestRoutes[M]> = RestRoutes[M][P] extends { reply: infer R } ? R : never;
+
+/** A route the server has: its body and its reply are the generated types. */
+export function api<M extends Method, P extends keyof RestRoutes[M] & string>(
+  method: M, path: P, ...body: Body<M, P> extends undefined ? [] : [Body<M, P>]
+): Promise<Reply<M, P>>;
+/** A path made at run time (`/api/strategies/${name}`): the caller names the reply's type (a literal path of
+ * a route is refused here, so a wrong body for it fails to compile instead of falling through). */
+export function api<T = unknown, P extends string = string>(
+  method: string, path: P extends KnownPath ? never : P, body?: unknown
+): Promise<T>;
+export async function api(method: string, path: string, body?: unknown): Promise<unknown> {
   const headers: Record<string, string> = { "X-Client-Id": clientId };
   if (body !== undefined) headers["Content-Type"] = "application/json";
   const r = await fetch(path, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
@@ -32,5 +52,5 @@ export async function api<T = unknown>(method: string, path: string, body?: unkn
     const detail = (data as { detail?: unknown } | null)?.detail ?? data;
     throw new ApiError(r.status, detail);
   }
-  return data as T;
+  return data;
 }
