@@ -1,4 +1,4 @@
-"""The 3D view: the cell in viser, one batched mesh per geom shape (box, cylinder, sphere), instances posed
+"""The 3D view: the cell in viser, one batched mesh per geom shape (cuboid, cylinder, sphere), instances posed
 from the simulation each update. Clicking an object instance selects it. Overlays, when switched on: the
 contact points (red dots) and the contact forces (orange segments, 2 cm per newton)."""
 
@@ -7,6 +7,7 @@ from __future__ import annotations
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass
+from enum import StrEnum
 from typing import Any
 
 import mujoco
@@ -20,20 +21,30 @@ from heapseg.server.overlays import contacts
 SELECTED = np.array([255, 214, 0], np.uint8)
 CONTACT_COLOUR = np.array([220, 30, 30], np.uint8)
 FORCE_COLOUR = np.array([255, 140, 0], np.uint8)
-_SHAPES = {
-    int(mujoco.mjtGeom.mjGEOM_BOX): "box",
-    int(mujoco.mjtGeom.mjGEOM_PLANE): "box",
-    int(mujoco.mjtGeom.mjGEOM_CYLINDER): "cylinder",
-    int(mujoco.mjtGeom.mjGEOM_SPHERE): "sphere",
-    int(mujoco.mjtGeom.mjGEOM_CAPSULE): "cylinder",
+
+
+class Mesh(StrEnum):
+    """The unit meshes the 3D view draws geoms with (geometry, not the Look's shapes of mail)."""
+
+    CUBOID = "cuboid"
+    CYLINDER = "cylinder"
+    SPHERE = "sphere"
+
+
+_MESHES = {
+    int(mujoco.mjtGeom.mjGEOM_BOX): Mesh.CUBOID,
+    int(mujoco.mjtGeom.mjGEOM_PLANE): Mesh.CUBOID,
+    int(mujoco.mjtGeom.mjGEOM_CYLINDER): Mesh.CYLINDER,
+    int(mujoco.mjtGeom.mjGEOM_SPHERE): Mesh.SPHERE,
+    int(mujoco.mjtGeom.mjGEOM_CAPSULE): Mesh.CYLINDER,
 }
 
 
-def _unit_mesh(shape: str) -> trimesh.Trimesh:
-    """Unit meshes, scaled per instance: box and cylinder span [-0.5, 0.5] on each axis."""
-    if shape == "box":
+def _unit_mesh(shape: Mesh) -> trimesh.Trimesh:
+    """Unit meshes, scaled per instance: the cuboid and the cylinder span [-0.5, 0.5] on each axis."""
+    if shape == Mesh.CUBOID:
         return trimesh.creation.box(extents=(1.0, 1.0, 1.0))
-    if shape == "cylinder":
+    if shape == Mesh.CYLINDER:
         return trimesh.creation.cylinder(radius=0.5, height=1.0, sections=24)
     return trimesh.creation.icosphere(subdivisions=2, radius=0.5)
 
@@ -48,7 +59,7 @@ def mat_to_quat(mats: NDArray[np.float64]) -> NDArray[np.float64]:
 
 @dataclass
 class _Batch:
-    shape: str
+    shape: Mesh
     geoms: NDArray[np.int64]
     colours: NDArray[np.uint8]
     handle: Any
@@ -85,8 +96,8 @@ class Scene3D:
         self._sent = []
         self.geom_object = geom_object
         keep = (m.geom_group <= GROUP_FIXTURE) & (m.geom_rgba[:, 3] > 0)
-        for shape in ("box", "cylinder", "sphere"):
-            types = [t for t, s in _SHAPES.items() if s == shape]
+        for shape in Mesh:
+            types = [t for t, s in _MESHES.items() if s == shape]
             geoms = np.flatnonzero(keep & np.isin(m.geom_type, types))
             if len(geoms) == 0:
                 continue
