@@ -36,6 +36,10 @@ def test_run_to_empty_then_scrub_back_and_fork(client: TestClient) -> None:
     assert back["step"] == 1 and back["history"] == f["history"] and not back["done"]
     again = client.post("/api/session/step", headers=H).json()
     assert again["step"] == 2 and again["history"] == 3  # forked: the old future is gone
+    with client.websocket_connect("/ws") as ws:  # a new page gets the log: the fork is marked in it
+        while (m := json.loads(ws.receive_text()))["type"] != "log_reset":
+            pass
+    assert [e["step"] for e in m["entries"] if e["kind"] == "fork"] == [1]
 
 
 def test_control_lease(client: TestClient) -> None:

@@ -107,5 +107,10 @@ def log_entry(rec: StepRecord) -> M.LogEntry:
 
 
 def info(step: int, text: str) -> M.LogEntry:
-    """A note in the log at `step` (a fork, an abandoned action, a stopped run, an applied strategy)."""
+    """A note in the log at `step` (an abandoned action, a stopped run, an applied strategy)."""
     return M.LogEntry(step, "info", text, "", "")
+
+
+def fork(step: int) -> M.LogEntry:
+    """The log's mark where the run was forked (stepped on from a point in the past)."""
+    return M.LogEntry(step, "fork", f"forked the run at step {step}", "", "")

@@ -129,7 +129,7 @@ class Session:
         ep, timeline = self.ep, self.timeline
         if timeline.fork():
             self._publish("log", M.LogReset(timeline.entries()))
-            self._note(frames.info(timeline.cursor, f"forked the run at step {timeline.cursor}"))
+            self._note(frames.fork(timeline.cursor))
         before = ep.engine.strategy
         try:
             with self.pump.action():

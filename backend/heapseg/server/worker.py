@@ -47,10 +47,6 @@ class Worker:
         self._stop.set()
         self._thread.join(timeout)
 
-    @property
-    def stopping(self) -> bool:
-        return self._stop.is_set()
-
     def _work(self) -> None:
         name_os_thread(self.name)
         while not self._stop.is_set():
