@@ -38,8 +38,10 @@ class RobotCounts:
 
 @dataclass(frozen=True)
 class EpisodeSummary:
-    """One episode's summary. The mappings are plain dicts (so that ``dataclasses.asdict`` and JSON take the
-    summary as it is); treat them as read-only."""
+    """One episode's summary: what it did, in numbers.
+
+    The mappings are plain dicts (so that ``dataclasses.asdict`` and JSON take the summary as it is); treat
+    them as read-only."""
 
     scene: str
     strategy: str

@@ -4,10 +4,16 @@ writes the page's TypeScript types from them."""
 
 from __future__ import annotations
 
-from typing import Any
+import ast
+import dataclasses
+import inspect
+import itertools
+import textwrap
+from typing import Any, get_type_hints
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, Field, create_model
 
+from heapseg.episode import summary
 from heapseg.server import messages as M
 
 
@@ -52,47 +58,35 @@ class Overlays(Reply):
     forces: bool
 
 
-class SimCounts(Reply):
-    """Where the objects are, counted in the simulation (evaluation only)."""
+def reply_of(cls: type[Any]) -> type[Reply]:
+    """The reply model of a frozen dataclass of the core (its fields, nested dataclasses likewise), so that a
+    value defined once in the core is documented and typed for the page without restating it here."""
+    hints = get_type_hints(cls)
+    docs = _attribute_docs(cls)
+    fields: dict[str, Any] = {}
+    for f in dataclasses.fields(cls):
+        tp = hints[f.name]
+        tp = reply_of(tp) if isinstance(tp, type) and dataclasses.is_dataclass(tp) else tp
+        fields[f.name] = (tp, Field(description=docs.get(f.name)))
+    model: type[Reply] = create_model(cls.__name__, __base__=Reply, __doc__=cls.__doc__, **fields)
+    return model
 
-    objects_in_bin: int
-    objects_in_tray: int
+
+def _attribute_docs(cls: type[Any]) -> dict[str, str]:
+    """The docstrings under a class's annotated attributes (the string that follows each)."""
+    body = ast.parse(textwrap.dedent(inspect.getsource(cls))).body[0]
+    assert isinstance(body, ast.ClassDef)
+    docs = {}
+    for stmt, after in itertools.pairwise(body.body):
+        if not (isinstance(stmt, ast.AnnAssign) and isinstance(stmt.target, ast.Name)):
+            continue
+        if isinstance(after, ast.Expr) and isinstance(after.value, ast.Constant):
+            docs[stmt.target.id] = inspect.cleandoc(str(after.value.value))
+    return docs
 
 
-class RobotCounts(Reply):
-    """What the robot's own sensors reported."""
-
-    objects_picked: int
-    objects_reported_lost: int
-
-
-class EpisodeSummary(Reply):
-    """The episode runner's summary of the run so far (`Episode.summary()`)."""
-
-    scene: str
-    strategy: str
-    seed: int
-    converged: bool
-    final_state: str
-    last_scene_state: str | None
-    why: str
-    actions: dict[str, int]
-    """Actions by kind: look, pick, push, shake, tool_change."""
-    objects: int
-    objects_removed: int
-    objects_lost: int
-    tool_losses: int
-    pathological: dict[str, int]
-    states_visited: dict[str, int]
-    scene_states_seen: dict[str, int]
-    pick_attempts: int
-    picks_succeeded: int
-    max_consecutive_failures: int
-    steps: int
-    sim_seconds: float
-    wall_seconds: float
-    truth: SimCounts
-    robot: RobotCounts
+EpisodeSummary: type[Reply] = reply_of(summary.EpisodeSummary)
+"""The episode runner's summary of the run so far (`Episode.summary()`)."""
 
 
 class FileEntry(Reply):

@@ -21,6 +21,7 @@ from heapseg.actions.observer import ActionAborted
 from heapseg.control import Strategy, load_strategy
 from heapseg.control.model import ActionRequest
 from heapseg.episode import Episode, StepRecord
+from heapseg.episode.summary import EpisodeSummary
 from heapseg.perception.image import RangeImage
 from heapseg.scene import load_scene
 from heapseg.scene.spec import SceneSpec
@@ -33,7 +34,6 @@ from heapseg.server.lease import ControlLease
 from heapseg.server.manual import ManualAction, manual_request
 from heapseg.server.mirror import StateMirror
 from heapseg.server.pump import LivePump, Watcher
-from heapseg.server.replies import EpisodeSummary
 from heapseg.server.runloop import Breakpoints, RunLoop
 from heapseg.server.scene3d import Scene3D
 from heapseg.server.settings import Settings
@@ -380,4 +380,4 @@ class Session:
         return self.call(lambda: scene_document(self.ep.cell, name))
 
     def summary(self) -> EpisodeSummary:
-        return EpisodeSummary.model_validate(self.call(lambda: self.ep.summary()))
+        return self.call(self.ep.summary)

@@ -24,23 +24,31 @@ export interface SessionStatus {
   selection: Selection;
 }
 
-/** The episode runner's summary of the run so far (`Episode.summary()`). */
+/** One episode's summary: what it did, in numbers. */
 export interface EpisodeSummary {
   scene: string;
   strategy: string;
   seed: number;
+  /** The automaton reached its goal state. */
   converged: boolean;
   final_state: string;
+  /** The scene state of the last Look (None before any). */
   last_scene_state: string | null;
+  /** Why the episode ended. */
   why: string;
-  /** Actions by kind: look, pick, push, shake, tool_change. */
+  /** Counts by `summary_actions` (look: every Look taken, also those after an action). */
   actions: Record<string, number>;
   objects: number;
+  /** Objects in the release bin at the end (simulation truth: a pick may carry two). */
   objects_removed: number;
+  /** Objects neither in the bin nor in the tray at the end (simulation truth). */
   objects_lost: number;
   tool_losses: number;
+  /** Pathological states the action sensors reported, by name. */
   pathological: Record<string, number>;
+  /** Entries into each automaton state. */
   states_visited: Record<string, number>;
+  /** Looks that saw each scene state. */
   scene_states_seen: Record<string, number>;
   pick_attempts: number;
   picks_succeeded: number;
@@ -48,7 +56,7 @@ export interface EpisodeSummary {
   steps: number;
   sim_seconds: number;
   wall_seconds: number;
-  truth: SimCounts;
+  truth: TruthCounts;
   robot: RobotCounts;
 }
 
@@ -201,15 +209,17 @@ export interface ViewerState {
   overlays: Record<string, number>;
 }
 
-/** Where the objects are, counted in the simulation (evaluation only). */
-export interface SimCounts {
+/** Simulation truth at the end, for evaluation (the robot never reads it). */
+export interface TruthCounts {
   objects_in_bin: number;
   objects_in_tray: number;
 }
 
 /** What the robot's own sensors reported. */
 export interface RobotCounts {
+  /** Picks that ended with the object let go over the bin. */
   objects_picked: number;
+  /** Objects the robot reported lost (away from the workspace, or with its tool). */
   objects_reported_lost: number;
 }
 

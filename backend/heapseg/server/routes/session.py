@@ -20,7 +20,7 @@ from heapseg.server.bodies import (
 from heapseg.server.deps import ClientId, HubDep, SessionDep
 from heapseg.server.errors import NOT_HOLDER, REFUSED
 from heapseg.server.hub import Hub
-from heapseg.server.replies import Controller, EpisodeSummary, Overlays, SessionStatus
+from heapseg.server.replies import Controller, EpisodeSummary, Overlays, Reply, SessionStatus
 from heapseg.server.session import Session
 
 router = APIRouter(prefix="/api/session", tags=["session"], responses={**REFUSED, **NOT_HOLDER})
@@ -58,10 +58,10 @@ def frame(session: SessionDep) -> M.Frame:
     return session.current_frame()
 
 
-@router.get("/summary")
-def summary(session: SessionDep) -> EpisodeSummary:
+@router.get("/summary", response_model=EpisodeSummary)
+def summary(session: SessionDep) -> Reply:
     """The episode runner's summary of the run so far."""
-    return session.summary()
+    return EpisodeSummary.model_validate(session.summary().to_dict())
 
 
 @router.post("/lease")
