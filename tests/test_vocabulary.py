@@ -27,16 +27,12 @@ WORDS = {member.value: f"{enum.__name__}.{member.name}" for enum in ENUMS for me
 """Every word of the vocabulary, with the member to write instead. Checked by exact equality of whole string
 constants: "flat" or "pick" inside a message is an ordinary word, a constant "flat" is the shape."""
 
-PENDING = (
-    "heapseg.server",
-    "heapseg.cell",
-    "heapseg.scene",
-    "heapseg.perception",
-    "heapseg.control.guards",
-)
 """Packages other engineers convert on their branches; the integrator empties this after merging them."""
 
-ALLOWED = {("heapseg.cli", "look"): "the name of the `heapseg look` subcommand, not the action"}
+ALLOWED = {
+    ("heapseg.cli", "look"): "the name of the `heapseg look` subcommand, not the action",
+    ("heapseg.control.guards.tokens", "end"): "the guard tokenizer's end-of-text token, not the role",
+}
 """(module, word) pairs that are another thing with the same name."""
 
 
@@ -68,7 +64,7 @@ def checked_modules() -> list[tuple[str, Path]]:
     out = []
     for path in sorted(PACKAGE.rglob("*.py")):
         name = module_name(path)
-        if name == "heapseg.vocabulary" or any(name == p or name.startswith(p + ".") for p in PENDING):
+        if name == "heapseg.vocabulary":
             continue
         out.append((name, path))
     return out
@@ -94,10 +90,10 @@ kinds = {"push": 1, "a flat object": 2}
     assert spelled(source) == [(2, "UNSTABLE"), (5, "push")]
 
 
-def test_the_checked_modules_include_the_core() -> None:
+def test_the_checked_modules_include_every_package() -> None:
     names = {name for name, _ in checked_modules()}
     assert {"heapseg.control.engine", "heapseg.actions.pick", "heapseg.experiments.metrics"} <= names
-    assert not any(name.startswith("heapseg.server") for name in names)
+    assert {"heapseg.server.session", "heapseg.cell.truth", "heapseg.scene.loader"} <= names
 
 
 def test_the_vocabulary_is_a_leaf() -> None:

@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from heapseg.vocabulary import Tool
+
 
 @dataclass(frozen=True)
 class SensorConfig:
@@ -101,8 +103,8 @@ class CellConfig:
     bin_centre: tuple[float, float] = (0.52, 0.0)
     bin_size: tuple[float, float, float] = (0.26, 0.40, 0.12)
     rack_places: tuple[tuple[str, tuple[float, float, float]], ...] = (
-        ("suction", (-0.45, 0.12, 0.02)),
-        ("push_tool", (-0.45, -0.12, 0.02)),
+        (Tool.SUCTION, (-0.45, 0.12, 0.02)),
+        (Tool.PUSH_TOOL, (-0.45, -0.12, 0.02)),
     )
     timestep: float = 0.002
     friction: float = 0.6

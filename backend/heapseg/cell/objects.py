@@ -21,7 +21,7 @@ POROUS_TINT = (0.55, 0.75, 0.55, 1.0)
 
 def volume(obj: ObjectSpec) -> float:
     """Of the bounding solid (a mesh's bounding box): only used for default masses."""
-    if obj.kind == "tube":
+    if obj.kind == MailClass.TUBE:
         length, diameter = obj.size
         return math.pi * (diameter / 2) ** 2 * length
     return obj.size[0] * obj.size[1] * obj.size[2]
@@ -65,13 +65,13 @@ def _random_shape(
     kind: MailClass, rng: np.random.Generator
 ) -> tuple[tuple[float, ...], tuple[float, float, float]]:
     yaw = float(rng.uniform(-180, 180))
-    if kind == "parcel":
+    if kind == MailClass.PARCEL:
         dims = sorted(
             [rng.uniform(0.06, 0.15), rng.uniform(0.05, 0.11), rng.uniform(0.03, 0.08)], reverse=True
         )
         size = (round(dims[0], 3), round(dims[1], 3), round(dims[2], 3))
         return size, (float(rng.normal(0, 4)), float(rng.normal(0, 4)), yaw)
-    if kind == "flat":
+    if kind == MailClass.FLAT:
         size = (
             round(rng.uniform(0.14, 0.26), 3),
             round(rng.uniform(0.10, 0.17), 3),

@@ -23,7 +23,7 @@ import numpy as np
 
 from heapseg.cell.build.objects import ObjectEntry
 from heapseg.cell.build.robot import HAND
-from heapseg.cell.build.tools import CUP_MARGIN, TOOLS, rack_pose, tool_body
+from heapseg.cell.build.tools import CUP_MARGIN, SUCTION_ACTUATOR, TOOLS, rack_pose, tool_body
 from heapseg.cell.config import CellConfig, RobotConfig
 from heapseg.vocabulary import Tool
 
@@ -66,7 +66,7 @@ class ToolRack:
         self.state: dict[str, ToolState] = {t: ToolState(spares=rc.tool_spares) for t in TOOLS}
         self.hand = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, HAND)
         self.cup_geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{tool_body(Tool.SUCTION)}:cup")
-        self.suction_act = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, "suction")
+        self.suction_act = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, SUCTION_ACTUATOR)
         self.material: dict[int, str] = {}
         for e in objects:
             b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, e.body)

@@ -16,9 +16,8 @@ from heapseg.cell.build.groups import GROUP_OBJECT, GROUP_TRAY
 from heapseg.cell.build.objects import ObjectEntry
 from heapseg.cell.cell import Cell
 from heapseg.perception.state import SceneState, scene_state
+from heapseg.vocabulary import MailClass
 
-SHAPE_OF_KIND = {"parcel": "box", "flat": "flat", "tube": "tube"}
-"""The vision class each kind of object should be seen as."""
 SUPPORT_NORMAL_Z = 0.4
 """A contact whose normal is this close to vertical (|n_z|) is support, not side-by-side touching."""
 MIN_VISIBLE_PIXELS = 30
@@ -60,7 +59,7 @@ def true_graph(cell: Cell) -> nx.DiGraph:
                 e.id,
                 name=e.spec.name or e.body,
                 kind=e.spec.mail_class,
-                shape=SHAPE_OF_KIND[e.spec.mail_class],
+                shape=e.spec.mail_class.shape,
             )
     for i in range(d.ncon):
         c = d.contact[i]
@@ -139,7 +138,7 @@ def _underside_points(pos: np.ndarray, rot: np.ndarray, e: ObjectEntry, spacing:
     """World points just inside every downward-facing face of a box or flat, or a tube's lower barrel."""
     hx, hy, hz = e.spec.half_extents
     local: list[np.ndarray] = []
-    if e.spec.kind == "tube":
+    if e.spec.kind == MailClass.TUBE:
         r = hy
         # Directions around the axis (local x) whose outward normal points down in the world.
         n_arc = max(3, int(np.ceil(np.pi * r / spacing)) + 1)

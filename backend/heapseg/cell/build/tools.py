@@ -24,6 +24,8 @@ CUP_RADIUS = 0.02
 CUP_MARGIN = 0.001
 """Metres: the cup's contact margin, within which the adhesion actuator pulls. Below the thinnest flat (3 mm),
 so the cup never reaches through a flat to what lies under it."""
+SUCTION_ACTUATOR = "cup_adhesion"
+"""The MuJoCo actuator that pulls what the suction cup touches (the vacuum, when on)."""
 BLADE_HALF = (0.004, 0.04, 0.015)
 """Half sizes of the push tool's blade: thickness (along the tool's x, the push direction), width, height."""
 
@@ -88,7 +90,9 @@ def add_tools(spec: mujoco.MjSpec, config: CellConfig, hand: str, hand_bodies: t
                 group=GROUP_ROBOT,
                 rgba=[0.15, 0.15, 0.15, 1],
             )
-            act = spec.add_actuator(name="suction", target=f"{name}:cup", trntype=mujoco.mjtTrn.mjTRN_BODY)
+            act = spec.add_actuator(
+                name=SUCTION_ACTUATOR, target=f"{name}:cup", trntype=mujoco.mjtTrn.mjTRN_BODY
+            )
             act.set_to_adhesion(gain=config.robot.suction_force)
             act.ctrlrange = [0, 1]
             for other in hand_bodies:
