@@ -7,7 +7,7 @@ from dataclasses import replace
 import mujoco
 import numpy as np
 
-from heapseg.actions import ActionRunner
+from heapseg.actions import ActionExecutor
 from heapseg.cell.cell import Cell
 from heapseg.cell.config import CellConfig, RobotConfig, SensorConfig
 from heapseg.control.model import ActionRequest, RegionInfo
@@ -37,7 +37,7 @@ def region(c: Cell, i: int = 0, shape: str = "box") -> RegionInfo:
 
 
 def pick(
-    runner: ActionRunner,
+    runner: ActionExecutor,
     c: Cell,
     i: int = 0,
     tool: str = "gripper",

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import pytest
+from heapseg.actions.executor import automata
 
-from heapseg.actions.automaton import ANY, ActionAutomaton, Final
-from heapseg.actions.runner import automata
+from heapseg.actions.automaton import ANY, ActionAutomaton, FinalState
 
 DAMAGEABLE = sorted(
     name
@@ -20,7 +20,12 @@ def test_the_result_is_more_specific_than_the_source() -> None:
         initial="A",
         states={"A": "p"},
         transitions=(("A", ANY, "OTHER"), ("A", "ok", "OK"), (ANY, "damaged", "DAMAGED"), (ANY, ANY, "LAST")),
-        finals={"OK": Final("ok"), "OTHER": Final("other"), "DAMAGED": Final("d"), "LAST": Final("l")},
+        finals={
+            "OK": FinalState("ok"),
+            "OTHER": FinalState("other"),
+            "DAMAGED": FinalState("d"),
+            "LAST": FinalState("l"),
+        },
     )
     assert auto.next("A", "ok") == "OK"
     assert auto.next("A", "damaged") == "DAMAGED"  # not swallowed by (A, *)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from heapseg.actions import ActionRunner
+from heapseg.actions import ActionExecutor
 from heapseg.control.model import ActionRequest, RegionInfo
 
 from ._cells import ObjectSpec, cell, in_bin, pick, settle, top
@@ -15,7 +15,7 @@ from ._cells import ObjectSpec, cell, in_bin, pick, settle, top
 
 def test_gripper_pick_box_weighs_it_and_drops_it_in_the_bin() -> None:
     c = cell(ObjectSpec("parcel", (0.10, 0.06, 0.05), (0.05, 0.02), mass=0.3))
-    runner = ActionRunner(c, {})
+    runner = ActionExecutor(c, {})
     out = pick(runner, c)
     assert out.event == "picked" and out.pathological is None
     assert out.measured["mass"] == pytest.approx(0.3, abs=0.03)
@@ -30,7 +30,7 @@ def test_after_letting_go_over_the_bin_the_hand_rises_clear_of_it(tool: str) -> 
     """What lies in the bin reaches up to its rim: a hand left down there opens its jaws among it (and
     wedges) at the next action, or weighs its tool on it."""
     c = cell(ObjectSpec("parcel", (0.10, 0.06, 0.05), (0.05, 0.02), mass=0.3))
-    out = pick(ActionRunner(c, {}), c, tool=tool)
+    out = pick(ActionExecutor(c, {}), c, tool=tool)
     assert out.event == "picked"
     w = c.robot.wrist_pos()
     assert c.config.in_bin_plan(float(w[0]), float(w[1]))
@@ -39,7 +39,7 @@ def test_after_letting_go_over_the_bin_the_hand_rises_clear_of_it(tool: str) -> 
 
 def test_suction_picks_a_flat() -> None:
     c = cell(ObjectSpec("flat", (0.20, 0.14, 0.004), (0.0, 0.05)))
-    runner = ActionRunner(c, {})
+    runner = ActionExecutor(c, {})
     out = pick(runner, c, tool="suction", shape="flat")
     assert out.event == "picked", out.final_state
     assert out.measured["vacuum"] == c.config.robot.vacuum_sealed
@@ -52,7 +52,7 @@ def test_suction_picks_a_flat() -> None:
 
 def test_suction_on_a_porous_flat_leaks() -> None:
     c = cell(ObjectSpec("flat", (0.20, 0.14, 0.004), (0.0, 0.05), porous=True))
-    out = pick(ActionRunner(c, {}), c, tool="suction", shape="flat")
+    out = pick(ActionExecutor(c, {}), c, tool="suction", shape="flat")
     assert (out.event, out.pathological) == ("leak", "unable_to_pick")
     seal = next(s for s in out.steps if s.primitive == "vacuum_on")
     assert seal.result == "leak" and 0 < seal.readings["vacuum"] < c.config.robot.vacuum_hold
@@ -61,7 +61,7 @@ def test_suction_on_a_porous_flat_leaks() -> None:
 
 def test_cavity_reads_an_intermediate_vacuum_and_holds() -> None:
     c = cell(ObjectSpec("parcel", (0.12, 0.08, 0.05), (0.0, 0.0), cavity=True, mass=0.2))
-    out = pick(ActionRunner(c, {}), c, tool="suction")
+    out = pick(ActionExecutor(c, {}), c, tool="suction")
     assert out.event == "picked"
     assert out.measured["vacuum"] == c.config.robot.vacuum_cavity
 
@@ -71,7 +71,7 @@ def test_tool_change_back_to_the_gripper() -> None:
         ObjectSpec("flat", (0.20, 0.14, 0.004), (-0.1, 0.05)),
         ObjectSpec("parcel", (0.10, 0.06, 0.05), (0.12, -0.05), mass=0.2),
     )
-    runner = ActionRunner(c, {})
+    runner = ActionExecutor(c, {})
     assert pick(runner, c, 0, "suction", shape="flat").event == "picked"
     out = pick(runner, c, 1, "gripper")
     assert out.event == "picked" and out.tool == "gripper"
@@ -91,7 +91,7 @@ def test_gripper_picks_a_tube_lying_off_the_hand_centre(on_flat: bool) -> None:
     x, y, z = top(c, i) + 0.015 * np.array([math.sin(yaw), -math.cos(yaw), 0.0])
     p = (float(x), float(y), float(z))
     req = ActionRequest("pick", tool="gripper", target_region=1, point=p, yaw_deg=70.0)
-    out = ActionRunner(c, {}).execute(req, RegionInfo(1, "tube", p, (0.22, 0.05, 0.031), yaw_deg=70.0))
+    out = ActionExecutor(c, {}).execute(req, RegionInfo(1, "tube", p, (0.22, 0.05, 0.031), yaw_deg=70.0))
     assert out.event == "picked", [(s.primitive, s.result) for s in out.steps]
     assert out.measured["width"] == pytest.approx(0.05, abs=0.005)
     settle(c)
@@ -102,7 +102,7 @@ def test_a_stale_belief_of_holding_ends_as_a_loss_not_a_crash() -> None:
     """The robot believes it still holds an object (an earlier action did not let go); the move above the
     target finds the hand empty: a lost object, classified from the sensors."""
     c = cell(ObjectSpec("parcel", (0.10, 0.06, 0.05), (0.05, 0.02), mass=0.3))
-    runner = ActionRunner(c, {})
+    runner = ActionExecutor(c, {})
     runner.holding = "gripper"
     out = pick(runner, c)
     assert out.event == "dropped"

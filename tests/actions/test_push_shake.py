@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from heapseg.actions import ActionRunner
+from heapseg.actions import ActionExecutor
 from heapseg.control.model import ActionRequest
 
 from ._cells import ObjectSpec, cell
@@ -19,7 +19,7 @@ def test_push_separates_two_touching_boxes(tool: str) -> None:
     )
     a0, b0 = c.d.xpos[c.body_ids[0]].copy(), c.d.xpos[c.body_ids[1]].copy()
     req = ActionRequest("push", tool=tool, point=(0.08, -0.03, 0.04), direction=(0.0, 1.0), distance=0.06)
-    out = ActionRunner(c, {}).execute(req)
+    out = ActionExecutor(c, {}).execute(req)
     assert out.event == "pushed", (out.final_state, out.steps[-2:])
     a1, b1 = c.d.xpos[c.body_ids[0]], c.d.xpos[c.body_ids[1]]
     assert b1[1] - b0[1] > 0.035
@@ -32,7 +32,7 @@ def test_push_a_flat_by_suction_at_its_centroid() -> None:
     c = cell(ObjectSpec("flat", (0.20, 0.14, 0.004), (0.0, 0.0)))
     x0 = c.d.xpos[c.body_ids[0]].copy()
     req = ActionRequest("push", tool="suction", point=(0.0, 0.0, 0.004), direction=(-1.0, 0.0), distance=0.05)
-    out = ActionRunner(c, {}).execute(req)
+    out = ActionExecutor(c, {}).execute(req)
     assert out.event == "pushed", out.final_state
     assert x0[0] - c.d.xpos[c.body_ids[0]][0] > 0.035
 
@@ -44,7 +44,7 @@ def test_a_suction_push_blocked_by_a_heavy_box_keeps_the_tool() -> None:
         ObjectSpec("flat", (0.16, 0.12, 0.004), (0.0, 0.0)),
         ObjectSpec("parcel", (0.10, 0.16, 0.06), (-0.135, 0.0), mass=0.44),
     )
-    runner = ActionRunner(c, {})
+    runner = ActionExecutor(c, {})
     req = ActionRequest("push", tool="suction", point=(0.0, 0.0, 0.004), direction=(-1.0, 0.0), distance=0.06)
     out = runner.execute(req)
     assert out.event != "tool_lost", out.steps[-3:]
@@ -55,20 +55,20 @@ def test_a_suction_push_blocked_by_a_heavy_box_keeps_the_tool() -> None:
 def test_shake_moves_a_tube() -> None:
     c = cell(ObjectSpec("tube", (0.2, 0.05), (0.0, 0.0)))
     p0 = c.d.xpos[c.body_ids[0]].copy()
-    out = ActionRunner(c, {}).execute(ActionRequest("shake", amplitude=0.015, frequency=4.0, duration=1.0))
+    out = ActionExecutor(c, {}).execute(ActionRequest("shake", amplitude=0.015, frequency=4.0, duration=1.0))
     assert out.event == "shaken"
     assert np.linalg.norm(c.d.xpos[c.body_ids[0]][:2] - p0[:2]) > 0.005
 
 
 def test_look_parks_the_arm_out_of_view() -> None:
     c = cell(ObjectSpec("parcel", (0.10, 0.06, 0.05), (0.0, 0.0)))
-    runner = ActionRunner(c, {})
+    runner = ActionExecutor(c, {})
     runner.execute(ActionRequest("push", tool="gripper", point=(0.05, 0.0, 0.05), direction=(1.0, 0.0)))
     out = runner.execute(ActionRequest("look"))
     assert out.event == "parked"
     from heapseg.actions.context import ActionContext
     from heapseg.actions.params import ActionParams
-    from heapseg.actions.scene import in_view
+    from heapseg.actions.park import in_view
 
     assert not in_view(ActionContext(c, ActionParams()))
 
@@ -80,7 +80,7 @@ def test_a_light_box_pushed_with_the_push_tool_moves_by_most_of_the_distance() -
     req = ActionRequest(
         "push", tool="push_tool", point=(0.0, -0.04, 0.025), direction=(0.0, 1.0), distance=0.06
     )
-    out = ActionRunner(c, {}).execute(req)
+    out = ActionExecutor(c, {}).execute(req)
     assert out.event == "pushed", (out.final_state, out.steps[-3:])
     assert c.d.xpos[c.body_ids[0]][1] - y0 > 0.045
     assert out.measured["resistance"] > 0.04
@@ -91,5 +91,5 @@ def test_a_push_through_air_is_not_pushed() -> None:
     req = ActionRequest(
         "push", tool="push_tool", point=(0.0, -0.04, 0.025), direction=(0.0, 1.0), distance=0.06
     )
-    out = ActionRunner(c, {}).execute(req)
+    out = ActionExecutor(c, {}).execute(req)
     assert (out.event, out.pathological) == ("blocked", "unable_to_push")

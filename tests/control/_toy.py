@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from heapseg.actions.automaton import ActionAutomaton, Final
+from heapseg.actions.automaton import ActionAutomaton, FinalState
 from heapseg.actions.context import ActionContext, Selection
 from heapseg.control.catalogue import ActionSpec
 from heapseg.control.model import ActionRequest, RegionInfo
@@ -20,7 +20,7 @@ AUTOMATON = ActionAutomaton(
     initial="WIGGLE",
     states={"WIGGLE": "wait"},
     transitions=(("WIGGLE", "done", "WIGGLED"),),
-    finals={"WIGGLED": Final("wiggled")},
+    finals={"WIGGLED": FinalState("wiggled")},
 )
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import cast
 
-from heapseg.episode.runner import Snapshot
+from heapseg.episode.episode import Snapshot
 from heapseg.server import messages as M
 from heapseg.server.timeline import Point
 

@@ -22,7 +22,7 @@ class ActionError(HeapsegError):
 
 
 @dataclass(frozen=True)
-class Final:
+class FinalState:
     """A final state: the action's outcome event and the pathological state it signals (or None)."""
 
     event: str
@@ -42,7 +42,7 @@ class ActionAutomaton:
     """Non-final state -> the primitive (or sub-action) it runs."""
     transitions: tuple[tuple[str, str, str], ...]
     """(source, result, target); source or result may be `ANY`."""
-    finals: Mapping[str, Final]
+    finals: Mapping[str, FinalState]
 
     def __post_init__(self) -> None:
         names = set(self.states) | set(self.finals)

@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heapseg.actions.automaton import ActionAutomaton
-from heapseg.actions.outcome import StepRecord
+from heapseg.actions.outcome import PrimitiveRecord
 from heapseg.actions.params import ActionParams
 from heapseg.control.model import ActionRequest, frozen_map
 
@@ -35,7 +35,7 @@ class ActionContext:
         self.rc = cell.config.robot
         self.params = params
         self.request = request
-        self.steps: list[StepRecord] = []
+        self.steps: list[PrimitiveRecord] = []
         self.t0 = float(self.d.time)
         self.state = ""
         self.measured: dict[str, float] = {}
@@ -53,7 +53,7 @@ class ActionContext:
     def record(self, primitive: str, result: str) -> str:
         """Append a step record with the current readings; return `result`."""
         readings = self.robot.readings(self.base_force())
-        record = StepRecord(primitive, self.state, float(self.d.time), result, frozen_map(readings))
+        record = PrimitiveRecord(primitive, self.state, float(self.d.time), result, frozen_map(readings))
         self.steps.append(record)
         if self.observer is not None:
             self.observer.primitive_done(self.request.kind if self.request else "", record)

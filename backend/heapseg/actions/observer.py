@@ -8,7 +8,7 @@ from typing import Protocol
 
 import mujoco
 
-from heapseg.actions.outcome import StepRecord
+from heapseg.actions.outcome import PrimitiveRecord
 
 
 class ActionAborted(Exception):
@@ -19,5 +19,5 @@ class ActionObserver(Protocol):
     def stepped(self, d: mujoco.MjData) -> None:
         """After every physics step of an action: must be cheap (hundreds of calls per simulated second)."""
 
-    def primitive_done(self, action: str, record: StepRecord) -> None:
+    def primitive_done(self, action: str, record: PrimitiveRecord) -> None:
         """After each primitive; may block (to pause the action there) or raise `ActionAborted`."""

@@ -10,7 +10,7 @@ from heapseg.control.model import frozen_map
 
 
 @dataclass(frozen=True)
-class StepRecord:
+class PrimitiveRecord:
     """One primitive executed by an action automaton."""
 
     primitive: str
@@ -48,7 +48,7 @@ class ActionOutcome:
     vacuum, weight)."""
     measured: Mapping[str, float]
     """What the action measured: weight (N), mass (kg), width (m, the refined size), pushed (m), ..."""
-    steps: tuple[StepRecord, ...]
+    steps: tuple[PrimitiveRecord, ...]
     sim_seconds: float
     tool: str
     """The tool held afterwards: gripper (bare), suction, push_tool."""

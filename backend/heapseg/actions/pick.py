@@ -14,7 +14,7 @@ import numpy as np
 
 from heapseg.actions import primitives as p
 from heapseg.actions import supervision as sv
-from heapseg.actions.automaton import ANY, ActionAutomaton, Final
+from heapseg.actions.automaton import ANY, ActionAutomaton, FinalState
 from heapseg.actions.context import ActionContext, Selection
 from heapseg.actions.place import PLACE, place_in_bin
 from heapseg.actions.push import TOOL_SETTLE
@@ -39,19 +39,19 @@ PICKED = "picked"
 
 P = Pathological
 _COMMON_FINALS = {
-    "PICKED": Final(PICKED),
-    "UNREACHABLE": Final("unreachable", P.UNABLE_TO_REACH_OBJECT),
-    "REFUSED": Final("refused", P.UNABLE_TO_PICK),
-    "SLIPPED": Final("slipped", P.UNABLE_TO_PICK),
-    "NO_CONTACT": Final("no_contact", P.UNABLE_TO_PICK),
-    "BLOCKED": Final("collision", P.UNABLE_TO_PICK),
-    "LEAK": Final("leak", P.UNABLE_TO_PICK),
-    "NO_TOOL": Final("no_tool", P.UNABLE_TO_GET_TOOL),
-    "LOST_ABOVE": Final("dropped", P.LOST_OBJECT_ABOVE_WORKSPACE),
-    "LOST_AWAY": Final("dropped", P.LOST_OBJECT_AWAY_FROM_WORKSPACE),
-    "TOOL_LOST": Final("tool_lost", P.LOST_TOOL),
-    "TOOL_AND_OBJECT_LOST": Final("tool_lost", P.TOOL_AND_OBJECT_LOST),
-    "DAMAGED": Final("damaged", P.SENSOR_DAMAGED),
+    "PICKED": FinalState(PICKED),
+    "UNREACHABLE": FinalState("unreachable", P.UNABLE_TO_REACH_OBJECT),
+    "REFUSED": FinalState("refused", P.UNABLE_TO_PICK),
+    "SLIPPED": FinalState("slipped", P.UNABLE_TO_PICK),
+    "NO_CONTACT": FinalState("no_contact", P.UNABLE_TO_PICK),
+    "BLOCKED": FinalState("collision", P.UNABLE_TO_PICK),
+    "LEAK": FinalState("leak", P.UNABLE_TO_PICK),
+    "NO_TOOL": FinalState("no_tool", P.UNABLE_TO_GET_TOOL),
+    "LOST_ABOVE": FinalState("dropped", P.LOST_OBJECT_ABOVE_WORKSPACE),
+    "LOST_AWAY": FinalState("dropped", P.LOST_OBJECT_AWAY_FROM_WORKSPACE),
+    "TOOL_LOST": FinalState("tool_lost", P.LOST_TOOL),
+    "TOOL_AND_OBJECT_LOST": FinalState("tool_lost", P.TOOL_AND_OBJECT_LOST),
+    "DAMAGED": FinalState("damaged", P.SENSOR_DAMAGED),
 }
 
 _CARRY = (

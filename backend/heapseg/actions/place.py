@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 
 from heapseg.actions import primitives as p
-from heapseg.actions.automaton import ANY, ActionAutomaton, Final
+from heapseg.actions.automaton import ANY, ActionAutomaton, FinalState
 from heapseg.actions.context import ActionContext
 from heapseg.actions.push import TOOL_SETTLE
 from heapseg.vocabulary import ActionKind, Pathological, Tool
@@ -31,10 +31,10 @@ PLACE = ActionAutomaton(
         (ANY, ANY, "LOST"),
     ),
     finals={
-        "PLACED": Final("placed"),
-        "NOTHING": Final("nothing_held"),
-        "LOST": Final("dropped", Pathological.LOST_OBJECT_AWAY_FROM_WORKSPACE),
-        "DAMAGED": Final("damaged", Pathological.SENSOR_DAMAGED),
+        "PLACED": FinalState("placed"),
+        "NOTHING": FinalState("nothing_held"),
+        "LOST": FinalState("dropped", Pathological.LOST_OBJECT_AWAY_FROM_WORKSPACE),
+        "DAMAGED": FinalState("damaged", Pathological.SENSOR_DAMAGED),
     },
 )
 

@@ -1,7 +1,7 @@
 """The lowest level of the action hierarchy: simple supervised motions of the arm, the jaws and the cup.
 
-Every primitive runs physics steps under `supervision.tick`, appends a `StepRecord` and returns its result
-(the label of the automaton transition it selects). Positions are wrist (tool mount) positions, metres.
+Every primitive runs physics steps under `supervision.tick`, appends a `PrimitiveRecord` and returns its
+result (the label of the automaton transition it selects). Positions are wrist (tool mount) positions, metres.
 """
 
 from __future__ import annotations
@@ -173,13 +173,13 @@ def open_jaws(ctx: ActionContext, width: float | None = None) -> str:
     return ctx.record("open", "opened")
 
 
-def lift(ctx: ActionContext, dz: float, guard: sv.Guard | None = None, slow: bool = False) -> str:
+def lift(ctx: ActionContext, dz: float, watch: sv.Watch | None = None, slow: bool = False) -> str:
     """Raise the wrist by `dz`; slow lifts are for weighing and torque checks."""
     ctx.tare = ctx.robot.wrench()[0]
     goal = ctx.robot.target
     goal[2] += dz
     vmax, amax = (ctx.rc.slow_speed, ctx.rc.slow_accel) if slow else _fast(ctx)
-    result = sv.move(ctx, goal, ctx.robot.yaw, vmax, amax, guard)
+    result = sv.move(ctx, goal, ctx.robot.yaw, vmax, amax, watch)
     return ctx.record("lift", "lifted" if result == "arrived" else result)
 
 
@@ -209,14 +209,14 @@ def vacuum_off(ctx: ActionContext) -> str:
     return ctx.record("vacuum_off", "released")
 
 
-def translate(ctx: ActionContext, delta: Vec, guard: sv.Guard) -> str:
+def translate(ctx: ActionContext, delta: Vec, watch: sv.Watch) -> str:
     """A slow guarded straight move by `delta` (pushing)."""
     ctx.tare = ctx.robot.wrench()[0]
     goal = ctx.robot.target + np.asarray(delta, dtype=float)
-    result = sv.move(ctx, goal, ctx.robot.yaw, PUSH_SPEED, ctx.rc.slow_accel, guard)
+    result = sv.move(ctx, goal, ctx.robot.yaw, PUSH_SPEED, ctx.rc.slow_accel, watch)
     return ctx.record("translate", "moved" if result == "arrived" else result)
 
 
-def wait(ctx: ActionContext, seconds: float, guard: sv.Guard | None = None) -> str:
-    result = sv.wait(ctx, seconds, guard)
+def wait(ctx: ActionContext, seconds: float, watch: sv.Watch | None = None) -> str:
+    result = sv.wait(ctx, seconds, watch)
     return ctx.record("wait", result or "waited")

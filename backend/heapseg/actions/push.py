@@ -14,7 +14,7 @@ import numpy as np
 
 from heapseg.actions import primitives as p
 from heapseg.actions import supervision as sv
-from heapseg.actions.automaton import ANY, ActionAutomaton, Final
+from heapseg.actions.automaton import ANY, ActionAutomaton, FinalState
 from heapseg.actions.context import ActionContext, Selection
 from heapseg.actions.toolchange import change_tool
 from heapseg.control.model import ActionRequest
@@ -76,12 +76,12 @@ PUSH = ActionAutomaton(
         (ANY, "damaged", "DAMAGED"),
     ),
     finals={
-        "PUSHED": Final("pushed"),
-        "NOT_PUSHED": Final("blocked", Pathological.UNABLE_TO_PUSH),
-        "UNREACHABLE": Final("unreachable", Pathological.UNABLE_TO_REACH_OBJECT),
-        "NO_TOOL": Final("no_tool", Pathological.UNABLE_TO_GET_TOOL),
-        "TOOL_LOST": Final("tool_lost", Pathological.LOST_TOOL),
-        "DAMAGED": Final("damaged", Pathological.SENSOR_DAMAGED),
+        "PUSHED": FinalState("pushed"),
+        "NOT_PUSHED": FinalState("blocked", Pathological.UNABLE_TO_PUSH),
+        "UNREACHABLE": FinalState("unreachable", Pathological.UNABLE_TO_REACH_OBJECT),
+        "NO_TOOL": FinalState("no_tool", Pathological.UNABLE_TO_GET_TOOL),
+        "TOOL_LOST": FinalState("tool_lost", Pathological.LOST_TOOL),
+        "DAMAGED": FinalState("damaged", Pathological.SENSOR_DAMAGED),
     },
 )
 

@@ -18,12 +18,12 @@ from numpy.typing import NDArray
 from heapseg.actions.context import ActionContext
 from heapseg.vocabulary import Tool
 
-Guard = Callable[[ActionContext], str | None]
+Watch = Callable[[ActionContext], str | None]
 CHECK_EVERY = 2
 """Guards run every this many physics steps (4 ms at the default timestep)."""
 SETTLE_STEPS = 10
 LOST_CHECKS = 4
-"""Guard checks in a row without grip (16 ms) that mean the object is gone."""
+"""Watch checks in a row without grip (16 ms) that mean the object is gone."""
 OVERLOAD_STEPS = 3
 """Steps in a row above a rating that damage the sensor (a one-step contact transient does not)."""
 
@@ -51,19 +51,19 @@ def tick(ctx: ActionContext) -> str | None:
     return None
 
 
-def step(ctx: ActionContext, n: int, guard: Guard | None = None) -> str | None:
-    """`n` physics steps under supervision; stops early on damage or when `guard` fires."""
+def step(ctx: ActionContext, n: int, watch: Watch | None = None) -> str | None:
+    """`n` physics steps under supervision; stops early on damage or when `watch` fires."""
     for i in range(1, n + 1):
         mujoco.mj_step(ctx.m, ctx.d)
         if (ev := tick(ctx)) is not None:
             return ev
-        if guard is not None and i % CHECK_EVERY == 0 and (res := guard(ctx)) is not None:
+        if watch is not None and i % CHECK_EVERY == 0 and (res := watch(ctx)) is not None:
             return res
     return None
 
 
-def wait(ctx: ActionContext, seconds: float, guard: Guard | None = None) -> str | None:
-    return step(ctx, max(1, round(seconds / ctx.m.opt.timestep)), guard)
+def wait(ctx: ActionContext, seconds: float, watch: Watch | None = None) -> str | None:
+    return step(ctx, max(1, round(seconds / ctx.m.opt.timestep)), watch)
 
 
 def _profile(dist: float, vmax: float, amax: float) -> tuple[float, Callable[[float], float]]:
@@ -95,7 +95,7 @@ def move(
     yaw: float,
     vmax: float,
     amax: float,
-    guard: Guard | None = None,
+    watch: Watch | None = None,
     settle: int = SETTLE_STEPS,
 ) -> str:
     """Move the wrist target in a straight line to `goal` (turning to `yaw`); 'arrived' or what stopped it."""
@@ -114,10 +114,10 @@ def move(
         mujoco.mj_step(ctx.m, ctx.d)
         if (ev := tick(ctx)) is not None:
             return ev
-        if guard is not None and i % CHECK_EVERY == 0 and (res := guard(ctx)) is not None:
+        if watch is not None and i % CHECK_EVERY == 0 and (res := watch(ctx)) is not None:
             robot.set_target(robot.wrist_pos(), robot.yaw)
             return step(ctx, settle) or res
-    return step(ctx, settle, guard) or "arrived"
+    return step(ctx, settle, watch) or "arrived"
 
 
 # --- guards -------------------------------------------------------------------------------------------------

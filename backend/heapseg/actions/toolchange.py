@@ -11,7 +11,7 @@ import numpy as np
 
 from heapseg.actions import primitives as p
 from heapseg.actions import supervision as sv
-from heapseg.actions.automaton import ANY, ActionAutomaton, Final, run
+from heapseg.actions.automaton import ANY, ActionAutomaton, FinalState, run
 from heapseg.actions.context import ActionContext, Selection
 from heapseg.cell.build.tools import HANDLE_WIDTH, TOOL_LENGTH, TOOL_MASS, rack_pose
 from heapseg.cell.robot import GRAVITY
@@ -49,10 +49,10 @@ GET_TOOL = ActionAutomaton(
         (ANY, "damaged", "DAMAGED"),
     ),
     finals={
-        "HAS_TOOL": Final("has_tool"),
-        "GOT_TOOL": Final("got_tool"),
-        "NO_TOOL": Final("no_tool", Pathological.UNABLE_TO_GET_TOOL),
-        "DAMAGED": Final("damaged", Pathological.SENSOR_DAMAGED),
+        "HAS_TOOL": FinalState("has_tool"),
+        "GOT_TOOL": FinalState("got_tool"),
+        "NO_TOOL": FinalState("no_tool", Pathological.UNABLE_TO_GET_TOOL),
+        "DAMAGED": FinalState("damaged", Pathological.SENSOR_DAMAGED),
     },
 )
 
@@ -82,10 +82,10 @@ RELEASE_TOOL = ActionAutomaton(
         (ANY, "damaged", "DAMAGED"),
     ),
     finals={
-        "NOTHING": Final("no_tool"),
-        "RELEASED": Final("released"),
-        "LOST": Final("tool_lost", Pathological.LOST_TOOL),
-        "DAMAGED": Final("damaged", Pathological.SENSOR_DAMAGED),
+        "NOTHING": FinalState("no_tool"),
+        "RELEASED": FinalState("released"),
+        "LOST": FinalState("tool_lost", Pathological.LOST_TOOL),
+        "DAMAGED": FinalState("damaged", Pathological.SENSOR_DAMAGED),
     },
 )
 

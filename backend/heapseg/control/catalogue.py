@@ -51,7 +51,7 @@ class ActionSpec:
     build: RequestBuilder
     automaton: str
     """``module:function`` returning the action automaton and its handlers for a request
-    (see `heapseg.actions.runner.Selector`)."""
+    (see `heapseg.actions.executor.Selector`)."""
     rules: frozenset[str] = frozenset()
     """Names of the rules that act on this kind (when the strategy switches them on)."""
     counter: str | None = None
@@ -127,7 +127,7 @@ register(
         False,
         "Take a range image; the next state is the perceived scene state.",
         requests.plain,
-        "heapseg.actions.scene:select_look",
+        "heapseg.actions.park:select_park",
         counter="looks",
     )
 )
@@ -181,7 +181,7 @@ register(
         False,
         "Global displacement: vibrate the tray with the linear stage.",
         requests.shake,
-        "heapseg.actions.scene:select_shake",
+        "heapseg.actions.shake:select_shake",
         rules=_SHAKE_FIRST,
     )
 )
@@ -221,6 +221,6 @@ register(
         False,
         "End the run: success at the goal, fatal anywhere else.",
         requests.plain,
-        "heapseg.actions.scene:select_stop",
+        "heapseg.actions.stop:select_stop",
     )
 )

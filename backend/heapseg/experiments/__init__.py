@@ -2,9 +2,9 @@
 summarised into the paper's metrics and the grasping literature's."""
 
 from heapseg.experiments.backends import Backend, LocalBackend, RayBackend, make_backend
+from heapseg.experiments.grid import Evaluation, evaluate
 from heapseg.experiments.metrics import Aggregate, aggregate
 from heapseg.experiments.plan import Job, PlanError, parse_seeds, plan
-from heapseg.experiments.runner import Evaluation, evaluate
 
 __all__ = [
     "Aggregate",

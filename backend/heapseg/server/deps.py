@@ -11,9 +11,9 @@ from starlette.requests import HTTPConnection
 
 from heapseg.server.files import Shipped
 from heapseg.server.hub import Hub
-from heapseg.server.scene3d import Scene3D
 from heapseg.server.session import Session
 from heapseg.server.settings import Settings
+from heapseg.server.view3d import View3D
 from heapseg.server.viserhost import ViserLink
 
 COOKIE = "heapseg_token"
@@ -51,8 +51,8 @@ def get_hub(conn: HTTPConnection) -> Hub:
     return hub
 
 
-def get_viewer(conn: HTTPConnection) -> Scene3D | None:
-    viewer: Scene3D | None = conn.app.state.viewer
+def get_viewer(conn: HTTPConnection) -> View3D | None:
+    viewer: View3D | None = conn.app.state.viewer
     return viewer
 
 
@@ -74,7 +74,7 @@ def require_token(conn: HTTPConnection) -> None:
 SessionDep = Annotated[Session, Depends(get_session)]
 SettingsDep = Annotated[Settings, Depends(get_settings)]
 HubDep = Annotated[Hub, Depends(get_hub)]
-ViewerDep = Annotated[Scene3D | None, Depends(get_viewer)]
+ViewerDep = Annotated[View3D | None, Depends(get_viewer)]
 ShippedDep = Annotated[Shipped, Depends(get_shipped)]
 ViserDep = Annotated[ViserLink | None, Depends(get_viser)]
 ClientId = Annotated[str | None, Header(alias="X-Client-Id")]

@@ -13,14 +13,14 @@ from collections.abc import Callable, Iterator
 import mujoco
 import numpy as np
 
-from heapseg.actions.outcome import StepRecord
+from heapseg.actions.outcome import PrimitiveRecord
 from heapseg.cell.config import CellConfig
 from heapseg.cell.sensor import RangeSensor
 from heapseg.perception.image import RangeImage
 from heapseg.server.hub import Hub
 from heapseg.server.mirror import StateMirror
-from heapseg.server.scene3d import Scene3D
 from heapseg.server.stepping import PrimitiveGate
+from heapseg.server.view3d import View3D
 from heapseg.threads import name_os_thread
 
 POSE_HZ = 60.0
@@ -38,7 +38,7 @@ class Watcher:
     def stepped(self, d: mujoco.MjData) -> None:
         self.mirror.offer(d)
 
-    def primitive_done(self, action: str, record: StepRecord) -> None:
+    def primitive_done(self, action: str, record: PrimitiveRecord) -> None:
         self.gate.primitive_done(action, record)
 
 
@@ -46,7 +46,7 @@ class LivePump:
     def __init__(
         self,
         hub: Hub,
-        viewer: Scene3D | None,
+        viewer: View3D | None,
         live_hz: float,
         held: Callable[[], bool],
         message: Callable[[RangeImage], bytes],

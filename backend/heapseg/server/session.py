@@ -35,10 +35,10 @@ from heapseg.server.manual import ManualAction, manual_request
 from heapseg.server.mirror import StateMirror
 from heapseg.server.pump import LivePump, Watcher
 from heapseg.server.runloop import Breakpoints, RunLoop
-from heapseg.server.scene3d import Scene3D
 from heapseg.server.settings import Settings
 from heapseg.server.stepping import Held, PrimitiveGate
 from heapseg.server.timeline import Point, Timeline
+from heapseg.server.view3d import View3D
 from heapseg.server.worker import Worker
 
 T = TypeVar("T")
@@ -49,7 +49,7 @@ class Session:
     ep: Episode
     """The episode; replaced (on the worker) by a reset."""
 
-    def __init__(self, settings: Settings, hub: Hub, viewer: Scene3D | None = None) -> None:
+    def __init__(self, settings: Settings, hub: Hub, viewer: View3D | None = None) -> None:
         self.settings, self.hub, self.viewer = settings, hub, viewer
         self.scene_path: Path = settings.scene
         self.strategy_path: Path = settings.strategy
@@ -115,7 +115,7 @@ class Session:
             previous.close()
         ep = self.ep = Episode(self.scene, self.strategy, seed=self.seed)
         self._mirror = self.pump.attach(ep.cell.m, ep.cell.config)
-        ep.executor.observe(Watcher(self._mirror, self.gate))
+        ep.hands.observe(Watcher(self._mirror, self.gate))
         self.timeline.clear()
         self._record(None)
         if self.viewer is not None:

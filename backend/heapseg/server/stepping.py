@@ -9,7 +9,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from heapseg.actions.observer import ActionAborted
-from heapseg.actions.outcome import StepRecord
+from heapseg.actions.outcome import PrimitiveRecord
 
 
 @dataclass(frozen=True)
@@ -17,7 +17,7 @@ class Held:
     """Where an action is held: after `record.primitive` ran in the action automaton's `record.state`."""
 
     action: str
-    record: StepRecord
+    record: PrimitiveRecord
     count: int
     """Holds so far in this session (tells a new hold from the one before)."""
 
@@ -39,7 +39,7 @@ class PrimitiveGate:
         with self._cond:
             self._armed = armed
 
-    def primitive_done(self, action: str, record: StepRecord) -> None:
+    def primitive_done(self, action: str, record: PrimitiveRecord) -> None:
         """Called on the simulation thread after every primitive: returns at once unless armed."""
         with self._cond:
             if not self._armed:

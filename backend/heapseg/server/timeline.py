@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from heapseg.episode.runner import Snapshot
+from heapseg.episode.episode import Snapshot
 from heapseg.server import messages as M
 from heapseg.server.errors import SessionError
 

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import viser
 
-from heapseg.server.scene3d import Scene3D
 from heapseg.server.settings import Settings
+from heapseg.server.view3d import View3D
 
 EMBED_STYLE = (
     "<style>/* heapseg: the workbench shows status itself; viser's toasts (e.g. 'Software WebGL"
@@ -34,7 +34,7 @@ class ViserLink:
     frames: int = 0
 
 
-def start_viser(settings: Settings) -> tuple[viser.ViserServer, Scene3D]:
+def start_viser(settings: Settings) -> tuple[viser.ViserServer, View3D]:
     """viser on loopback, and the cell's 3D view in it (nothing is selected by clicking until the app sets
     the view's `on_select`)."""
     # viser prints a banner with its own (loopback, internal) URL even when not verbose: two URLs on the
@@ -53,7 +53,7 @@ def start_viser(settings: Settings) -> tuple[viser.ViserServer, Scene3D]:
     server.scene.add_light_hemisphere("/light/fill", intensity=1.2)
     server.initial_camera.position = (0.0, -0.62, 0.62)
     server.initial_camera.look_at = (0.0, 0.0, 0.0)
-    return server, Scene3D(server, lambda _: None)
+    return server, View3D(server, lambda _: None)
 
 
 def viser_root() -> Path:

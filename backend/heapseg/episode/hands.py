@@ -6,9 +6,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from heapseg.actions.executor import ActionExecutor
 from heapseg.actions.observer import ActionObserver
 from heapseg.actions.outcome import ActionOutcome
-from heapseg.actions.runner import ActionRunner
 from heapseg.cell.cell import Cell
 from heapseg.control.model import ActionRequest, RegionInfo
 from heapseg.episode.observe import region_infos
@@ -17,24 +17,24 @@ from heapseg.vocabulary import ActionKind
 
 
 @dataclass(frozen=True)
-class ExecutorState:
-    """A snapshot of what the executor remembers between actions (the cell keeps its own snapshot)."""
+class HandsState:
+    """A snapshot of what the hands remember between actions (the cell keeps its own snapshot)."""
 
     holding: str | None
     """What the robot believes it holds an object with: 'gripper', 'suction' or nothing."""
 
 
-class Executor:
+class Hands:
     """Binds one cell to one strategy's thresholds; remembers what the robot holds between actions."""
 
     def __init__(self, cell: Cell, params: Mapping[str, Any]) -> None:
         self.cell = cell
-        self.runner = ActionRunner(cell, params)
+        self.runner = ActionExecutor(cell, params)
         self.last_park: ActionOutcome | None = None
 
     def set_params(self, params: Mapping[str, Any]) -> None:
         holding = self.runner.holding
-        self.runner = ActionRunner(self.cell, params, self.runner.observer)
+        self.runner = ActionExecutor(self.cell, params, self.runner.observer)
         self.runner.holding = holding
 
     def observe(self, observer: ActionObserver | None) -> None:
@@ -67,10 +67,10 @@ class Executor:
                 out.append(e.id)
         return out
 
-    def snapshot(self) -> ExecutorState:
-        return ExecutorState(self.runner.holding)
+    def snapshot(self) -> HandsState:
+        return HandsState(self.runner.holding)
 
-    def restore(self, state: ExecutorState) -> None:
+    def restore(self, state: HandsState) -> None:
         self.runner.holding = state.holding
 
     @staticmethod

@@ -65,7 +65,7 @@ class _Batch:
     handle: Any
 
 
-class Scene3D:
+class View3D:
     """Draws the cell of the current episode in a `viser.ViserServer`."""
 
     def __init__(self, server: Any, on_select: Callable[[int], None]) -> None:

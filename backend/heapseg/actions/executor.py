@@ -8,7 +8,7 @@ from collections.abc import Callable, Mapping
 from functools import cache
 from typing import Any
 
-from heapseg.actions.automaton import ActionAutomaton, Final, run
+from heapseg.actions.automaton import ActionAutomaton, FinalState, run
 from heapseg.actions.context import ActionContext, Selection
 from heapseg.actions.observer import ActionObserver
 from heapseg.actions.outcome import ActionOutcome
@@ -48,10 +48,10 @@ def tool_for(request: ActionRequest, region: RegionInfo | None) -> str:
     return by_shape(ACTIONS[request.kind].role, region.shape if region is not None else None)
 
 
-class ActionRunner:
+class ActionExecutor:
     """Runs actions in one cell with one strategy's thresholds.
 
-    >>> runner = ActionRunner(cell, strategy.params)
+    >>> runner = ActionExecutor(cell, strategy.params)
     >>> outcome = runner.execute(request, region)   # region: the target's RegionInfo, if any
     """
 
@@ -78,7 +78,7 @@ class ActionRunner:
         spec = self._spec(request)
         auto, handlers = selector(spec.automaton)(request, tool_for(request, region))
         if self.cell.robot.damaged and spec.role is not Role.END:
-            final_name, final = "DAMAGED", Final("damaged", Pathological.SENSOR_DAMAGED)
+            final_name, final = "DAMAGED", FinalState("damaged", Pathological.SENSOR_DAMAGED)
         else:
             final_name = run(auto, handlers, ctx)
             final = auto.finals[final_name]

@@ -22,7 +22,7 @@ from heapseg.control.engine import Engine
 from heapseg.control.engine_state import EngineState
 from heapseg.control.model import ActionRequest, Decision, Observation, Strategy
 from heapseg.control.vocabulary import DEFAULT_STOPPED, StateKind
-from heapseg.episode.execute import Executor, ExecutorState
+from heapseg.episode.hands import Hands, HandsState
 from heapseg.episode.observe import observation
 from heapseg.episode.record import StepRecord
 from heapseg.episode.summary import EpisodeSummary, RobotCounts, TruthCounts, summary_actions
@@ -68,7 +68,7 @@ class Snapshot:
     cell: CellState
     """MuJoCo's state, the robot's and its tool rack's, the sensor noise generator's."""
     engine: EngineState
-    executor: ExecutorState
+    hands: HandsState
     look: LookResult | None
     image: RangeImage | None
     obs: Observation
@@ -94,7 +94,7 @@ class Episode:
         self.seed = seed
         self.cell = Cell(scene, config=config, seed=seed)
         self.engine = Engine(strategy, seed=seed)
-        self.executor = Executor(self.cell, strategy.params)
+        self.hands = Hands(self.cell, strategy.params)
         self.max_actions = max_actions
         self.look: LookResult | None = None
         self.image: RangeImage | None = None
@@ -123,7 +123,7 @@ class Episode:
     def take_look(self) -> LookResult:
         """Park the arm out of view, take a range image and perceive it."""
         t0 = time.perf_counter()
-        self.executor.park()
+        self.hands.park()
         self.image = self.cell.sense()
         self.look = perceive(self.image)
         self.last_look_ms = (time.perf_counter() - t0) * 1e3
@@ -146,8 +146,8 @@ class Episode:
         decision = Decision(
             self.engine.step, self.engine.state, None, request, {}, (), "manual", "manual action by the user"
         )
-        tool_before = self.executor.tool
-        outcome = self.executor.execute(request, self.look)
+        tool_before = self.hands.tool
+        outcome = self.hands.execute(request, self.look)
         look = self.take_look()
         self.obs = self._observation(look, outcome.event, outcome.readings, outcome.tool)
         self._count(request, outcome, tool_before)
@@ -179,8 +179,8 @@ class Episode:
             look = self.look
         else:
             if role is not Role.SENSING:  # a look's Look is the one every step takes
-                tool_before = self.executor.tool
-                outcome = self.executor.execute(req, self.look)
+                tool_before = self.hands.tool
+                outcome = self.hands.execute(req, self.look)
                 self._count(req, outcome, tool_before)
                 pathological = outcome.pathological
             self.tally.actions[ActionKind.LOOK] += 1
@@ -191,13 +191,13 @@ class Episode:
             if outcome is not None:
                 self.obs = self._observation(look, outcome.event, outcome.readings, outcome.tool)
             else:
-                self.obs = self._observation(look, "looked", self.executor.readings(), self.executor.tool)
+                self.obs = self._observation(look, "looked", self.hands.readings(), self.hands.tool)
             self.tally.scene_states[look.state.value] += 1
         expected = self.engine.advance(decision, next_state, self.obs)
         self.tally.states[next_state] += 1
         if pathological:
             self.tally.pathological[pathological] += 1
-        sensors = dict(outcome.readings) if outcome else self.executor.readings()
+        sensors = dict(outcome.readings) if outcome else self.hands.readings()
         record = StepRecord(
             len(self.history),
             state_before,
@@ -284,7 +284,7 @@ class Episode:
         t = self.tally
         # Removals and losses are counted in the simulation (evaluation may use truth, control never does):
         # a pick can carry two objects, a push can knock one out of the tray unseen by the robot.
-        in_bin = len(self.executor.binned_objects())
+        in_bin = len(self.hands.binned_objects())
         in_tray = len(self.cell.objects_in_tray())
         return EpisodeSummary(
             scene=self.scene.name,
@@ -319,7 +319,7 @@ class Episode:
             len(self.history),
             self.cell.snapshot(),
             self.engine.snapshot(),
-            self.executor.snapshot(),
+            self.hands.snapshot(),
             self.look,
             self.image,
             self.obs,
@@ -334,7 +334,7 @@ class Episode:
         as it went on from the snapshot the first time."""
         self.cell.restore(snap.cell)
         self.engine.restore(snap.engine)
-        self.executor.restore(snap.executor)
+        self.hands.restore(snap.hands)
         self.look, self.image, self.obs = snap.look, snap.image, snap.obs
         self.tally = copy.deepcopy(snap.tally)
         self.done, self.end_reason = snap.done, snap.end_reason
@@ -352,4 +352,4 @@ class Episode:
         self._pending_strategy = None
         self.strategy = new
         self.engine = Engine(new, seed=self.seed)
-        self.executor.set_params(new.params)
+        self.hands.set_params(new.params)

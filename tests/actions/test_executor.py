@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import pytest
+from heapseg.actions.executor import automata, selector, tool_for
 from tests.control import _toy
 
-from heapseg.actions import ActionRunner
-from heapseg.actions.runner import automata, selector, tool_for
+from heapseg.actions import ActionExecutor
 from heapseg.control.catalogue import ACTIONS, registered
 from heapseg.control.model import ActionRequest, RegionInfo
 
@@ -25,7 +25,7 @@ def test_every_catalogued_kind_has_its_automaton(kind: str) -> None:
 
 def test_the_automata_for_diagrams() -> None:
     assert set(automata()) == {
-        "look",
+        "park",
         "shake",
         "stop",
         "pick(gripper)",
@@ -51,11 +51,11 @@ def test_without_a_tool_rules_9_and_10_choose_by_shape() -> None:
 
 def test_an_unknown_kind_is_refused() -> None:
     with pytest.raises(ValueError, match="unknown action kind 'wiggle'"):
-        ActionRunner(cell()).execute(ActionRequest("wiggle"))
+        ActionExecutor(cell()).execute(ActionRequest("wiggle"))
 
 
 def test_a_registered_kind_runs_its_automaton() -> None:
     with registered(_toy.SPEC):
-        out = ActionRunner(cell()).execute(ActionRequest("wiggle", target_region=1), BOX)
+        out = ActionExecutor(cell()).execute(ActionRequest("wiggle", target_region=1), BOX)
     assert (out.kind, out.event, out.pathological, out.final_state) == ("wiggle", "wiggled", None, "WIGGLED")
     assert [(s.primitive, s.result) for s in out.steps] == [("wiggle", "done")]
