@@ -1,4 +1,5 @@
 // The workbench page: one websocket for live state, REST for controls, panels linked by one selection.
+// The panels (panels/index.ts) build their own DOM; the page keeps the shared state and dispatches to them.
 import "./style.css";
 import { decode } from "@msgpack/msgpack";
 import { api, ApiError, clientId, setClientId } from "./api";
@@ -6,7 +7,9 @@ import { AutomatonView, esc, type Diagram } from "./automaton";
 import { Charts } from "./charts";
 import { DigraphView } from "./digraph";
 import { StrategyEditor } from "./editor";
-import { RangeView } from "./rangeimage";
+import { mountAll } from "./layout";
+import type { Page, Panel, Stats } from "./panel";
+import { PANELS } from "./panels";
 import { saveQuality, savedQuality, viewerUrl, type Quality } from "./view3d";
 import { PROTOCOL_VERSION, type Frame, type LogEntry, type RangeImageMsg, type ServerMessage } from "./generated/messages";
 
@@ -15,20 +18,6 @@ const $ = <T extends HTMLElement = HTMLElement>(id: string): T => {
   if (!el) throw new Error(`#${id} missing`);
   return el as T;
 };
-
-interface Stats {
-  /** Messages handled (acknowledged to the server for flow control). */
-  received: number;
-  frames: number;
-  /** Range images painted. */
-  images: number;
-  lastFrameAt: number;
-  /** Seconds from the server firing a transition to the page painting its highlight (server clock). */
-  highlight: number[];
-  /** Server clock minus this page's clock, from the ping with the shortest round trip. */
-  offset: number;
-  rtt: number;
-}
 
 const state = {
   frame: null as Frame | null,
@@ -43,10 +32,9 @@ const state = {
 const pending = { frame: null as Frame | null, image: null as ArrayBuffer | null, log: false, scheduled: false };
 let lastFired = 0;
 
-const range = new RangeView($<HTMLCanvasElement>("range"), $("range-tip"), $("range-info"), (region) => {
-  const r = state.frame?.regions.find((x) => x.id === region);
-  select(r?.object_id ?? 0, region);
-});
+const page: Page = { state, select: (objectId, regionId) => select(objectId, regionId), control, say };
+const mounted = mountAll(PANELS, page);
+const panels: readonly Panel[] = mounted.map((m) => m.panel);
 const digraph = new DigraphView($("digraph"), (region, object) => select(object, region));
 const automaton = new AutomatonView($("automaton"), $("decision"));
 const charts = new Charts($("charts"));
@@ -55,30 +43,32 @@ const editor = new StrategyEditor($("editor"), $("editor-status"), $<HTMLFormEle
 let ws: WebSocket | null = null;
 let scrubbing = false;
 
-// Exposed for the end-to-end tests and the benchmark.
-const exposed = { state, digraph, automaton, range, editor, clientId: "" };
+// Exposed for the end-to-end tests and the benchmark: the state, and every panel by its id.
+const exposed: Record<string, unknown> = { state, digraph, automaton, editor, clientId: "",
+  ...Object.fromEntries(mounted.map((m) => [m.module.id, m.panel])) };
 (window as unknown as Record<string, unknown>).heapseg = exposed;
 
 function say(text: string, error = false): void {
   const el = $("message");
   el.textContent = text;
   el.className = `status ${error ? "error" : ""}`;
+  for (const p of panels) p.notice?.(text, error);
 }
 
 function select(objectId: number, regionId: number, send = true): void {
   state.selectedObject = objectId;
   state.selectedRegion = regionId || (state.frame?.regions.find((r) => r.object_id === objectId && objectId)?.id ?? 0);
-  range.select(state.selectedRegion);
   digraph.select(state.selectedRegion);
+  for (const p of panels) p.selection?.(state.selectedObject, state.selectedRegion);
   if (send && ws?.readyState === WebSocket.OPEN) {
     ws.send(JSON.stringify({ type: "selection", object_id: objectId, region_id: state.selectedRegion, source: clientId }));
   }
 }
 
 function onFrame(f: Frame): void {
-  const first = state.frame === null;
-  if (state.frame && (f.step < state.frame.step || f.scene !== state.frame.scene || f.seed !== state.frame.seed)) range.rewind();
-  const newLook = !first && (f.step !== state.frame!.step || f.scene !== state.frame!.scene || f.seed !== state.frame!.seed);
+  const previous = state.frame;
+  const first = previous === null;
+  const newLook = !first && (f.step !== previous.step || f.scene !== previous.scene || f.seed !== previous.seed);
   state.frame = f;
   state.stats.lastFrameAt = performance.now();
   // Region ids are per Look: after a new one, the selection follows its object (or is cleared), so that a
@@ -86,8 +76,9 @@ function onFrame(f: Frame): void {
   if (newLook && (state.selectedObject || state.selectedRegion)) {
     const r = state.selectedObject ? f.regions.find((x) => x.object_id === state.selectedObject) : undefined;
     state.selectedRegion = r?.id ?? 0;
-    range.select(state.selectedRegion);
+    for (const p of panels) p.selection?.(state.selectedObject, state.selectedRegion);
   }
+  for (const p of panels) p.frame?.(f, previous);
   $("scene-label").textContent = `${f.scene} · seed ${f.seed} · ${f.strategy}`;
   const ss = $("scene-state");
   ss.textContent = f.scene_state === "none" ? "–" : f.scene_state;
@@ -141,7 +132,9 @@ function render(): void {
   if (pending.image) {
     const msg = decode(new Uint8Array(pending.image)) as RangeImageMsg;
     pending.image = null;
-    if (range.show(msg)) state.stats.images += 1;
+    let painted = false;
+    for (const p of panels) painted = (p.rangeImage?.(msg) ?? false) || painted;
+    if (painted) state.stats.images += 1;
   }
   if (pending.log) { pending.log = false; renderLog(); }
   const fired = f && f.fired_at > 0 && f.fired_at !== lastFired ? f.fired_at : 0;

@@ -1,6 +1,10 @@
-// The range image on a canvas: depth in Turbo (near = red), region outlines, the selected region filled.
-import type { RangeImageMsg } from "./generated/messages";
-import { turbo } from "./colormap";
+// The range image on a canvas: depth in Turbo (near = red), region outlines, the selected region striped;
+// hovering shows a pixel's depth and region, a click selects the region.
+import "./range.css";
+import { byId } from "../dom";
+import type { Frame, RangeImageMsg } from "../generated/messages";
+import type { Page, Panel, PanelModule } from "../panel";
+import { turbo } from "../colormap";
 
 /** Turbo as a 1024-entry RGB table (the per-pixel polynomial costs more than the image). */
 const LUT_N = 1024;
@@ -10,7 +14,13 @@ const LUT = (() => {
   return t;
 })();
 
-export class RangeView {
+const MARKUP = `<h2>Range image <span id="range-info" class="muted"></span></h2>
+  <div class="canvas-wrap"><canvas id="range" width="320" height="240"></canvas><div id="range-tip" class="tip" hidden></div></div>`;
+
+export class RangePanel implements Panel {
+  private canvas: HTMLCanvasElement;
+  private tip: HTMLElement;
+  private info: HTMLElement;
   private ctx: CanvasRenderingContext2D;
   private img: ImageData | null = null;
   depth = new Uint16Array(0);
@@ -23,21 +33,36 @@ export class RangeView {
   step = 0;
   private lookStep = -1;
 
-  constructor(private canvas: HTMLCanvasElement, private tip: HTMLElement, private info: HTMLElement,
-              private onPick: (region: number) => void) {
-    const ctx = canvas.getContext("2d");
+  constructor(root: HTMLElement, page: Page) {
+    root.innerHTML = MARKUP;
+    this.canvas = byId<HTMLCanvasElement>(root, "range");
+    this.tip = byId(root, "range-tip");
+    this.info = byId(root, "range-info");
+    const ctx = this.canvas.getContext("2d");
     if (!ctx) throw new Error("no 2d context");
     this.ctx = ctx;
-    canvas.addEventListener("mousemove", (e) => this.hover(e));
-    canvas.addEventListener("mouseleave", () => { this.tip.hidden = true; });
-    canvas.addEventListener("click", (e) => {
+    this.canvas.addEventListener("mousemove", (e) => this.hover(e));
+    this.canvas.addEventListener("mouseleave", () => { this.tip.hidden = true; });
+    this.canvas.addEventListener("click", (e) => {
       const p = this.pixel(e);
-      if (p) this.onPick(this.labels[p.v * this.w + p.u] ?? 0);
+      if (!p) return;
+      const region = this.labels[p.v * this.w + p.u] ?? 0;
+      page.select(page.state.frame?.regions.find((x) => x.id === region)?.object_id ?? 0, region);
     });
   }
 
+  frame(f: Frame, previous: Frame | null): void {
+    // The timeline went back or was reset: the next Look image may have a lower step.
+    if (previous && (f.step < previous.step || f.scene !== previous.scene || f.seed !== previous.seed)) this.lookStep = -1;
+  }
+
+  selection(_objectId: number, regionId: number): void {
+    this.selected = regionId;
+    this.draw();
+  }
+
   /** Paint `msg`; false when it is a live image older than the Look already shown (it arrived late). */
-  show(msg: RangeImageMsg): boolean {
+  rangeImage(msg: RangeImageMsg): boolean {
     if (msg.live && msg.step < this.lookStep) return false;
     if (!msg.live) this.lookStep = msg.step;
     this.frames += 1;
@@ -60,19 +85,11 @@ export class RangeView {
     return true;
   }
 
-  /** The timeline went back or was reset: the next Look image may have a lower step. */
-  rewind(): void { this.lookStep = -1; }
-
   private label(): void {
     const pill = this.lastLive
       ? `<span class="pill live">LIVE</span> mid-action · outlines from the Look of step ${this.step}`
       : `<span class="pill look">Look of step ${this.step}</span>`;
     this.info.innerHTML = `${pill} <span class="muted">${this.w}×${this.h}</span>`;
-  }
-
-  select(region: number): void {
-    this.selected = region;
-    this.draw();
   }
 
   private draw(): void {
@@ -136,3 +153,5 @@ export class RangeView {
     this.tip.style.top = `${y + 12}px`;
   }
 }
+
+export const rangePanel: PanelModule = { id: "range", place: { slot: "grid" }, mount: (root, page) => new RangePanel(root, page) };

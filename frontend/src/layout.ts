@@ -1,0 +1,115 @@
+// The page's shell (header bar, grid, side column of tabs, footer) and the panels mounted in it by place.
+import "./layout.css";
+import type { Page, Panel, PanelModule, Place } from "./panel";
+
+export interface Mounted {
+  readonly module: PanelModule;
+  readonly panel: Panel;
+  readonly root: HTMLElement;
+}
+
+/** Names `window.heapseg` already uses for the page's own things. */
+const RESERVED = new Set(["state", "clientId", "panels"]);
+
+/** An error naming the panel when the registry lists two with one id, or an id that cannot name one. */
+export function checkRegistry(modules: readonly PanelModule[]): void {
+  const seen = new Set<string>();
+  for (const m of modules) {
+    if (!/^[a-z][a-z0-9]*$/.test(m.id)) throw new Error(`panels/index.ts: panel id "${m.id}" must be lower-case letters and digits`);
+    if (RESERVED.has(m.id)) throw new Error(`panels/index.ts: panel id "${m.id}" is reserved (window.heapseg.${m.id})`);
+    if (seen.has(m.id)) throw new Error(`panels/index.ts: two panels have the id "${m.id}"`);
+    seen.add(m.id);
+  }
+}
+
+function element<K extends keyof HTMLElementTagNameMap>(tag: K, attrs: Record<string, string> = {}): HTMLElementTagNameMap[K] {
+  const el = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) el.setAttribute(k, v);
+  return el;
+}
+
+/** The shell's containers, made once in page order: bar, grid (with the side column), footer. */
+class Shell {
+  // MIGRATION: the containers index.html still has are used, and a panel goes after the slot's last one.
+  readonly bar = document.getElementById("bar") ?? element("header", { id: "bar" });
+  readonly grid = document.getElementById("grid") ?? element("main", { id: "grid" });
+  readonly footer = document.getElementById("timeline-bar") ?? element("footer", { id: "timeline-bar" });
+  private side: { section: HTMLElement; nav: HTMLElement } | null = null;
+  private readonly tabs = new Map<string, Mounted>();
+  private readonly last = new Map<HTMLElement, HTMLElement>();
+
+  constructor() {
+    if (!this.bar.isConnected) document.body.prepend(this.bar, this.grid, this.footer);
+    const section = document.getElementById("panel-side");
+    const nav = section?.querySelector<HTMLElement>("nav.tabs");
+    if (section && nav) this.side = this.listen({ section, nav });
+  }
+
+  private place(parent: HTMLElement, el: HTMLElement, after: Element | null = null): HTMLElement {
+    const prev = this.last.get(parent) ?? after;
+    if (prev) prev.after(el); else parent.prepend(el);
+    this.last.set(parent, el);
+    return el;
+  }
+
+  private listen(side: { section: HTMLElement; nav: HTMLElement }): { section: HTMLElement; nav: HTMLElement } {
+    side.nav.addEventListener("click", (e) => {
+      const b = (e.target as HTMLElement).closest<HTMLButtonElement>("button[data-tab]");
+      if (b) this.show(b.dataset.tab!);
+    });
+    return side;
+  }
+
+  /** A new root for `id` at the end of its slot. */
+  root(id: string, place: Place): HTMLElement {
+    switch (place.slot) {
+      case "bar": return this.inline(this.bar, id);
+      case "footer": return this.inline(this.footer, id);
+      case "grid": return this.place(this.grid, element("section", { class: "panel", id: `panel-${id}` }));
+      case "tab": return this.tab(id, place.label);
+    }
+  }
+
+  /** A group of the bar's (or footer's) items: `display: contents`, so they lay out as the bar's own. */
+  private inline(parent: HTMLElement, id: string): HTMLElement {
+    return this.place(parent, element("div", { class: "inline", "data-panel": id }));
+  }
+
+  private tab(id: string, label: string): HTMLElement {
+    if (!this.side) {
+      const section = this.grid.appendChild(element("section", { class: "panel", id: "panel-side" }));
+      this.side = this.listen({ section, nav: section.appendChild(element("nav", { class: "tabs" })) });
+    }
+    const first = this.tabs.size === 0 && !this.side.nav.querySelector("button.active");
+    const button = this.place(this.side.nav, element("button", { "data-tab": id }));
+    button.textContent = label;
+    button.classList.toggle("active", first);
+    const root = this.place(this.side.section, element("div", { class: "tab", id: `tab-${id}` }), this.side.nav);
+    root.hidden = !first;
+    return root;
+  }
+
+  mounted(m: Mounted): void {
+    if (m.module.place.slot === "tab") this.tabs.set(m.module.id, m);
+  }
+
+  /** Show tab `id`, hide the others. */
+  show(id: string): void {
+    if (!this.side) return;
+    this.side.nav.querySelectorAll<HTMLButtonElement>("button").forEach((b) => b.classList.toggle("active", b.dataset.tab === id));
+    this.side.section.querySelectorAll<HTMLElement>(".tab").forEach((t) => { t.hidden = t.id !== `tab-${id}`; });
+    this.tabs.get(id)?.panel.shown?.();
+  }
+}
+
+/** Make the shell and mount every panel of `modules` in order. */
+export function mountAll(modules: readonly PanelModule[], page: Page): Mounted[] {
+  checkRegistry(modules);
+  const shell = new Shell();
+  return modules.map((module) => {
+    const root = shell.root(module.id, module.place);
+    const m = { module, root, panel: module.mount(root, page) };
+    shell.mounted(m);
+    return m;
+  });
+}
