@@ -5,7 +5,6 @@ import { decode } from "@msgpack/msgpack";
 import { api, ApiError, clientId, setClientId } from "./api";
 import { AutomatonView, esc, type Diagram } from "./automaton";
 import { Charts } from "./charts";
-import { DigraphView } from "./digraph";
 import { StrategyEditor } from "./editor";
 import { mountAll } from "./layout";
 import type { Page, Panel, Stats } from "./panel";
@@ -35,7 +34,6 @@ let lastFired = 0;
 const page: Page = { state, select: (objectId, regionId) => select(objectId, regionId), control, say };
 const mounted = mountAll(PANELS, page);
 const panels: readonly Panel[] = mounted.map((m) => m.panel);
-const digraph = new DigraphView($("digraph"), (region, object) => select(object, region));
 const automaton = new AutomatonView($("automaton"), $("decision"));
 const charts = new Charts($("charts"));
 const editor = new StrategyEditor($("editor"), $("editor-status"), $<HTMLFormElement>("params-form"),
@@ -44,7 +42,7 @@ let ws: WebSocket | null = null;
 let scrubbing = false;
 
 // Exposed for the end-to-end tests and the benchmark: the state, and every panel by its id.
-const exposed: Record<string, unknown> = { state, digraph, automaton, editor, clientId: "",
+const exposed: Record<string, unknown> = { state, automaton, editor, clientId: "",
   ...Object.fromEntries(mounted.map((m) => [m.module.id, m.panel])) };
 (window as unknown as Record<string, unknown>).heapseg = exposed;
 
@@ -58,7 +56,6 @@ function say(text: string, error = false): void {
 function select(objectId: number, regionId: number, send = true): void {
   state.selectedObject = objectId;
   state.selectedRegion = regionId || (state.frame?.regions.find((r) => r.object_id === objectId && objectId)?.id ?? 0);
-  digraph.select(state.selectedRegion);
   for (const p of panels) p.selection?.(state.selectedObject, state.selectedRegion);
   if (send && ws?.readyState === WebSocket.OPEN) {
     ws.send(JSON.stringify({ type: "selection", object_id: objectId, region_id: state.selectedRegion, source: clientId }));
@@ -80,15 +77,9 @@ function onFrame(f: Frame): void {
   }
   for (const p of panels) p.frame?.(f, previous);
   $("scene-label").textContent = `${f.scene} · seed ${f.seed} · ${f.strategy}`;
-  const ss = $("scene-state");
-  ss.textContent = f.scene_state === "none" ? "–" : f.scene_state;
-  ss.className = `big-state ${f.scene_state}`;
   $("automaton-state").textContent = `${f.automaton_state}${f.done ? ` — ${f.end_reason}` : ""}`;
   $("automaton-state").title = $("automaton-state").textContent ?? "";
   automaton.update(f);
-  // The digraph (cytoscape, ~25 ms for 30 regions in software) follows in the next animation frame, so
-  // the automaton's highlight and the step are painted first; a newer frame by then supersedes it.
-  requestAnimationFrame(() => { if (state.frame === f) digraph.update(f, state.selectedRegion); });
   const readings = f.held?.readings ?? f.sensors;
   if (Object.keys(readings).length) charts.push(readings, !$("tab-sensors").hidden);
   const tl = $<HTMLInputElement>("timeline");

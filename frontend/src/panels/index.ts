@@ -1,7 +1,9 @@
 // Every panel of the page, in page order within each slot: adding a panel is its module and one line here.
 import type { PanelModule } from "../panel";
+import { digraphPanel } from "./digraph";
 import { rangePanel } from "./range";
 
 export const PANELS: readonly PanelModule[] = [
   rangePanel,
+  digraphPanel,
 ];

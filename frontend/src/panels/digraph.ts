@@ -1,14 +1,28 @@
-// The On-Top-Of digraph (edge u -> v: region u on top of v). Vertices sit where the region is in the range
-// image, so the layout stays put as edges come and go.
+// The On-Top-Of digraph (edge u -> v: region u on top of v) and the scene state. Vertices sit where the
+// region is in the range image, so the layout stays put as edges come and go; a click selects the region.
+import "./digraph.css";
 import cytoscape from "cytoscape";
-import type { Frame } from "./generated/messages";
-import { SHAPE_COLOURS } from "./colormap";
+import { byId } from "../dom";
+import type { Frame } from "../generated/messages";
+import type { Page, Panel, PanelModule } from "../panel";
+import { SHAPE_COLOURS } from "../colormap";
 
-export class DigraphView {
+const LEGEND = Object.entries(SHAPE_COLOURS).map(([shape, colour]) => `<i style="background:${colour}"></i>${shape}`).join(" ");
+const MARKUP = `<h2>On-Top-Of digraph <span class="muted legend" title="An edge u → v: region u lies on top of v">
+    ${LEGEND}
+    · <b style="color:#1d6b2f">double border</b>: top-most · <b style="color:#c81e1e">red</b>: in a cycle</span></h2>
+  <div id="scene-state" class="big-state">–</div>
+  <div id="digraph" class="cy"></div>`;
+
+export class DigraphPanel implements Panel {
   cy: cytoscape.Core;
   private key = "";
+  private sceneState: HTMLElement;
 
-  constructor(el: HTMLElement, onPick: (region: number, object: number) => void) {
+  constructor(root: HTMLElement, private page: Page) {
+    root.innerHTML = MARKUP;
+    this.sceneState = byId(root, "scene-state");
+    const el = byId(root, "digraph");
     new ResizeObserver(() => { this.cy.resize(); if (this.cy.nodes().length) this.cy.fit(undefined, 24); }).observe(el);
     this.cy = cytoscape({
       container: el,
@@ -31,11 +45,23 @@ export class DigraphView {
     });
     this.cy.on("tap", "node", (e) => {
       const n = e.target as cytoscape.NodeSingular;
-      onPick(Number(n.data("region")), Number(n.data("object")));
+      page.select(Number(n.data("object")), Number(n.data("region")));
     });
   }
 
-  update(frame: Frame, selectedRegion: number): void {
+  frame(f: Frame): void {
+    this.sceneState.textContent = f.scene_state === "none" ? "–" : f.scene_state;
+    this.sceneState.className = `big-state ${f.scene_state}`;
+    // The graph (cytoscape, ~25 ms for 30 regions in software) follows in the next animation frame, so the
+    // automaton's highlight and the step are painted first; a newer frame by then supersedes it.
+    requestAnimationFrame(() => { if (this.page.state.frame === f) this.update(f, this.page.state.selectedRegion); });
+  }
+
+  selection(_objectId: number, regionId: number): void {
+    this.select(regionId);
+  }
+
+  private update(frame: Frame, selectedRegion: number): void {
     // Frames repeat (pause, speed, breakpoints): lay out only when the Look changed.
     const key = JSON.stringify([frame.regions.map((r) => [r.id, r.shape, r.topmost, r.object_id, r.image_centroid]), frame.edges, frame.cycles]);
     if (key === this.key) { this.select(selectedRegion); return; }
@@ -97,7 +123,9 @@ export class DigraphView {
     return out;
   }
 
-  select(region: number): void {
+  private select(region: number): void {
     this.cy.nodes().forEach((n) => { n.toggleClass("selected", Number(n.data("region")) === region); });
   }
 }
+
+export const digraphPanel: PanelModule = { id: "digraph", place: { slot: "grid" }, mount: (root, page) => new DigraphPanel(root, page) };
