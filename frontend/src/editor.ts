@@ -3,7 +3,7 @@ import { basicSetup, EditorView } from "codemirror";
 import { yaml } from "@codemirror/lang-yaml";
 import { lintGutter, setDiagnostics, type Diagnostic } from "@codemirror/lint";
 import { api, ApiError } from "./api";
-import { esc } from "./automaton";
+import { esc } from "./dom";
 
 interface ErrorItem { line: number | null; where: string; message: string }
 interface Report { ok: boolean; loaded: boolean; errors: ErrorItem[]; checks: { name: string; ok: boolean; warning: boolean; summary: string }[]; params?: Record<string, unknown>;

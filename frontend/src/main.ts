@@ -3,11 +3,11 @@
 import "./style.css";
 import { decode } from "@msgpack/msgpack";
 import { api, ApiError, clientId, setClientId } from "./api";
-import { AutomatonView, esc, type Diagram } from "./automaton";
 import { Charts } from "./charts";
 import { StrategyEditor } from "./editor";
+import { esc } from "./dom";
 import { mountAll } from "./layout";
-import type { Page, Panel, Stats } from "./panel";
+import type { Diagram, Page, Panel, Stats } from "./panel";
 import { PANELS } from "./panels";
 import { saveQuality, savedQuality, viewerUrl, type Quality } from "./view3d";
 import { PROTOCOL_VERSION, type Frame, type LogEntry, type RangeImageMsg, type ServerMessage } from "./generated/messages";
@@ -34,7 +34,6 @@ let lastFired = 0;
 const page: Page = { state, select: (objectId, regionId) => select(objectId, regionId), control, say };
 const mounted = mountAll(PANELS, page);
 const panels: readonly Panel[] = mounted.map((m) => m.panel);
-const automaton = new AutomatonView($("automaton"), $("decision"));
 const charts = new Charts($("charts"));
 const editor = new StrategyEditor($("editor"), $("editor-status"), $<HTMLFormElement>("params-form"),
   $<HTMLSelectElement>("strategy-select"));
@@ -42,7 +41,7 @@ let ws: WebSocket | null = null;
 let scrubbing = false;
 
 // Exposed for the end-to-end tests and the benchmark: the state, and every panel by its id.
-const exposed: Record<string, unknown> = { state, automaton, editor, clientId: "",
+const exposed: Record<string, unknown> = { state, editor, clientId: "",
   ...Object.fromEntries(mounted.map((m) => [m.module.id, m.panel])) };
 (window as unknown as Record<string, unknown>).heapseg = exposed;
 
@@ -77,9 +76,6 @@ function onFrame(f: Frame): void {
   }
   for (const p of panels) p.frame?.(f, previous);
   $("scene-label").textContent = `${f.scene} · seed ${f.seed} · ${f.strategy}`;
-  $("automaton-state").textContent = `${f.automaton_state}${f.done ? ` — ${f.end_reason}` : ""}`;
-  $("automaton-state").title = $("automaton-state").textContent ?? "";
-  automaton.update(f);
   const readings = f.held?.readings ?? f.sensors;
   if (Object.keys(readings).length) charts.push(readings, !$("tab-sensors").hidden);
   const tl = $<HTMLInputElement>("timeline");
@@ -180,7 +176,7 @@ function dispatch(m: ServerMessage): void {
       renderLease();
       break;
     case "frame": pending.frame = m; state.stats.frames += 1; break;
-    case "diagram": automaton.load(m.diagram as unknown as Diagram); if (state.frame) automaton.update(state.frame); break;
+    case "diagram": for (const p of panels) p.diagram?.(m.diagram as unknown as Diagram); break;
     case "log":
       state.log.push(m);
       if (m.kind === "breakpoint") say(m.text);  // the run stopped: say why where the user looks
@@ -304,7 +300,6 @@ function wire(): void {
   }).catch((e: Error) => say(e.message, true));
   $("show-contacts").onchange = overlays;
   $("show-forces").onchange = overlays;
-  $<HTMLInputElement>("show-patho").onchange = (e) => automaton.setShowPathological((e.target as HTMLInputElement).checked);
   $("btn-validate").onclick = () => void editor.validate();
   $("btn-apply").onclick = () => void editor.apply();
   $("btn-save-strategy").onclick = () => void editor.save().catch((e: Error) => say(e.message, true));

@@ -1,9 +1,11 @@
 // Every panel of the page, in page order within each slot: adding a panel is its module and one line here.
 import type { PanelModule } from "../panel";
+import { automatonPanel } from "./automaton";
 import { digraphPanel } from "./digraph";
 import { rangePanel } from "./range";
 
 export const PANELS: readonly PanelModule[] = [
   rangePanel,
   digraphPanel,
+  automatonPanel,
 ];

@@ -1,27 +1,40 @@
-// The automaton diagram (layered by dagre): the active state and the transition just fired are classes.
+// The automaton diagram (layered by dagre): the active state and the transition just fired are classes;
+// beneath it, the decision: why the transition fired and the alternatives it had.
 // Readable at a glance: transitions between the same two states share one edge, and the outcomes that end
 // in a pathological state (every action can fail) are drawn only when asked for, or when one just fired.
+import "./automaton.css";
 import cytoscape from "cytoscape";
 import dagre from "cytoscape-dagre";
-import type { AlternativeView, Frame } from "./generated/messages";
-import { KIND_COLOURS } from "./colormap";
+import { byId, esc } from "../dom";
+import type { AlternativeView, Frame } from "../generated/messages";
+import type { Diagram, Page, Panel, PanelModule } from "../panel";
+import { KIND_COLOURS } from "../colormap";
 
 cytoscape.use(dagre);
 
 const ANY = "any state";
+type DiagramEdge = Diagram["edges"][number];
 
-interface DiagramState { name: string; kind: string; note: string }
-interface DiagramEdge { transition: number; source: string; target: string; action: string; label: string }
-export interface Diagram { name: string; initial: string; goal: string; states: DiagramState[]; edges: DiagramEdge[] }
+const MARKUP = `<h2>Automaton <span id="automaton-state" class="muted"></span>
+    <label class="muted small" title="Every action can end in a pathological state; those edges are drawn when one fires, or always with this on"><input type="checkbox" id="show-patho" /> failures</label></h2>
+  <div id="automaton" class="cy"></div>
+  <div id="decision" class="decision"></div>`;
 
-export class AutomatonView {
+export class AutomatonPanel implements Panel {
   cy: cytoscape.Core;
   active = "";
   fired = -1;
   anyTransitions = new Set<number>();
   private showPathological = false;
+  private decision: HTMLElement;
+  private stateLabel: HTMLElement;
 
-  constructor(el: HTMLElement, private decision: HTMLElement) {
+  constructor(root: HTMLElement, private page: Page) {
+    root.innerHTML = MARKUP;
+    this.decision = byId(root, "decision");
+    this.stateLabel = byId(root, "automaton-state");
+    byId<HTMLInputElement>(root, "show-patho").onchange = (e) => this.setShowPathological((e.target as HTMLInputElement).checked);
+    const el = byId(root, "automaton");
     new ResizeObserver(() => { this.cy.resize(); this.cy.fit(undefined, 10); }).observe(el);
     this.cy = cytoscape({
       container: el,
@@ -47,7 +60,18 @@ export class AutomatonView {
     });
   }
 
-  load(d: Diagram): void {
+  diagram(d: Diagram): void {
+    this.load(d);
+    if (this.page.state.frame) this.update(this.page.state.frame);
+  }
+
+  frame(f: Frame): void {
+    this.stateLabel.textContent = `${f.automaton_state}${f.done ? ` — ${f.end_reason}` : ""}`;
+    this.stateLabel.title = this.stateLabel.textContent;
+    this.update(f);
+  }
+
+  private load(d: Diagram): void {
     const cy = this.cy;
     cy.elements().remove();
     const used = new Set<string>([d.initial, d.goal]);
@@ -102,12 +126,12 @@ export class AutomatonView {
   }
 
   /** Draw the outcomes that end in a pathological state (hidden by default: they are most of the edges). */
-  setShowPathological(show: boolean): void {
+  private setShowPathological(show: boolean): void {
     this.showPathological = show;
     this.cy.edges(".patho").toggleClass("shown", show);
   }
 
-  highlight(state: string, fired: number, before: string): void {
+  private highlight(state: string, fired: number, before: string): void {
     this.active = state;
     this.fired = fired;
     this.cy.batch(() => {
@@ -121,7 +145,7 @@ export class AutomatonView {
     });
   }
 
-  update(f: Frame): void {
+  private update(f: Frame): void {
     this.highlight(f.automaton_state, f.fired_transition, f.state_before);
     const guards = Object.entries(f.guard_values).map(([k, v]) => `${k} = ${v}`).join(", ");
     const alt = (a: AlternativeView): string => {
@@ -141,6 +165,4 @@ export class AutomatonView {
   }
 }
 
-export function esc(s: string): string {
-  return s.replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]!);
-}
+export const automatonPanel: PanelModule = { id: "automaton", place: { slot: "grid" }, mount: (root, page) => new AutomatonPanel(root, page) };
