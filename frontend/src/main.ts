@@ -9,7 +9,6 @@ import { esc } from "./dom";
 import { mountAll } from "./layout";
 import type { Diagram, Page, Panel, Stats } from "./panel";
 import { PANELS } from "./panels";
-import { saveQuality, savedQuality, viewerUrl, type Quality } from "./view3d";
 import { PROTOCOL_VERSION, type Frame, type LogEntry, type RangeImageMsg, type ServerMessage } from "./generated/messages";
 
 const $ = <T extends HTMLElement = HTMLElement>(id: string): T => {
@@ -295,11 +294,6 @@ function wire(): void {
       if (b.dataset.tab === "sensors") charts.redraw();
     };
   });
-  const overlays = (): void => void api("POST", "/api/session/overlays", {
-    contacts: $<HTMLInputElement>("show-contacts").checked, forces: $<HTMLInputElement>("show-forces").checked,
-  }).catch((e: Error) => say(e.message, true));
-  $("show-contacts").onchange = overlays;
-  $("show-forces").onchange = overlays;
   $("btn-validate").onclick = () => void editor.validate();
   $("btn-apply").onclick = () => void editor.apply();
   $("btn-save-strategy").onclick = () => void editor.save().catch((e: Error) => say(e.message, true));
@@ -352,15 +346,7 @@ async function start(): Promise<void> {
   wire();
   connect();
   setInterval(ping, 5000);
-  const quality = $<HTMLSelectElement>("view3d-quality");
-  const load3d = (): void => {
-    const { url, mode } = viewerUrl("/viser/", quality.value as Quality);
-    $("view3d-mode").textContent = quality.value === "auto" ? ` ${mode}` : "";
-    $<HTMLIFrameElement>("viser").src = url;
-  };
-  quality.value = savedQuality();
-  quality.onchange = () => { saveQuality(quality.value as Quality); load3d(); };
-  load3d();
+  for (const p of panels) p.start?.();
   await listScenes();
 }
 

@@ -3,8 +3,10 @@ import type { PanelModule } from "../panel";
 import { automatonPanel } from "./automaton";
 import { digraphPanel } from "./digraph";
 import { rangePanel } from "./range";
+import { view3dPanel } from "./view3d";
 
 export const PANELS: readonly PanelModule[] = [
+  view3dPanel,
   rangePanel,
   digraphPanel,
   automatonPanel,
