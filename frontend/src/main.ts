@@ -5,7 +5,6 @@ import { decode } from "@msgpack/msgpack";
 import { api, ApiError, clientId, setClientId } from "./api";
 import { Charts } from "./charts";
 import { StrategyEditor } from "./editor";
-import { esc } from "./dom";
 import { mountAll } from "./layout";
 import type { Diagram, Page, Panel, Stats } from "./panel";
 import { PANELS } from "./panels";
@@ -93,7 +92,6 @@ function onFrame(f: Frame): void {
   document.body.dataset.automatonState = f.automaton_state;
   document.body.dataset.step = String(f.step);
   $("speed-label").textContent = `${f.speed >= 10 ? Math.round(f.speed) : Number(f.speed.toPrecision(2))}×`;
-  markCurrentLog();
   if (first) {
     const stem = f.strategy_path.split("/").pop()!.replace(/\.yaml$/, "");
     void editor.list(stem).then(() => editor.open(stem)).catch(() => undefined);
@@ -122,7 +120,10 @@ function render(): void {
     for (const p of panels) painted = (p.rangeImage?.(msg) ?? false) || painted;
     if (painted) state.stats.images += 1;
   }
-  if (pending.log) { pending.log = false; renderLog(); }
+  if (pending.log) {
+    pending.log = false;
+    for (const p of panels) p.log?.(state.log);
+  }
   const fired = f && f.fired_at > 0 && f.fired_at !== lastFired ? f.fired_at : 0;
   if (fired) lastFired = fired;
   // Right after this frame is painted (a task queued from the animation frame runs after its paint).
@@ -146,23 +147,6 @@ function onPong(t: number, serverTime: number): void {
     state.stats.rtt = rtt;
     state.stats.offset = serverTime - (t + now) / 2;
   }
-}
-
-function renderLog(): void {
-  const ol = $("log");
-  const box = ol.parentElement!;  // the tab scrolls, not the list: follow the newest entry unless scrolled up
-  const atEnd = box.scrollHeight - box.scrollTop - box.clientHeight < 40;
-  ol.innerHTML = state.log.map((e) => `<li class="${e.kind}" data-step="${e.step}"><a href="#step-${e.step}" data-step="${e.step}">` +
-    `<span class="muted">step ${e.step}</span> ${esc(e.text)}</a></li>`).join("");
-  if (atEnd) box.scrollTop = box.scrollHeight;
-  markCurrentLog();
-}
-
-function markCurrentLog(): void {
-  const step = state.frame?.step ?? -1;
-  document.querySelectorAll("#log li").forEach((li) => {
-    li.classList.toggle("current", Number((li as HTMLElement).dataset.step) === step);
-  });
 }
 
 function dispatch(m: ServerMessage): void {
@@ -280,12 +264,6 @@ function wire(): void {
   };
   tl.oninput = () => { scrubbing = true; wanted = Number(tl.value); void seek(); };
   tl.onchange = () => { scrubbing = false; wanted = Number(tl.value); void seek(); };
-  $("log").addEventListener("click", (e) => {
-    const a = (e.target as HTMLElement).closest("a");
-    if (!a) return;
-    e.preventDefault();
-    void control("seek", { step: Number(a.dataset.step) });
-  });
   document.querySelectorAll<HTMLButtonElement>(".tabs button").forEach((b) => {
     b.onclick = () => {
       document.querySelectorAll(".tabs button").forEach((x) => x.classList.toggle("active", x === b));

@@ -2,6 +2,7 @@
 import type { PanelModule } from "../panel";
 import { automatonPanel } from "./automaton";
 import { digraphPanel } from "./digraph";
+import { logPanel } from "./log";
 import { rangePanel } from "./range";
 import { view3dPanel } from "./view3d";
 
@@ -10,4 +11,5 @@ export const PANELS: readonly PanelModule[] = [
   rangePanel,
   digraphPanel,
   automatonPanel,
+  logPanel,
 ];
