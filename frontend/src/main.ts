@@ -4,7 +4,6 @@ import "./style.css";
 import { decode } from "@msgpack/msgpack";
 import { api, ApiError, clientId, setClientId } from "./api";
 import { Charts } from "./charts";
-import { StrategyEditor } from "./editor";
 import { mountAll } from "./layout";
 import type { Diagram, Page, Panel, Stats } from "./panel";
 import { PANELS } from "./panels";
@@ -33,13 +32,11 @@ const page: Page = { state, select: (objectId, regionId) => select(objectId, reg
 const mounted = mountAll(PANELS, page);
 const panels: readonly Panel[] = mounted.map((m) => m.panel);
 const charts = new Charts($("charts"));
-const editor = new StrategyEditor($("editor"), $("editor-status"), $<HTMLFormElement>("params-form"),
-  $<HTMLSelectElement>("strategy-select"));
 let ws: WebSocket | null = null;
 let scrubbing = false;
 
 // Exposed for the end-to-end tests and the benchmark: the state, and every panel by its id.
-const exposed: Record<string, unknown> = { state, editor, clientId: "",
+const exposed: Record<string, unknown> = { state, clientId: "",
   ...Object.fromEntries(mounted.map((m) => [m.module.id, m.panel])) };
 (window as unknown as Record<string, unknown>).heapseg = exposed;
 
@@ -93,8 +90,6 @@ function onFrame(f: Frame): void {
   document.body.dataset.step = String(f.step);
   $("speed-label").textContent = `${f.speed >= 10 ? Math.round(f.speed) : Number(f.speed.toPrecision(2))}×`;
   if (first) {
-    const stem = f.strategy_path.split("/").pop()!.replace(/\.yaml$/, "");
-    void editor.list(stem).then(() => editor.open(stem)).catch(() => undefined);
     $<HTMLInputElement>("seed").value = String(f.seed);
   }
   const sel = $<HTMLSelectElement>("scene-select");
@@ -268,14 +263,9 @@ function wire(): void {
     b.onclick = () => {
       document.querySelectorAll(".tabs button").forEach((x) => x.classList.toggle("active", x === b));
       document.querySelectorAll<HTMLElement>(".tab").forEach((t) => { t.hidden = t.id !== `tab-${b.dataset.tab}`; });
-      if (b.dataset.tab === "editor") editor.view.requestMeasure();
       if (b.dataset.tab === "sensors") charts.redraw();
     };
   });
-  $("btn-validate").onclick = () => void editor.validate();
-  $("btn-apply").onclick = () => void editor.apply();
-  $("btn-save-strategy").onclick = () => void editor.save().catch((e: Error) => say(e.message, true));
-  $("btn-revert").onclick = () => void editor.open(editor.name);
   $("btn-breakpoints").onclick = () => {
     const list = (id: string): string[] => $<HTMLInputElement>(id).value.split(",").map((s) => s.trim()).filter(Boolean);
     const transitions = list("bp-transitions").map((t) => t.replace(/^t/i, ""));

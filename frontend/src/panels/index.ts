@@ -2,6 +2,7 @@
 import type { PanelModule } from "../panel";
 import { automatonPanel } from "./automaton";
 import { digraphPanel } from "./digraph";
+import { editorPanel } from "./editor";
 import { logPanel } from "./log";
 import { rangePanel } from "./range";
 import { view3dPanel } from "./view3d";
@@ -12,4 +13,5 @@ export const PANELS: readonly PanelModule[] = [
   digraphPanel,
   automatonPanel,
   logPanel,
+  editorPanel,
 ];

@@ -1,23 +1,60 @@
 // The strategy editor: CodeMirror (YAML), a form for the parameters, Validate / Apply / Save / Revert.
+// It opens the session's strategy with the first frame.
+import "./editor.css";
 import { basicSetup, EditorView } from "codemirror";
 import { yaml } from "@codemirror/lang-yaml";
 import { lintGutter, setDiagnostics, type Diagnostic } from "@codemirror/lint";
-import { api, ApiError } from "./api";
-import { esc } from "./dom";
+import { api, ApiError } from "../api";
+import { byId, esc } from "../dom";
+import type { Frame } from "../generated/messages";
+import type { Page, Panel, PanelModule } from "../panel";
 
 interface ErrorItem { line: number | null; where: string; message: string }
 interface Report { ok: boolean; loaded: boolean; errors: ErrorItem[]; checks: { name: string; ok: boolean; warning: boolean; summary: string }[]; params?: Record<string, unknown>;
   /** What each known parameter means, unit first ("N, wrist force above which ..."). */
   param_help?: Record<string, string> }
 
-export class StrategyEditor {
+const MARKUP = `<div class="row">
+    <select id="strategy-select"></select>
+    <button id="btn-validate">Validate</button>
+    <button id="btn-apply">Apply</button>
+    <button id="btn-save-strategy">Save as…</button>
+    <button id="btn-revert">Revert</button>
+  </div>
+  <div id="editor-status" class="status"></div>
+  <div id="editor" class="editor"></div>
+  <details><summary>Rule parameters</summary><form id="params-form" class="params"></form></details>`;
+
+export class StrategyEditor implements Panel {
   view: EditorView;
   name = "strategy-1";
+  private status: HTMLElement;
+  private form: HTMLFormElement;
+  private select: HTMLSelectElement;
 
-  constructor(host: HTMLElement, private status: HTMLElement, private form: HTMLFormElement,
-              private select: HTMLSelectElement) {
-    this.view = new EditorView({ parent: host, extensions: [basicSetup, yaml(), lintGutter()] });
-    select.addEventListener("change", () => void this.open(select.value));
+  constructor(root: HTMLElement, page: Page) {
+    root.innerHTML = MARKUP;
+    this.status = byId(root, "editor-status");
+    this.form = byId<HTMLFormElement>(root, "params-form");
+    this.select = byId<HTMLSelectElement>(root, "strategy-select");
+    this.view = new EditorView({ parent: byId(root, "editor"), extensions: [basicSetup, yaml(), lintGutter()] });
+    this.select.addEventListener("change", () => void this.open(this.select.value));
+    byId(root, "btn-validate").onclick = () => void this.validate();
+    byId(root, "btn-apply").onclick = () => void this.apply();
+    byId(root, "btn-save-strategy").onclick = () => void this.save().catch((e: Error) => page.say(e.message, true));
+    byId(root, "btn-revert").onclick = () => void this.open(this.name);
+  }
+
+  /** The first frame names the session's strategy: open it. */
+  frame(f: Frame, previous: Frame | null): void {
+    if (previous) return;
+    const stem = f.strategy_path.split("/").pop()!.replace(/\.yaml$/, "");
+    void this.list(stem).then(() => this.open(stem)).catch(() => undefined);
+  }
+
+  /** CodeMirror measures nothing while its tab is hidden. */
+  shown(): void {
+    this.view.requestMeasure();
   }
 
   get text(): string { return this.view.state.doc.toString(); }
@@ -129,3 +166,5 @@ export class StrategyEditor {
     }
   }
 }
+
+export const editorPanel: PanelModule = { id: "editor", place: { slot: "tab", label: "Strategy" }, mount: (root, page) => new StrategyEditor(root, page) };
