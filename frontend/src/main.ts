@@ -3,7 +3,6 @@
 import "./style.css";
 import { decode } from "@msgpack/msgpack";
 import { api, ApiError, clientId, setClientId } from "./api";
-import { Charts } from "./charts";
 import { mountAll } from "./layout";
 import type { Diagram, Page, Panel, Stats } from "./panel";
 import { PANELS } from "./panels";
@@ -31,7 +30,6 @@ let lastFired = 0;
 const page: Page = { state, select: (objectId, regionId) => select(objectId, regionId), control, say };
 const mounted = mountAll(PANELS, page);
 const panels: readonly Panel[] = mounted.map((m) => m.panel);
-const charts = new Charts($("charts"));
 let ws: WebSocket | null = null;
 let scrubbing = false;
 
@@ -71,8 +69,6 @@ function onFrame(f: Frame): void {
   }
   for (const p of panels) p.frame?.(f, previous);
   $("scene-label").textContent = `${f.scene} · seed ${f.seed} · ${f.strategy}`;
-  const readings = f.held?.readings ?? f.sensors;
-  if (Object.keys(readings).length) charts.push(readings, !$("tab-sensors").hidden);
   const tl = $<HTMLInputElement>("timeline");
   tl.max = String(f.history - 1);
   if (!scrubbing) tl.value = String(f.step);
@@ -259,13 +255,6 @@ function wire(): void {
   };
   tl.oninput = () => { scrubbing = true; wanted = Number(tl.value); void seek(); };
   tl.onchange = () => { scrubbing = false; wanted = Number(tl.value); void seek(); };
-  document.querySelectorAll<HTMLButtonElement>(".tabs button").forEach((b) => {
-    b.onclick = () => {
-      document.querySelectorAll(".tabs button").forEach((x) => x.classList.toggle("active", x === b));
-      document.querySelectorAll<HTMLElement>(".tab").forEach((t) => { t.hidden = t.id !== `tab-${b.dataset.tab}`; });
-      if (b.dataset.tab === "sensors") charts.redraw();
-    };
-  });
   $("btn-breakpoints").onclick = () => {
     const list = (id: string): string[] => $<HTMLInputElement>(id).value.split(",").map((s) => s.trim()).filter(Boolean);
     const transitions = list("bp-transitions").map((t) => t.replace(/^t/i, ""));

@@ -5,6 +5,7 @@ import { digraphPanel } from "./digraph";
 import { editorPanel } from "./editor";
 import { logPanel } from "./log";
 import { rangePanel } from "./range";
+import { sensorsPanel } from "./sensors";
 import { view3dPanel } from "./view3d";
 
 export const PANELS: readonly PanelModule[] = [
@@ -14,4 +15,5 @@ export const PANELS: readonly PanelModule[] = [
   automatonPanel,
   logPanel,
   editorPanel,
+  sensorsPanel,
 ];

@@ -1,28 +1,38 @@
 // Sensor readings as small live charts (one canvas per sensor, the last 120 readings: one per step, or per
 // primitive while an action is held), each with its unit and the range it spans.
+import "./sensors.css";
+import type { Frame } from "../generated/messages";
+import type { Panel, PanelModule } from "../panel";
+
 const UNITS: Record<string, string> = {
   wrist_force: "N", wrist_torque: "N m", jaw_force_left: "N", jaw_force_right: "N", opening: "m",
   vacuum: "kPa", weight: "N",
 };
 
-export class Charts {
+class SensorsPanel implements Panel {
   private series = new Map<string, number[]>();
   private canvases = new Map<string, HTMLCanvasElement>();
+  private host: HTMLElement;
 
-  constructor(private host: HTMLElement) {}
+  constructor(private root: HTMLElement) {
+    this.host = root.appendChild(document.createElement("div"));
+    this.host.id = "charts";
+  }
 
-  /** Record `values`; draw only when the charts are visible (`redraw` then draws every series). */
-  push(values: Record<string, number>, visible = true): void {
+  /** Record the frame's readings (the held primitive's, while an action is held); draw only when visible. */
+  frame(f: Frame): void {
+    const values = f.held?.readings ?? f.sensors;
     for (const [k, v] of Object.entries(values)) {
       const s = this.series.get(k) ?? [];
       s.push(v);
       if (s.length > 120) s.shift();
       this.series.set(k, s);
-      if (visible) this.draw(k, s);
+      if (!this.root.hidden) this.draw(k, s);
     }
   }
 
-  redraw(): void {
+  /** Draw every series: what came while the tab was hidden was only recorded. */
+  shown(): void {
     for (const [k, s] of this.series) this.draw(k, s);
   }
 
@@ -57,3 +67,5 @@ export class Charts {
     g.stroke();
   }
 }
+
+export const sensorsPanel: PanelModule = { id: "sensors", place: { slot: "tab", label: "Sensors" }, mount: (root) => new SensorsPanel(root) };
