@@ -255,21 +255,6 @@ function wire(): void {
   };
   tl.oninput = () => { scrubbing = true; wanted = Number(tl.value); void seek(); };
   tl.onchange = () => { scrubbing = false; wanted = Number(tl.value); void seek(); };
-  $("btn-breakpoints").onclick = () => {
-    const list = (id: string): string[] => $<HTMLInputElement>(id).value.split(",").map((s) => s.trim()).filter(Boolean);
-    const transitions = list("bp-transitions").map((t) => t.replace(/^t/i, ""));
-    const bad = transitions.filter((t) => !/^\d+$/.test(t));
-    if (bad.length) { say(`breakpoints: ${bad.join(", ")} is not a transition number (t5 or 5)`, true); return; }
-    void control("breakpoints", { states: list("bp-states"), transitions: transitions.map(Number),
-      scene_change: $<HTMLInputElement>("bp-scene").checked }).then((ok) => { if (ok) say("breakpoints set"); });
-  };
-  document.querySelectorAll<HTMLButtonElement>("[data-manual]").forEach((b) => {
-    b.onclick = async () => {
-      const kind = b.dataset.manual!;
-      if (kind !== "shake" && !state.selectedRegion) { $("manual-status").textContent = "select a region first"; return; }
-      await control("manual", { kind, region: state.selectedRegion });
-    };
-  });
 }
 
 async function listScenes(): Promise<void> {

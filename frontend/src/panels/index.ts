@@ -6,6 +6,7 @@ import { editorPanel } from "./editor";
 import { logPanel } from "./log";
 import { rangePanel } from "./range";
 import { sensorsPanel } from "./sensors";
+import { toolsPanel } from "./tools";
 import { view3dPanel } from "./view3d";
 
 export const PANELS: readonly PanelModule[] = [
@@ -16,4 +17,5 @@ export const PANELS: readonly PanelModule[] = [
   logPanel,
   editorPanel,
   sensorsPanel,
+  toolsPanel,
 ];
