@@ -1,6 +1,7 @@
 // Starts `heapseg serve` and headless Chromium (Debian's, through playwright-core) for the e2e tests.
 import { spawn } from "node:child_process";
 import { mkdirSync } from "node:fs";
+import { createServer } from "node:net";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
@@ -10,7 +11,23 @@ export const ARTIFACTS = join(ROOT, "artifacts");
 export const CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
   "--disable-component-update", "--disable-sync", "--no-first-run"];
 
-export async function startServer(port, scene = "scenes/overlapped.yaml", extra = []) {
+/** A TCP port nobody listens on now (the OS picks it). */
+function freePort() {
+  return new Promise((resolve, reject) => {
+    const probe = createServer().once("error", reject).listen(0, "127.0.0.1", () => {
+      const { port } = probe.address();
+      probe.close(() => resolve(port));
+    });
+  });
+}
+
+/** `heapseg serve` on `port` (0: a free one). Several trees' suites run on one machine: a port that already
+ * answers is refused, else the tests would drive another tree's server and page. */
+export async function startServer(port = 0, scene = "scenes/overlapped.yaml", extra = []) {
+  port ||= await freePort();
+  if (await fetch(`http://127.0.0.1:${port}/api/config`).then(() => true, () => false)) {
+    throw new Error(`port ${port} already answers (another heapseg serve?): choose another with E2E_PORT / E2E_TOKEN_PORT`);
+  }
   const proc = spawn(join(ROOT, ".venv", "bin", "heapseg"),
     ["serve", "--port", String(port), "--scene", scene, "--strategy", "strategies/strategy-1.yaml", ...extra],
     { cwd: ROOT, stdio: ["ignore", "pipe", "pipe"] });
@@ -19,11 +36,11 @@ export async function startServer(port, scene = "scenes/overlapped.yaml", extra 
   proc.stderr.on("data", (d) => { log += d; });
   const base = `http://127.0.0.1:${port}`;
   for (let i = 0; i < 200; i++) {
+    if (proc.exitCode !== null) break;
     try {
       const r = await fetch(`${base}/api/config`);
       if (r.ok) return { proc, base, log: () => log };
     } catch { /* not up yet */ }
-    if (proc.exitCode !== null) break;
     await new Promise((r) => setTimeout(r, 100));
   }
   proc.kill();

@@ -3,7 +3,7 @@ import assert from "node:assert/strict";
 import { after, before, test } from "node:test";
 import { launch, shot, startServer, waitFor } from "./harness.mjs";
 
-const PORT = Number(process.env.E2E_TOKEN_PORT ?? 8792);
+const PORT = Number(process.env.E2E_TOKEN_PORT ?? 0);  // 0: a free port
 const TOKEN = "e2e-token-7Qx";
 let server, browser, page;
 

@@ -3,7 +3,7 @@ import assert from "node:assert/strict";
 import { after, before, test } from "node:test";
 import { launch, shot, startServer, waitFor } from "./harness.mjs";
 
-const PORT = Number(process.env.E2E_PORT ?? 8791);
+const PORT = Number(process.env.E2E_PORT ?? 0);  // 0: a free port
 let server, browser, page;
 
 const body = (key) => page.evaluate((k) => document.body.dataset[k], key);
