@@ -68,7 +68,6 @@ function onFrame(f: Frame): void {
     for (const p of panels) p.selection?.(state.selectedObject, state.selectedRegion);
   }
   for (const p of panels) p.frame?.(f, previous);
-  $("scene-label").textContent = `${f.scene} · seed ${f.seed} · ${f.strategy}`;
   const tl = $<HTMLInputElement>("timeline");
   tl.max = String(f.history - 1);
   if (!scrubbing) tl.value = String(f.step);

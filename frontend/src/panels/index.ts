@@ -6,10 +6,12 @@ import { editorPanel } from "./editor";
 import { logPanel } from "./log";
 import { rangePanel } from "./range";
 import { sensorsPanel } from "./sensors";
+import { titlePanel } from "./title";
 import { toolsPanel } from "./tools";
 import { view3dPanel } from "./view3d";
 
 export const PANELS: readonly PanelModule[] = [
+  titlePanel,
   view3dPanel,
   rangePanel,
   digraphPanel,
