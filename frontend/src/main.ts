@@ -77,13 +77,9 @@ function onFrame(f: Frame): void {
   $("held").textContent = f.held ? `Held inside ${f.held.action}: state ${f.held.state}, primitive ${f.held.primitive} → ${f.held.result}` +
     " — Step primitive: the next one · Step: finish the action · Run: go on · anything else abandons it" : "";
   document.body.dataset.held = f.held ? `${f.held.state}:${f.held.primitive}@${f.held.sim_time.toFixed(3)}` : "";
-  $<HTMLButtonElement>("btn-run").disabled = f.running || (f.done && !past);
-  $<HTMLButtonElement>("btn-step").disabled = $<HTMLButtonElement>("btn-step-primitive").disabled = f.done && !past;
-  $<HTMLButtonElement>("btn-pause").disabled = !f.running;
   document.body.dataset.running = String(f.running);
   document.body.dataset.automatonState = f.automaton_state;
   document.body.dataset.step = String(f.step);
-  $("speed-label").textContent = `${f.speed >= 10 ? Math.round(f.speed) : Number(f.speed.toPrecision(2))}×`;
   if (first) {
     $<HTMLInputElement>("seed").value = String(f.seed);
   }
@@ -218,13 +214,7 @@ async function control(path: string, body: unknown = {}): Promise<boolean> {
 }
 
 function wire(): void {
-  $("btn-run").onclick = () => void control("run");
-  $("btn-pause").onclick = () => void control("pause");
-  $("btn-step").onclick = () => void control("step");
-  $("btn-step-primitive").onclick = () => void control("step_primitive");
   $("btn-take").onclick = () => void api("POST", "/api/session/lease", { client_id: clientId, force: true });
-  const speed = $<HTMLInputElement>("speed");
-  speed.onchange = () => void control("speed", { speed: Math.max(0.05, Math.round(10 ** Number(speed.value) * 100) / 100) });
   const resetTo = (): Promise<boolean> => control("reset", { seed: Number($<HTMLInputElement>("seed").value) || 0,
     scene: $<HTMLSelectElement>("scene-select").value || null });
   $("btn-reset").onclick = () => void resetTo();

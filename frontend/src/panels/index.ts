@@ -5,6 +5,7 @@ import { digraphPanel } from "./digraph";
 import { editorPanel } from "./editor";
 import { logPanel } from "./log";
 import { rangePanel } from "./range";
+import { runPanel } from "./run";
 import { sensorsPanel } from "./sensors";
 import { titlePanel } from "./title";
 import { toolsPanel } from "./tools";
@@ -12,6 +13,7 @@ import { view3dPanel } from "./view3d";
 
 export const PANELS: readonly PanelModule[] = [
   titlePanel,
+  runPanel,
   view3dPanel,
   rangePanel,
   digraphPanel,
