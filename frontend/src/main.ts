@@ -80,11 +80,6 @@ function onFrame(f: Frame): void {
   document.body.dataset.running = String(f.running);
   document.body.dataset.automatonState = f.automaton_state;
   document.body.dataset.step = String(f.step);
-  if (first) {
-    $<HTMLInputElement>("seed").value = String(f.seed);
-  }
-  const sel = $<HTMLSelectElement>("scene-select");
-  if (document.activeElement !== sel && [...sel.options].some((o) => o.value === f.scene)) sel.value = f.scene;
 }
 
 function schedule(): void {
@@ -215,22 +210,6 @@ async function control(path: string, body: unknown = {}): Promise<boolean> {
 
 function wire(): void {
   $("btn-take").onclick = () => void api("POST", "/api/session/lease", { client_id: clientId, force: true });
-  const resetTo = (): Promise<boolean> => control("reset", { seed: Number($<HTMLInputElement>("seed").value) || 0,
-    scene: $<HTMLSelectElement>("scene-select").value || null });
-  $("btn-reset").onclick = () => void resetTo();
-  $<HTMLSelectElement>("scene-select").onchange = () => void resetTo();  // choosing a scene loads it
-  $("btn-save-scene").onclick = async () => {
-    const name = window.prompt("Save the heap as scenes/NAME.yaml — name:", `${state.frame?.scene ?? "heap"}-step${state.frame?.step ?? 0}`);
-    if (!name) return;
-    try {
-      await api("POST", "/api/scenes/save", { name });
-    } catch (e) {
-      if (!(e instanceof ApiError && e.status === 409 && window.confirm(`${e.message}. Overwrite?`))) { say((e as Error).message, true); return; }
-      await api("POST", "/api/scenes/save", { name, overwrite: true });
-    }
-    say(`saved scenes/${name}.yaml`);
-    await listScenes();
-  };
   // The timeline seeks while dragging: at most one seek in flight, the newest position wins.
   const tl = $<HTMLInputElement>("timeline");
   let seeking = false, wanted = -1;
@@ -244,13 +223,6 @@ function wire(): void {
   };
   tl.oninput = () => { scrubbing = true; wanted = Number(tl.value); void seek(); };
   tl.onchange = () => { scrubbing = false; wanted = Number(tl.value); void seek(); };
-}
-
-async function listScenes(): Promise<void> {
-  const items = await api<{ name: string; shipped: boolean }[]>("GET", "/api/scenes");
-  const sel = $<HTMLSelectElement>("scene-select");
-  sel.innerHTML = items.map((i) => `<option value="${i.name}">${i.name}${i.shipped ? "" : " (saved)"}</option>`).join("");
-  if (state.frame) sel.value = state.frame.scene;
 }
 
 async function authorize(): Promise<void> {
@@ -278,7 +250,6 @@ async function start(): Promise<void> {
   connect();
   setInterval(ping, 5000);
   for (const p of panels) p.start?.();
-  await listScenes();
 }
 
 void start();

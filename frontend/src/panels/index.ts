@@ -6,6 +6,7 @@ import { editorPanel } from "./editor";
 import { logPanel } from "./log";
 import { rangePanel } from "./range";
 import { runPanel } from "./run";
+import { scenePanel } from "./scene";
 import { sensorsPanel } from "./sensors";
 import { titlePanel } from "./title";
 import { toolsPanel } from "./tools";
@@ -14,6 +15,7 @@ import { view3dPanel } from "./view3d";
 export const PANELS: readonly PanelModule[] = [
   titlePanel,
   runPanel,
+  scenePanel,
   view3dPanel,
   rangePanel,
   digraphPanel,
