@@ -165,12 +165,7 @@ function leaseChanged(controller: string | null): void {
 
 function renderLease(): void {
   const mine = state.controller === clientId;
-  const el = $("lease");
-  el.textContent = state.controller === null ? "free: your first control takes it"
-    : mine ? "you control" : `watching (${state.controller} controls)`;
-  el.title = "One tab controls the session at a time; the others watch.";
-  el.className = `lease ${state.controller === null ? "free" : mine ? "mine" : "other"}`;
-  $("btn-take").hidden = mine || state.controller === null;
+  for (const p of panels) p.lease?.(state.controller, mine);
   document.body.dataset.lease = state.controller === null ? "free" : mine ? "mine" : "other";
 }
 
@@ -179,11 +174,14 @@ function connect(): void {
   ws = new WebSocket(`${proto}://${location.host}/ws`);
   ws.binaryType = "arraybuffer";
   ws.onopen = () => {
-    $("conn").textContent = "connected"; $("conn").className = "pill ok";
+    for (const p of panels) p.connection?.(true);
     state.stats.rtt = Infinity;
     for (let i = 0; i < 5; i++) setTimeout(ping, 100 * i);
   };
-  ws.onclose = () => { $("conn").textContent = "disconnected"; $("conn").className = "pill"; setTimeout(connect, 1000); };
+  ws.onclose = () => {
+    for (const p of panels) p.connection?.(false);
+    setTimeout(connect, 1000);
+  };
   ws.onmessage = (ev) => {
     state.stats.received += 1;
     if (typeof ev.data === "string") dispatch(JSON.parse(ev.data) as ServerMessage);
@@ -209,7 +207,6 @@ async function control(path: string, body: unknown = {}): Promise<boolean> {
 }
 
 function wire(): void {
-  $("btn-take").onclick = () => void api("POST", "/api/session/lease", { client_id: clientId, force: true });
   // The timeline seeks while dragging: at most one seek in flight, the newest position wins.
   const tl = $<HTMLInputElement>("timeline");
   let seeking = false, wanted = -1;

@@ -3,6 +3,7 @@ import type { PanelModule } from "../panel";
 import { automatonPanel } from "./automaton";
 import { digraphPanel } from "./digraph";
 import { editorPanel } from "./editor";
+import { leasePanel } from "./lease";
 import { logPanel } from "./log";
 import { rangePanel } from "./range";
 import { runPanel } from "./run";
@@ -16,6 +17,7 @@ export const PANELS: readonly PanelModule[] = [
   titlePanel,
   runPanel,
   scenePanel,
+  leasePanel,
   view3dPanel,
   rangePanel,
   digraphPanel,

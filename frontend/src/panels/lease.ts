@@ -1,0 +1,39 @@
+// Who controls the session (one tab at a time; the others watch), taking control, and the connection.
+import "./lease.css";
+import { api, clientId } from "../api";
+import { byId } from "../dom";
+import type { Panel, PanelModule } from "../panel";
+
+const MARKUP = `<span class="sep"></span>
+    <span id="lease" class="muted"></span>
+    <button id="btn-take" hidden>Take control</button>
+    <span id="conn" class="pill">connecting…</span>`;
+
+class LeasePanel implements Panel {
+  private label: HTMLElement;
+  private take: HTMLButtonElement;
+  private conn: HTMLElement;
+
+  constructor(root: HTMLElement) {
+    root.innerHTML = MARKUP;
+    this.label = byId(root, "lease");
+    this.take = byId<HTMLButtonElement>(root, "btn-take");
+    this.conn = byId(root, "conn");
+    this.take.onclick = () => void api("POST", "/api/session/lease", { client_id: clientId, force: true });
+  }
+
+  lease(controller: string | null, mine: boolean): void {
+    this.label.textContent = controller === null ? "free: your first control takes it"
+      : mine ? "you control" : `watching (${controller} controls)`;
+    this.label.title = "One tab controls the session at a time; the others watch.";
+    this.label.className = `lease ${controller === null ? "free" : mine ? "mine" : "other"}`;
+    this.take.hidden = mine || controller === null;
+  }
+
+  connection(open: boolean): void {
+    this.conn.textContent = open ? "connected" : "disconnected";
+    this.conn.className = open ? "pill ok" : "pill";
+  }
+}
+
+export const leasePanel: PanelModule = { id: "lease", place: { slot: "bar" }, mount: (root) => new LeasePanel(root) };
