@@ -31,7 +31,6 @@ const page: Page = { state, select: (objectId, regionId) => select(objectId, reg
 const mounted = mountAll(PANELS, page);
 const panels: readonly Panel[] = mounted.map((m) => m.panel);
 let ws: WebSocket | null = null;
-let scrubbing = false;
 
 // Exposed for the end-to-end tests and the benchmark: the state, and every panel by its id.
 const exposed: Record<string, unknown> = { state, clientId: "",
@@ -68,14 +67,6 @@ function onFrame(f: Frame): void {
     for (const p of panels) p.selection?.(state.selectedObject, state.selectedRegion);
   }
   for (const p of panels) p.frame?.(f, previous);
-  const tl = $<HTMLInputElement>("timeline");
-  tl.max = String(f.history - 1);
-  if (!scrubbing) tl.value = String(f.step);
-  const past = f.step < f.history - 1;
-  $("timeline-label").textContent = `step ${f.step} / ${f.history - 1}${f.running ? " · running" : f.held ? " · held mid-action"
-    : f.done && !past ? " · the run is over: Reset, or scrub back and fork" : past ? " · looking back: Step or Run forks here" : ""}`;
-  $("held").textContent = f.held ? `Held inside ${f.held.action}: state ${f.held.state}, primitive ${f.held.primitive} → ${f.held.result}` +
-    " — Step primitive: the next one · Step: finish the action · Run: go on · anything else abandons it" : "";
   document.body.dataset.held = f.held ? `${f.held.state}:${f.held.primitive}@${f.held.sim_time.toFixed(3)}` : "";
   document.body.dataset.running = String(f.running);
   document.body.dataset.automatonState = f.automaton_state;
@@ -206,22 +197,6 @@ async function control(path: string, body: unknown = {}): Promise<boolean> {
   }
 }
 
-function wire(): void {
-  // The timeline seeks while dragging: at most one seek in flight, the newest position wins.
-  const tl = $<HTMLInputElement>("timeline");
-  let seeking = false, wanted = -1;
-  const seek = async (): Promise<void> => {
-    if (seeking || wanted < 0) return;
-    const step = wanted;
-    wanted = -1;
-    seeking = true;
-    try { await control("seek", { step }); } finally { seeking = false; }
-    if (wanted >= 0) void seek();
-  };
-  tl.oninput = () => { scrubbing = true; wanted = Number(tl.value); void seek(); };
-  tl.onchange = () => { scrubbing = false; wanted = Number(tl.value); void seek(); };
-}
-
 async function authorize(): Promise<void> {
   const cfg = await api<{ token_required: boolean; authorized: boolean }>("GET", "/api/config");
   if (!cfg.token_required || cfg.authorized) return;
@@ -243,7 +218,6 @@ async function authorize(): Promise<void> {
 
 async function start(): Promise<void> {
   await authorize();
-  wire();
   connect();
   setInterval(ping, 5000);
   for (const p of panels) p.start?.();

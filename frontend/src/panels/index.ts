@@ -9,6 +9,7 @@ import { rangePanel } from "./range";
 import { runPanel } from "./run";
 import { scenePanel } from "./scene";
 import { sensorsPanel } from "./sensors";
+import { timelinePanel } from "./timeline";
 import { titlePanel } from "./title";
 import { toolsPanel } from "./tools";
 import { view3dPanel } from "./view3d";
@@ -26,4 +27,5 @@ export const PANELS: readonly PanelModule[] = [
   editorPanel,
   sensorsPanel,
   toolsPanel,
+  timelinePanel,
 ];
