@@ -38,9 +38,6 @@ const exposed: Record<string, unknown> = { state, clientId: "",
 (window as unknown as Record<string, unknown>).heapseg = exposed;
 
 function say(text: string, error = false): void {
-  const el = $("message");
-  el.textContent = text;
-  el.className = `status ${error ? "error" : ""}`;
   for (const p of panels) p.notice?.(text, error);
 }
 

@@ -9,6 +9,7 @@ import { rangePanel } from "./range";
 import { runPanel } from "./run";
 import { scenePanel } from "./scene";
 import { sensorsPanel } from "./sensors";
+import { statusPanel } from "./status";
 import { timelinePanel } from "./timeline";
 import { titlePanel } from "./title";
 import { toolsPanel } from "./tools";
@@ -28,4 +29,5 @@ export const PANELS: readonly PanelModule[] = [
   sensorsPanel,
   toolsPanel,
   timelinePanel,
+  statusPanel,
 ];
