@@ -70,6 +70,31 @@ test("the page loads with every panel", async () => {
   await shot(page, "e2e-1-loaded");
 });
 
+test("every registered panel is mounted where its place says, and the tabs show one at a time", async () => {
+  const placed = await page.evaluate(() => window.heapseg.panels.map(({ id, slot }) => {
+    const where = { bar: `#bar > [data-panel="${id}"]`, footer: `#timeline-bar > [data-panel="${id}"]`,
+      grid: `#grid > section.panel#panel-${id}`, tab: `#panel-side > div.tab#tab-${id}` }[slot];
+    const root = document.querySelector(where);
+    return { id, slot, mounted: root !== null && root.childElementCount > 0, exposed: window.heapseg[id] !== undefined,
+      button: slot !== "tab" || document.querySelector(`#panel-side > nav.tabs > button[data-tab="${id}"]`) !== null };
+  }));
+  assert.ok(placed.length >= 14, `panels: ${placed.map((p) => p.id).join(", ")}`);
+  for (const p of placed) assert.deepEqual(p, { id: p.id, slot: p.slot, mounted: true, exposed: true, button: true });
+  // Nothing on the page that no panel owns: every child of a slot is a panel's root.
+  const orphans = await page.evaluate(() => [
+    ...document.querySelectorAll("#bar > :not([data-panel]), #timeline-bar > :not([data-panel])"),
+    ...document.querySelectorAll("#grid > :not(section.panel)"),
+  ].length);
+  assert.equal(orphans, 0);
+  const tabs = placed.filter((p) => p.slot === "tab").map((p) => p.id);
+  for (const tab of [...tabs.slice(1), tabs[0]]) {
+    await page.click(`.tabs button[data-tab="${tab}"]`);
+    const shown = await page.evaluate(() => [...document.querySelectorAll("#panel-side > .tab")].filter((t) => !t.hidden).map((t) => t.id));
+    assert.deepEqual(shown, [`tab-${tab}`]);
+    assert.deepEqual(await page.evaluate(() => [...document.querySelectorAll(".tabs button.active")].map((b) => b.dataset.tab)), [tab]);
+  }
+});
+
 test("running overlapped with strategy 1 reaches EMPTY while the automaton highlight moves", async () => {
   await reset();
   await post("/api/session/speed", { speed: 20 });

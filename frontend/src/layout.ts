@@ -30,34 +30,15 @@ function element<K extends keyof HTMLElementTagNameMap>(tag: K, attrs: Record<st
 
 /** The shell's containers, made once in page order: bar, grid (with the side column), footer. */
 class Shell {
-  // MIGRATION: the containers index.html still has are used, and a panel goes after the slot's last one.
-  readonly bar = document.getElementById("bar") ?? element("header", { id: "bar" });
-  readonly grid = document.getElementById("grid") ?? element("main", { id: "grid" });
-  readonly footer = document.getElementById("timeline-bar") ?? element("footer", { id: "timeline-bar" });
+  readonly bar = element("header", { id: "bar" });
+  readonly grid = element("main", { id: "grid" });
+  readonly footer = element("footer", { id: "timeline-bar" });
+  /** The side column, made with the first tab panel. */
   private side: { section: HTMLElement; nav: HTMLElement } | null = null;
   private readonly tabs = new Map<string, Mounted>();
-  private readonly last = new Map<HTMLElement, HTMLElement>();
 
   constructor() {
-    if (!this.bar.isConnected) document.body.prepend(this.bar, this.grid, this.footer);
-    const section = document.getElementById("panel-side");
-    const nav = section?.querySelector<HTMLElement>("nav.tabs");
-    if (section && nav) this.side = this.listen({ section, nav });
-  }
-
-  private place(parent: HTMLElement, el: HTMLElement, after: Element | null = null): HTMLElement {
-    const prev = this.last.get(parent) ?? after;
-    if (prev) prev.after(el); else parent.prepend(el);
-    this.last.set(parent, el);
-    return el;
-  }
-
-  private listen(side: { section: HTMLElement; nav: HTMLElement }): { section: HTMLElement; nav: HTMLElement } {
-    side.nav.addEventListener("click", (e) => {
-      const b = (e.target as HTMLElement).closest<HTMLButtonElement>("button[data-tab]");
-      if (b) this.show(b.dataset.tab!);
-    });
-    return side;
+    document.body.prepend(this.bar, this.grid, this.footer);
   }
 
   /** A new root for `id` at the end of its slot. */
@@ -65,26 +46,32 @@ class Shell {
     switch (place.slot) {
       case "bar": return this.inline(this.bar, id);
       case "footer": return this.inline(this.footer, id);
-      case "grid": return this.place(this.grid, element("section", { class: "panel", id: `panel-${id}` }));
+      case "grid": return this.grid.appendChild(element("section", { class: "panel", id: `panel-${id}` }));
       case "tab": return this.tab(id, place.label);
     }
   }
 
   /** A group of the bar's (or footer's) items: `display: contents`, so they lay out as the bar's own. */
   private inline(parent: HTMLElement, id: string): HTMLElement {
-    return this.place(parent, element("div", { class: "inline", "data-panel": id }));
+    return parent.appendChild(element("div", { class: "inline", "data-panel": id }));
   }
 
   private tab(id: string, label: string): HTMLElement {
     if (!this.side) {
       const section = this.grid.appendChild(element("section", { class: "panel", id: "panel-side" }));
-      this.side = this.listen({ section, nav: section.appendChild(element("nav", { class: "tabs" })) });
+      const nav = section.appendChild(element("nav", { class: "tabs" }));
+      nav.addEventListener("click", (e) => {
+        const b = (e.target as HTMLElement).closest<HTMLButtonElement>("button[data-tab]");
+        if (b) this.show(b.dataset.tab!);
+      });
+      this.side = { section, nav };
     }
-    const first = this.tabs.size === 0 && !this.side.nav.querySelector("button.active");
-    const button = this.place(this.side.nav, element("button", { "data-tab": id }));
+    // The first tab shows; the others wait for their button.
+    const first = !this.side.nav.children.length;
+    const button = this.side.nav.appendChild(element("button", { "data-tab": id }));
     button.textContent = label;
     button.classList.toggle("active", first);
-    const root = this.place(this.side.section, element("div", { class: "tab", id: `tab-${id}` }), this.side.nav);
+    const root = this.side.section.appendChild(element("div", { class: "tab", id: `tab-${id}` }));
     root.hidden = !first;
     return root;
   }
@@ -97,7 +84,7 @@ class Shell {
   show(id: string): void {
     if (!this.side) return;
     this.side.nav.querySelectorAll<HTMLButtonElement>("button").forEach((b) => b.classList.toggle("active", b.dataset.tab === id));
-    this.side.section.querySelectorAll<HTMLElement>(".tab").forEach((t) => { t.hidden = t.id !== `tab-${id}`; });
+    for (const [tab, m] of this.tabs) m.root.hidden = tab !== id;
     this.tabs.get(id)?.panel.shown?.();
   }
 }

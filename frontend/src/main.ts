@@ -3,16 +3,11 @@
 import "./style.css";
 import { decode } from "@msgpack/msgpack";
 import { api, ApiError, clientId, setClientId } from "./api";
+import { authorize } from "./auth";
 import { mountAll } from "./layout";
 import type { Diagram, Page, Panel, Stats } from "./panel";
 import { PANELS } from "./panels";
 import { PROTOCOL_VERSION, type Frame, type LogEntry, type RangeImageMsg, type ServerMessage } from "./generated/messages";
-
-const $ = <T extends HTMLElement = HTMLElement>(id: string): T => {
-  const el = document.getElementById(id);
-  if (!el) throw new Error(`#${id} missing`);
-  return el as T;
-};
 
 const state = {
   frame: null as Frame | null,
@@ -29,22 +24,30 @@ let lastFired = 0;
 
 const page: Page = { state, select: (objectId, regionId) => select(objectId, regionId), control, say };
 const mounted = mountAll(PANELS, page);
-const panels: readonly Panel[] = mounted.map((m) => m.panel);
 let ws: WebSocket | null = null;
 
-// Exposed for the end-to-end tests and the benchmark: the state, and every panel by its id.
+/** Call a hook on every panel, in registry order. A panel that throws is reported and the others still
+ * run: one broken panel must not stop the page drawing, nor acknowledging to the server. */
+function each(call: (panel: Panel) => void): void {
+  for (const m of mounted) {
+    try { call(m.panel); } catch (e) { reportError(e); }
+  }
+}
+
+// Exposed for the end-to-end tests and the benchmark: the state, every panel by its id, and where each is.
 const exposed: Record<string, unknown> = { state, clientId: "",
+  panels: mounted.map((m) => ({ id: m.module.id, slot: m.module.place.slot })),
   ...Object.fromEntries(mounted.map((m) => [m.module.id, m.panel])) };
 (window as unknown as Record<string, unknown>).heapseg = exposed;
 
 function say(text: string, error = false): void {
-  for (const p of panels) p.notice?.(text, error);
+  each((p) => p.notice?.(text, error));
 }
 
 function select(objectId: number, regionId: number, send = true): void {
   state.selectedObject = objectId;
   state.selectedRegion = regionId || (state.frame?.regions.find((r) => r.object_id === objectId && objectId)?.id ?? 0);
-  for (const p of panels) p.selection?.(state.selectedObject, state.selectedRegion);
+  each((p) => p.selection?.(state.selectedObject, state.selectedRegion));
   if (send && ws?.readyState === WebSocket.OPEN) {
     ws.send(JSON.stringify({ type: "selection", object_id: objectId, region_id: state.selectedRegion, source: clientId }));
   }
@@ -61,9 +64,9 @@ function onFrame(f: Frame): void {
   if (newLook && (state.selectedObject || state.selectedRegion)) {
     const r = state.selectedObject ? f.regions.find((x) => x.object_id === state.selectedObject) : undefined;
     state.selectedRegion = r?.id ?? 0;
-    for (const p of panels) p.selection?.(state.selectedObject, state.selectedRegion);
+    each((p) => p.selection?.(state.selectedObject, state.selectedRegion));
   }
-  for (const p of panels) p.frame?.(f, previous);
+  each((p) => p.frame?.(f, previous));
   document.body.dataset.held = f.held ? `${f.held.state}:${f.held.primitive}@${f.held.sim_time.toFixed(3)}` : "";
   document.body.dataset.running = String(f.running);
   document.body.dataset.automatonState = f.automaton_state;
@@ -86,12 +89,12 @@ function render(): void {
     const msg = decode(new Uint8Array(pending.image)) as RangeImageMsg;
     pending.image = null;
     let painted = false;
-    for (const p of panels) painted = (p.rangeImage?.(msg) ?? false) || painted;
+    each((p) => { painted = (p.rangeImage?.(msg) ?? false) || painted; });
     if (painted) state.stats.images += 1;
   }
   if (pending.log) {
     pending.log = false;
-    for (const p of panels) p.log?.(state.log);
+    each((p) => p.log?.(state.log));
   }
   const fired = f && f.fired_at > 0 && f.fired_at !== lastFired ? f.fired_at : 0;
   if (fired) lastFired = fired;
@@ -128,7 +131,7 @@ function dispatch(m: ServerMessage): void {
       renderLease();
       break;
     case "frame": pending.frame = m; state.stats.frames += 1; break;
-    case "diagram": for (const p of panels) p.diagram?.(m.diagram as unknown as Diagram); break;
+    case "diagram": each((p) => p.diagram?.(m.diagram as unknown as Diagram)); break;
     case "log":
       state.log.push(m);
       if (m.kind === "breakpoint") say(m.text);  // the run stopped: say why where the user looks
@@ -153,7 +156,7 @@ function leaseChanged(controller: string | null): void {
 
 function renderLease(): void {
   const mine = state.controller === clientId;
-  for (const p of panels) p.lease?.(state.controller, mine);
+  each((p) => p.lease?.(state.controller, mine));
   document.body.dataset.lease = state.controller === null ? "free" : mine ? "mine" : "other";
 }
 
@@ -162,12 +165,12 @@ function connect(): void {
   ws = new WebSocket(`${proto}://${location.host}/ws`);
   ws.binaryType = "arraybuffer";
   ws.onopen = () => {
-    for (const p of panels) p.connection?.(true);
+    each((p) => p.connection?.(true));
     state.stats.rtt = Infinity;
     for (let i = 0; i < 5; i++) setTimeout(ping, 100 * i);
   };
   ws.onclose = () => {
-    for (const p of panels) p.connection?.(false);
+    each((p) => p.connection?.(false));
     setTimeout(connect, 1000);
   };
   ws.onmessage = (ev) => {
@@ -194,30 +197,11 @@ async function control(path: string, body: unknown = {}): Promise<boolean> {
   }
 }
 
-async function authorize(): Promise<void> {
-  const cfg = await api<{ token_required: boolean; authorized: boolean }>("GET", "/api/config");
-  if (!cfg.token_required || cfg.authorized) return;
-  const dialog = $<HTMLDialogElement>("token-dialog");
-  dialog.showModal();
-  await new Promise<void>((resolve) => {
-    $<HTMLFormElement>("token-form").onsubmit = async (e) => {
-      e.preventDefault();
-      try {
-        await api("POST", "/api/auth", { token: $<HTMLInputElement>("token-input").value });
-        dialog.close();
-        resolve();
-      } catch {
-        $("token-error").textContent = "wrong token";
-      }
-    };
-  });
-}
-
 async function start(): Promise<void> {
   await authorize();
   connect();
   setInterval(ping, 5000);
-  for (const p of panels) p.start?.();
+  each((p) => p.start?.());
 }
 
 void start();
