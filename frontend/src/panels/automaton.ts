@@ -165,4 +165,4 @@ export class AutomatonPanel implements Panel {
   }
 }
 
-export const automatonPanel: PanelModule = { id: "automaton", place: { slot: "grid" }, mount: (root, page) => new AutomatonPanel(root, page) };
+export default { id: "automaton", place: { slot: "grid" }, mount: (root, page) => new AutomatonPanel(root, page) } satisfies PanelModule;

@@ -128,4 +128,4 @@ export class DigraphPanel implements Panel {
   }
 }
 
-export const digraphPanel: PanelModule = { id: "digraph", place: { slot: "grid" }, mount: (root, page) => new DigraphPanel(root, page) };
+export default { id: "digraph", place: { slot: "grid" }, mount: (root, page) => new DigraphPanel(root, page) } satisfies PanelModule;

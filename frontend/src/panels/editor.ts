@@ -167,4 +167,4 @@ export class StrategyEditor implements Panel {
   }
 }
 
-export const editorPanel: PanelModule = { id: "editor", place: { slot: "tab", label: "Strategy" }, mount: (root, page) => new StrategyEditor(root, page) };
+export default { id: "editor", place: { slot: "tab", label: "Strategy" }, mount: (root, page) => new StrategyEditor(root, page) } satisfies PanelModule;

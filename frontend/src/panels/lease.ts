@@ -36,4 +36,4 @@ class LeasePanel implements Panel {
   }
 }
 
-export const leasePanel: PanelModule = { id: "lease", place: { slot: "bar" }, mount: (root) => new LeasePanel(root) };
+export default { id: "lease", place: { slot: "bar" }, mount: (root) => new LeasePanel(root) } satisfies PanelModule;

@@ -39,4 +39,4 @@ class LogPanel implements Panel {
   }
 }
 
-export const logPanel: PanelModule = { id: "log", place: { slot: "tab", label: "Event log" }, mount: (root, page) => new LogPanel(root, page) };
+export default { id: "log", place: { slot: "tab", label: "Event log" }, mount: (root, page) => new LogPanel(root, page) } satisfies PanelModule;

@@ -154,4 +154,4 @@ export class RangePanel implements Panel {
   }
 }
 
-export const rangePanel: PanelModule = { id: "range", place: { slot: "grid" }, mount: (root, page) => new RangePanel(root, page) };
+export default { id: "range", place: { slot: "grid" }, mount: (root, page) => new RangePanel(root, page) } satisfies PanelModule;

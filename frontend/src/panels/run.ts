@@ -41,4 +41,4 @@ class RunPanel implements Panel {
   }
 }
 
-export const runPanel: PanelModule = { id: "run", place: { slot: "bar" }, mount: (root, page) => new RunPanel(root, page) };
+export default { id: "run", place: { slot: "bar" }, mount: (root, page) => new RunPanel(root, page) } satisfies PanelModule;

@@ -57,4 +57,4 @@ class ScenePanel implements Panel {
   }
 }
 
-export const scenePanel: PanelModule = { id: "scene", place: { slot: "bar" }, mount: (root, page) => new ScenePanel(root, page) };
+export default { id: "scene", place: { slot: "bar" }, mount: (root, page) => new ScenePanel(root, page) } satisfies PanelModule;

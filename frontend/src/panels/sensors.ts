@@ -68,4 +68,4 @@ class SensorsPanel implements Panel {
   }
 }
 
-export const sensorsPanel: PanelModule = { id: "sensors", place: { slot: "tab", label: "Sensors" }, mount: (root) => new SensorsPanel(root) };
+export default { id: "sensors", place: { slot: "tab", label: "Sensors" }, mount: (root) => new SensorsPanel(root) } satisfies PanelModule;

@@ -17,4 +17,4 @@ class StatusPanel implements Panel {
   }
 }
 
-export const statusPanel: PanelModule = { id: "status", place: { slot: "footer" }, mount: (root) => new StatusPanel(root) };
+export default { id: "status", place: { slot: "footer" }, mount: (root) => new StatusPanel(root) } satisfies PanelModule;

@@ -54,4 +54,4 @@ class TimelinePanel implements Panel {
   }
 }
 
-export const timelinePanel: PanelModule = { id: "timeline", place: { slot: "footer" }, mount: (root, page) => new TimelinePanel(root, page) };
+export default { id: "timeline", place: { slot: "footer" }, mount: (root, page) => new TimelinePanel(root, page) } satisfies PanelModule;

@@ -18,4 +18,4 @@ class TitlePanel implements Panel {
   }
 }
 
-export const titlePanel: PanelModule = { id: "title", place: { slot: "bar" }, mount: (root) => new TitlePanel(root) };
+export default { id: "title", place: { slot: "bar" }, mount: (root) => new TitlePanel(root) } satisfies PanelModule;

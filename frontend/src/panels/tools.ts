@@ -43,6 +43,6 @@ class ToolsPanel implements Panel {
   }
 }
 
-export const toolsPanel: PanelModule = {
+export default {
   id: "tools", place: { slot: "tab", label: "Breakpoints & manual" }, mount: (root, page) => new ToolsPanel(root, page),
-};
+} satisfies PanelModule;

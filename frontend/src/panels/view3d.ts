@@ -81,4 +81,4 @@ class View3dPanel implements Panel {
   }
 }
 
-export const view3dPanel: PanelModule = { id: "view3d", place: { slot: "grid" }, mount: (root, page) => new View3dPanel(root, page) };
+export default { id: "view3d", place: { slot: "grid" }, mount: (root, page) => new View3dPanel(root, page) } satisfies PanelModule;
