@@ -1,6 +1,7 @@
 // The one interface every panel of the page implements, and what the page gives panels in return.
-// A panel module exports a `PanelModule`; listing it in `panels/index.ts` puts it on the page: the layout
-// makes its root where `place` says, `mount` builds its DOM there, and the page calls the hooks it defines.
+// A panel is a file `panels/<name>.ts` whose default export is its `PanelModule`; its line in ORDER
+// (`panels/index.ts`) puts it on the page: the layout makes its root where `place` says, `mount` builds its
+// DOM (and imports its CSS) there, and the page calls the hooks it defines.
 import type { Frame, LogEntry, RangeImageMsg } from "./generated/messages";
 
 /** Where a panel's root goes. Within a slot, panels follow the registry's order. */
