@@ -23,15 +23,17 @@ export class RangePanel implements Panel {
   private info: HTMLElement;
   private ctx: CanvasRenderingContext2D;
   private img: ImageData | null = null;
-  depth = new Uint16Array(0);
   private labels = new Uint16Array(0);
   private w = 0;
   private h = 0;
+  private lookStep = -1;
+  // Public: the e2e tests and bench/ui_rates.py read them (window.heapseg.range).
+  depth = new Uint16Array(0);
   selected = 0;
+  /** Images painted. */
   frames = 0;
   lastLive = false;
   step = 0;
-  private lookStep = -1;
 
   constructor(root: HTMLElement, page: Page) {
     root.innerHTML = MARKUP;
