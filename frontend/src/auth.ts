@@ -12,7 +12,7 @@ const MARKUP = `<form method="dialog" id="token-form">
 
 /** Resolves once the server accepts this page: at once when it needs no token or the cookie holds it. */
 export async function authorize(): Promise<void> {
-  const cfg = await api<{ token_required: boolean; authorized: boolean }>("GET", "/api/config");
+  const cfg = await api("GET", "/api/config");
   if (!cfg.token_required || cfg.authorized) return;
   const dialog = document.body.appendChild(document.createElement("dialog"));
   dialog.id = "token-dialog";

@@ -4,15 +4,12 @@ import "./editor.css";
 import { basicSetup, EditorView } from "codemirror";
 import { yaml } from "@codemirror/lang-yaml";
 import { lintGutter, setDiagnostics, type Diagnostic } from "@codemirror/lint";
-import { api, ApiError } from "../api";
+import { api, ApiError, type StrategyText, type ValidationReport } from "../api";
 import { byId, esc } from "../dom";
 import type { Frame } from "../generated/messages";
 import type { Page, Panel, PanelModule } from "../panel";
 
-interface ErrorItem { line: number | null; where: string; message: string }
-interface Report { ok: boolean; loaded: boolean; errors: ErrorItem[]; checks: { name: string; ok: boolean; warning: boolean; summary: string }[]; params?: Record<string, unknown>;
-  /** What each known parameter means, unit first ("N, wrist force above which ..."). */
-  param_help?: Record<string, string> }
+type Report = ValidationReport;
 
 const MARKUP = `<div class="row">
     <select id="strategy-select"></select>
@@ -65,13 +62,13 @@ export class StrategyEditor implements Panel {
   }
 
   async list(current: string): Promise<void> {
-    const items = await api<{ name: string; shipped: boolean }[]>("GET", "/api/strategies");
+    const items = await api("GET", "/api/strategies");
     this.select.innerHTML = items.map((i) => `<option value="${i.name}">${i.name}${i.shipped ? "" : " (yours)"}</option>`).join("");
     this.select.value = current;
   }
 
   async open(name: string): Promise<void> {
-    const r = await api<{ text: string }>("GET", `/api/strategies/${encodeURIComponent(name)}`);
+    const r = await api<StrategyText>("GET", `/api/strategies/${encodeURIComponent(name)}`);
     this.name = name;
     this.select.value = name;
     this.setText(r.text);
@@ -102,7 +99,7 @@ export class StrategyEditor implements Panel {
   }
 
   async validate(verbose = true): Promise<Report> {
-    const report = await api<Report>("POST", "/api/strategies/validate", { text: this.text, name: this.name });
+    const report = await api("POST", "/api/strategies/validate", { text: this.text, name: this.name });
     if (verbose || !report.ok) this.show(report);
     else if (report.params) this.fillForm(report.params, report.param_help ?? {});
     return report;
@@ -110,7 +107,7 @@ export class StrategyEditor implements Panel {
 
   async apply(): Promise<void> {
     try {
-      const r = await api<{ applied?: string }>("POST", "/api/strategies/apply", { text: this.text, name: this.name });
+      const r = await api("POST", "/api/strategies/apply", { text: this.text, name: this.name });
       this.view.dispatch(setDiagnostics(this.view.state, []));
       this.say(`applied: ${r.applied ?? "the session switches to it at the next Look"}`, "ok");
     } catch (e) {

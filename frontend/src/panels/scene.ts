@@ -34,7 +34,7 @@ class ScenePanel implements Panel {
   }
 
   private async list(): Promise<void> {
-    const items = await api<{ name: string; shipped: boolean }[]>("GET", "/api/scenes");
+    const items = await api("GET", "/api/scenes");
     this.select.innerHTML = items.map((i) => `<option value="${i.name}">${i.name}${i.shipped ? "" : " (saved)"}</option>`).join("");
     if (this.page.state.frame) this.select.value = this.page.state.frame.scene;
   }
