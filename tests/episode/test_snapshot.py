@@ -128,3 +128,23 @@ def test_restoring_a_snapshot_and_replaying_gives_the_same_trace(
     assert again == first
     assert outcome(ep) == summary
     assert cell_state(ep) == state
+
+
+def test_restoring_a_later_snapshot_after_an_earlier_one_keeps_the_steps_before_it(
+    heap: tuple[Episode, Any],
+) -> None:
+    """Issue 14, defect 1: scrubbing back to step 1 then forward to step 3 dropped steps 2 and 3 from the
+    history, so the next step was numbered 2 and the summary counted 2 steps instead of 4."""
+    ep, start = heap
+    ep.restore(start)
+    snaps = [ep.snapshot()]
+    for _ in range(3):
+        ep.step()
+        snaps.append(ep.snapshot())
+    ep.restore(snaps[1])
+    assert len(ep.history) == 1
+    ep.restore(snaps[3])
+    assert [r.index for r in ep.history] == [0, 1, 2]
+    record = ep.step()
+    assert record.index == 3
+    assert ep.summary().steps == 4

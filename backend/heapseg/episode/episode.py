@@ -65,6 +65,8 @@ class Snapshot:
     """Everything needed to return to a step and go on from there (a fork)."""
 
     step: int
+    history: tuple[StepRecord, ...]
+    """The steps up to here: a restore brings them back, also after a restore to an earlier step."""
     cell: CellState
     """MuJoCo's state, the robot's and its tool rack's, the sensor noise generator's."""
     engine: EngineState
@@ -317,6 +319,7 @@ class Episode:
     def snapshot(self) -> Snapshot:
         return Snapshot(
             len(self.history),
+            tuple(self.history),
             self.cell.snapshot(),
             self.engine.snapshot(),
             self.hands.snapshot(),
@@ -330,15 +333,16 @@ class Episode:
         )
 
     def restore(self, snap: Snapshot) -> None:
-        """Return to `snap`; the steps after it are dropped, so the run goes on from there (a fork) exactly
-        as it went on from the snapshot the first time."""
+        """Return to `snap`: its history replaces the episode's (the steps after it are dropped, those
+        before it come back even when an earlier snapshot was restored in between), so the run goes on from
+        there (a fork) exactly as it went on from the snapshot the first time."""
         self.cell.restore(snap.cell)
         self.engine.restore(snap.engine)
         self.hands.restore(snap.hands)
         self.look, self.image, self.obs = snap.look, snap.image, snap.obs
         self.tally = copy.deepcopy(snap.tally)
         self.done, self.end_reason = snap.done, snap.end_reason
-        del self.history[snap.step :]
+        self.history = list(snap.history)
 
     def set_strategy(self, strategy: Strategy) -> None:
         """Swap the strategy in at the next Look (the automaton restarts from its initial state)."""
