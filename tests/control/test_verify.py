@@ -156,3 +156,33 @@ def test_verify_command_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture
     captured = capsys.readouterr()
     assert captured.out == ""
     assert captured.err.startswith(f"error: {broken}: line ") and "Traceback" not in captured.err
+
+
+def _strategy_1_with(entry: str) -> str:
+    """Strategy 1's text with `entry` added before its error recovery."""
+    text = (ROOT / "strategies/strategy-1.yaml").read_text()
+    marker = "  # --- error recovery"
+    assert marker in text
+    return text.replace(marker, entry + marker)
+
+
+def test_a_shake_that_nothing_but_the_action_budget_bounds_is_a_warning(tmp_path: Path) -> None:
+    """Issue 14, defect 15: a shake with no guard out of a failure state passed every check ("6 checks
+    hold"), though rule 1 bounds picks of one object and a shake moves the objects: only the action budget
+    ends a pick, fail, shake, pick... loop."""
+    from heapseg.control import parse_strategy
+
+    unguarded = "  - {from: unable_to_pick, action: shake, priority: 1, note: shake it loose}\n"
+    report = verify(parse_strategy(_strategy_1_with(unguarded), "s.yaml"))
+    shakes = report.check("shakes")
+    assert report.ok and shakes.warning and not shakes.ok, report.format()
+    (detail,) = shakes.details
+    assert "transitions[" in detail and "line " in detail and "unable_to_pick" in detail
+    assert "only the action budget (counters.actions >= params.max_actions) stops it" in detail
+    assert "[WARN] shakes" in report.format()
+
+    guarded = unguarded.replace("priority: 1", "priority: 1, when: counters.shakes < 2")
+    assert verify(parse_strategy(_strategy_1_with(guarded), "s.yaml")).check("shakes").ok
+    # Rule 5 bounds shakes in AMBIGUOUS without a guard: no warning.
+    ruled = "  - {from: AMBIGUOUS, action: shake, priority: 1}\n"
+    assert verify(parse_strategy(_strategy_1_with(ruled), "s.yaml")).check("shakes").ok

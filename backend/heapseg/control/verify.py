@@ -25,6 +25,10 @@ cycles
 fallback (warning only)
     Every non-terminal state has a transition that cannot be disabled (no guard, no target to lack). Without
     one the engine may find nothing enabled at run time and stop (fatally).
+shakes (warning only)
+    Every shake that can fire again (its source is reachable from its outcomes) is bounded by its guard or
+    by rule 5 / 6. The cycle check may count such a loop as broken by rule 1 on its picks, but rule 1
+    recognises an object by where it lies and a shake moves the objects: only the action budget stops it.
 """
 
 from __future__ import annotations
@@ -178,6 +182,47 @@ def _unconditional(s: Strategy, t: Transition) -> bool:
     return not _bounded(s, t)
 
 
+def _budget(s: Strategy) -> str:
+    """The guard of a stop on the action counter (the action budget), '' when the strategy has none."""
+    for t in s.transitions:
+        if t.when is None or t.action not in ACTIONS or ACTIONS[t.action].role is not Role.END:
+            continue
+        if any(
+            isinstance(leaf, Name) and leaf.parts == ("counters", "actions") for leaf in leaves(t.when.tree)
+        ):
+            return t.when.text
+    return ""
+
+
+def _shakes_check(s: Strategy, terminal: set[str]) -> Check:
+    """Shakes on a cycle that neither a guard nor rule 5 / 6 bounds (see the module's docstring)."""
+    graph = nx.DiGraph()
+    for t in s.transitions:
+        graph.add_edges_from((t.source, target) for target in t.targets if target not in terminal)
+    budget = _budget(s)
+    stops = (
+        f"only the action budget ({budget}) stops it" if budget else "nothing stops it: the run may not end"
+    )
+    weak = []
+    for t in s.transitions:
+        spec = ACTIONS.get(t.action)
+        if spec is None or spec.role is not Role.GLOBAL_DISPLACEMENT or _bounded(s, t):
+            continue
+        again = any(x == t.source or (x in graph and nx.has_path(graph, x, t.source)) for x in t.targets)
+        if again:
+            where = t.field + (f" (line {t.line})" if t.line else "")
+            weak.append(f"{where}: {t.action} from {t.source} has no guard on a counter and no rule: {stops}")
+    return Check(
+        "shakes",
+        not weak,
+        "every repeatable shake is bounded by a guard or a rule"
+        if not weak
+        else f"{len(weak)} shake(s) bounded " + ("only by the action budget" if budget else "by nothing"),
+        tuple(weak),
+        warning=True,
+    )
+
+
 def verify(strategy: Strategy) -> VerifyReport:
     """Check a strategy; never raises for a bad strategy, reports instead."""
     s = strategy
@@ -287,6 +332,7 @@ def verify(strategy: Strategy) -> VerifyReport:
             warning=True,
         )
     )
+    checks.append(_shakes_check(s, terminal))
     return VerifyReport(
         s.name,
         s.path,
