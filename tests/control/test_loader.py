@@ -127,3 +127,26 @@ def test_states_as_a_list_and_narrowed_to() -> None:
     assert s.transitions[0].targets == ("DISPERSED", "EMPTY") and s.transitions[0].explicit_to
     assert s.transitions[2].targets == ("HALT",)
     assert "unable_to_pick" in s.states and "lost_tool" not in s.states
+
+
+def test_a_transition_is_called_by_its_name_else_its_note_else_its_label() -> None:
+    s = strategy(
+        """
+        transitions:
+          - {from: START, action: look, name: first look, note: before anything}
+          - {from: "@any", action: stop, when: counters.actions >= 3, note: budget spent}
+          - {from: EMPTY, action: stop}
+        """
+    )
+    first, *budget, last = s.transitions
+    assert first.name == "first look" and first.title == "first look"
+    assert {t.title for t in budget} == {"budget spent"} and len(budget) == 4
+    assert last.name == "" and last.title == "stop"
+    # Every copy of the "@any" entry is one transition of the file: a breakpoint on one catches all.
+    assert s.copies(budget[2].index) == tuple(t.index for t in budget)
+    assert s.copies(first.index) == (first.index,)
+
+
+def test_the_strategy_keeps_the_text_it_was_loaded_from() -> None:
+    path = ROOT / "strategies/strategy-1.yaml"
+    assert load_strategy(path).source == path.read_text()

@@ -28,6 +28,12 @@ class DiagramEdge:
     label: str
     guard: str
     priority: float
+    name: str
+    """What the page calls the transition: the file's ``name``, else its ``note``, else `label`."""
+    entry: str
+    """The file entry it was expanded from (``transitions[3]``): the copies of one ``from: "@any"`` entry
+    share it, and one breakpoint on it catches them all."""
+    line: int | None
 
 
 @dataclass(frozen=True)
@@ -54,7 +60,18 @@ def diagram(strategy: Strategy, active: str | None = None) -> Diagram:
         DiagramState(s.name, s.kind, s.name == active, s.declared, s.note) for s in strategy.states.values()
     )
     edges = tuple(
-        DiagramEdge(t.index, t.source, target, t.action, t.label, t.when.text if t.when else "", t.priority)
+        DiagramEdge(
+            t.index,
+            t.source,
+            target,
+            t.action,
+            t.label,
+            t.when.text if t.when else "",
+            t.priority,
+            t.title,
+            t.field,
+            t.line,
+        )
         for t in strategy.transitions
         for target in t.targets
     )

@@ -238,6 +238,18 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
     }
     groups["@any"] = groups["@scene"] + groups["@pathological"]
     ns = Namespace(frozenset(states), frozen_map(params))
+    named_at: dict[str, int] = {}
+    for i, raw in enumerate(raw_transitions):
+        if "name" not in raw:
+            continue
+        if (j := named_at.get(raw["name"])) is not None:
+            first = marks.lines.get(("transitions", j))
+            at_first = f"transitions[{j}]" + (f", line {first}" if first else "")
+            raise marks.error(
+                ("transitions", i, "name"),
+                f"transition name {raw['name']!r} is used twice (first at {at_first})",
+            )
+        named_at[raw["name"]] = i
     transitions: list[Transition] = []
     for i, raw in enumerate(raw_transitions):
         action = raw["action"]
@@ -281,6 +293,7 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
                     note=raw.get("note", ""),
                     line=marks.lines.get(at),
                     field=field_name(at),
+                    name=raw.get("name", ""),
                 )
             )
     assert all(a in ACTIONS for a in (t.action for t in transitions))
@@ -296,6 +309,7 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
         rules=frozen_map(rules),
         states=frozen_map(states),
         transitions=tuple(transitions),
+        source=text,
     )
 
 

@@ -7,7 +7,7 @@ All frozen dataclasses; mappings inside them are read-only views. The observatio
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from heapseg.control.guards import Guard, Value
 from heapseg.control.observation import ActionRequest, Observation, RegionInfo, Vec3, frozen_map
@@ -59,6 +59,14 @@ class Transition:
     line: int | None = None
     field: str = ""
     """Where in the file, e.g. ``transitions[3]`` (the entry it was expanded from)."""
+    name: str = ""
+    """The file's optional ``name:`` for the entry (unique in the file)."""
+
+    @property
+    def title(self) -> str:
+        """What the page calls it: its ``name``, else its ``note``, else its label. Every copy of an entry
+        expanded from a group or a list of states has the same title."""
+        return self.name or self.note or self.label
 
     @property
     def label(self) -> str:
@@ -87,11 +95,21 @@ class Strategy:
     """Every registered rule, enabled or not, with defaults filled in."""
     states: Mapping[str, StateSpec]
     transitions: tuple[Transition, ...]
+    source: str = field(default="", repr=False, compare=False)
+    """The file's text as loaded ('' for a strategy built in code): what the workbench's editor shows."""
 
     def rule(self, name: str) -> RuleConfig | None:
         """The rule's configuration when it is enabled, else None."""
         cfg = self.rules.get(name)
         return cfg if cfg is not None and cfg.enabled else None
+
+    def copies(self, transition: int) -> tuple[int, ...]:
+        """The indices of every transition expanded from the same file entry as `transition` (itself
+        included): one ``from: "@any"`` entry is a transition per state."""
+        entry = next((t.field for t in self.transitions if t.index == transition), None)
+        if not entry:
+            return (transition,)
+        return tuple(t.index for t in self.transitions if t.field == entry)
 
     def outgoing(self, state: str) -> tuple[Transition, ...]:
         return tuple(t for t in self.transitions if t.source == state)

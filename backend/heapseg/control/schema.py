@@ -147,6 +147,13 @@ def strategy_schema() -> dict[str, Any]:
             "priority": {"type": "number", "default": 0},
             "to": {**state_names, "description": "narrow the action's possible outcomes"},
             "note": {"type": "string"},
+            "name": {
+                "type": "string",
+                "minLength": 1,
+                "maxLength": 60,
+                "description": "a short name, unique in the file, that the workbench shows for the "
+                "transition (in the diagram, the decision and breakpoints) instead of its note",
+            },
         },
         "required": ["from", "action"],
         "additionalProperties": False,
