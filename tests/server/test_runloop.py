@@ -115,3 +115,32 @@ def test_breakpoints_name_only_the_strategys_states_and_transitions() -> None:
         Breakpoints.checked(strategy, ["NOWHERE"], [], False)
     with pytest.raises(SessionError, match="no transition t9999 in strategy-1"):
         Breakpoints.checked(strategy, [], [9999], False)
+
+
+def test_the_scene_change_breakpoint_does_not_stop_at_the_first_look() -> None:
+    """Issue 14, defect 15: "pause when the scene state changes" always stopped at the first Look, whose
+    scene state follows step 0's "none" (no Look yet): that is no change of the scene."""
+    change = Breakpoints(scene_change=True)
+    assert not change.hit(point(1, scene_state="OVERLAPPED"), point(0, scene_state="none"))
+    s = FakeStepper([point(1, scene_state="OVERLAPPED"), point(2, scene_state="AMBIGUOUS")])
+    s.timeline = Timeline()
+    s.timeline.append(point(0, scene_state="none"))
+    loop = _running(breakpoints=change)
+    loop.tick(s)
+    assert loop.running, "the first Look is not a change"
+    loop.tick(s)
+    assert not loop.running
+    (entry,) = s.halts
+    assert entry is not None and "the scene state changed: OVERLAPPED → AMBIGUOUS" in entry.text
+
+
+def test_a_breakpoint_on_one_copy_of_an_any_transition_catches_every_copy() -> None:
+    strategy = load_strategy(str(ROOT / "strategies" / "strategy-1.yaml"))
+    budget = [t for t in strategy.transitions if t.note == "action budget spent"]
+    assert len(budget) > 4  # one per state "@any" names
+    bp = Breakpoints.checked(strategy, [], [budget[0].index], False)
+    assert bp.transitions == {t.index for t in budget}
+    last = point(3, state="STOPPED", transition=budget[-1].index)
+    assert bp.hit(last, point(2))
+    assert bp.why(last, point(2)) == "fired “action budget spent”"
+    assert bp.why(point(3, transition=budget[0].index - 1), point(2)) == ""

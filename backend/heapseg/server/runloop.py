@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 import time
 import traceback
-from collections.abc import Collection
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -30,12 +30,15 @@ class Breakpoints:
     states: frozenset[str] = field(default_factory=frozenset)
     transitions: frozenset[int] = field(default_factory=frozenset)
     scene_change: bool = False
+    titles: Mapping[int, str] = field(default_factory=dict, compare=False)
+    """What the page calls each of `transitions` (its name or note), for the log line."""
 
     @classmethod
     def checked(
         cls, strategy: Strategy, states: Collection[str], transitions: Collection[int], scene_change: bool
     ) -> Breakpoints:
-        """Breakpoints on `strategy`, refused when it has no such state or transition."""
+        """Breakpoints on `strategy`, refused when it has no such state or transition. A transition stands
+        for its entry in the file: every copy of a ``from: "@any"`` (or a list of states) is caught."""
         unknown = [s for s in states if s not in strategy.states]
         if unknown:
             raise SessionError(f"unknown states {unknown}")
@@ -46,12 +49,25 @@ class Breakpoints:
                 f"no transition {', '.join(f't{t}' for t in missing)} in {strategy.name} "
                 f"(t0..t{max(indices, default=0)})"
             )
-        return cls(frozenset(states), frozenset(transitions), scene_change)
+        caught = {c for t in transitions for c in strategy.copies(t)}
+        titles = {t.index: t.title for t in strategy.transitions if t.index in caught}
+        return cls(frozenset(states), frozenset(caught), scene_change, titles)
 
     def hit(self, point: Point, previous: Point | None) -> bool:
-        if point.state_after in self.states or point.transition in self.transitions:
-            return True
-        return self.scene_change and previous is not None and previous.scene_state != point.scene_state
+        return bool(self.why(point, previous))
+
+    def why(self, point: Point, previous: Point | None) -> str:
+        """Why the run stops at `point` ('' when it goes on). The first Look's scene state follows step 0's
+        "none": that is no change of the scene."""
+        if point.transition in self.transitions:
+            return f"fired “{self.titles.get(point.transition, f't{point.transition}')}”"
+        if point.state_after in self.states:
+            return f"entered {point.state_after}"
+        if self.scene_change and previous is not None:
+            before, after = previous.scene_state, point.scene_state
+            if frames.NO_LOOK not in (before, after) and before != after:
+                return f"the scene state changed: {before} → {after}"
+        return ""
 
     def as_dict(self) -> dict[str, list[str]]:
         """As the frame carries them: lists of strings (the scene change as ["on"] or [])."""
@@ -112,9 +128,10 @@ class RunLoop:
             traceback.print_exc()
             stepper.halted(frames.info(stepper.timeline.cursor, f"run stopped: {exc}"))
             return
-        if self.breakpoints.hit(point, stepper.timeline.previous(point)):
+        why = self.breakpoints.why(point, stepper.timeline.previous(point))
+        if why:
             self.running = False
-            text = f"breakpoint at step {point.step}: {point.state_after}"
+            text = f"breakpoint at step {point.step}: {why}"
             stepper.halted(M.LogEntry(point.step, "breakpoint", text, "", point.state_after))
             return
         delay = self.pause_between_steps()
