@@ -95,15 +95,23 @@ def log_entry(rec: StepRecord) -> M.LogEntry:
     d = rec.decision
     label = d.transition.label if d.transition is not None else rec.request.kind
     if d.choice == MANUAL:
-        return M.LogEntry(
-            rec.index + 1, "manual", f"manual {rec.request.kind}: {label}", rec.state_before, rec.state_after
-        )
+        return M.LogEntry(rec.index + 1, "manual", manual_text(rec), rec.state_before, rec.state_after)
     text = f"{rec.state_before} --{label}--> {rec.state_after}"
     if rec.pathological:
         return M.LogEntry(
             rec.index + 1, "pathological", f"{text} ({rec.pathological})", rec.state_before, rec.state_after
         )
     return M.LogEntry(rec.index + 1, "transition", text, rec.state_before, rec.state_after)
+
+
+def manual_text(rec: StepRecord) -> str:
+    """A manual action as the log says it: what was done to which region with which tool, and what the Look
+    after it saw (or what went wrong), e.g. "manual pick of region 3 with suction → DISPERSED"."""
+    req = rec.request
+    what = f"manual {req.kind}" + (f" of region {req.target_region}" if req.target_region else "")
+    what += f" with {req.tool}" if req.tool else ""
+    seen = rec.pathological or (rec.look.state.value if rec.look is not None else NO_LOOK)
+    return f"{what} → {seen}"
 
 
 def info(step: int, text: str) -> M.LogEntry:
