@@ -9,6 +9,8 @@ import msgpack
 import numpy as np
 from fastapi.testclient import TestClient
 
+from heapseg.server import messages as M
+
 H = {"X-Client-Id": "tester"}
 
 
@@ -66,7 +68,7 @@ def test_malformed_requests_change_nothing(client: TestClient) -> None:
 def test_websocket_hello_frame_image_and_errors(client: TestClient) -> None:
     with client.websocket_connect("/ws") as ws:
         hello = json.loads(ws.receive_text())
-        assert hello["type"] == "hello" and hello["protocol"] == 3
+        assert hello["type"] == "hello" and hello["protocol"] == M.PROTOCOL_VERSION
         seen: dict[str, object] = {}
         while "range_image" not in seen or "frame" not in seen:
             m = ws.receive()

@@ -106,6 +106,8 @@ class Episode:
         self.done = False
         self.end_reason = ""
         self._pending_strategy: Strategy | None = None
+        self.acting: Decision | None = None
+        """The decision whose action runs now (None between steps): what a watcher of the action shows."""
         self.last_look_ms = 0.0
         self._wall = 0.0
         self._sim_start = self.cell.d.time
@@ -137,8 +139,11 @@ class Episode:
             raise RuntimeError(f"the episode is over: {self.end_reason}")
         t0 = time.perf_counter()
         state_before = self.engine.state
-        decision = self.engine.decide(self.obs)
-        record = self._execute(decision, state_before)
+        decision = self.acting = self.engine.decide(self.obs)
+        try:
+            record = self._execute(decision, state_before)
+        finally:
+            self.acting = None
         self._wall += time.perf_counter() - t0
         return record
 
@@ -149,7 +154,11 @@ class Episode:
             self.engine.step, self.engine.state, None, request, {}, (), "manual", "manual action by the user"
         )
         tool_before = self.hands.tool
-        outcome = self.hands.execute(request, self.look)
+        self.acting = decision
+        try:
+            outcome = self.hands.execute(request, self.look)
+        finally:
+            self.acting = None
         look = self.take_look()
         self.obs = self._observation(look, outcome.event, outcome.readings, outcome.tool)
         self._count(request, outcome, tool_before)

@@ -11,7 +11,7 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any, Literal
 
-PROTOCOL_VERSION = 3
+PROTOCOL_VERSION = 4
 """Bumped whenever a message changes; the client sends its version in `client_hello`."""
 
 
@@ -54,6 +54,11 @@ class HeldView:
     result: str
     sim_time: float
     readings: dict[str, float]
+    transition: int = -1
+    """The transition whose action is held (-1: the user's manual action): the step being made, not the
+    frame's `fired_transition`, which fired the step before."""
+    fired_from: str = ""
+    """The automaton state `transition` fired from."""
 
 
 @dataclass(frozen=True)
@@ -108,6 +113,8 @@ class Frame:
     breakpoints: dict[str, list[str]]
     held: HeldView | None = None
     """Set while an action is held after a primitive (the step and its Look are the point before it)."""
+    overlays: dict[str, bool] = dataclasses.field(default_factory=dict)
+    """The 3D view's overlays (contacts, forces) as every tab sees them."""
     type: Literal["frame"] = "frame"
 
 
@@ -116,6 +123,13 @@ class DiagramMsg:
     """Server -> client: the automaton (states with kinds, transitions) of the session's strategy."""
 
     diagram: dict[str, Any]
+    text: str = ""
+    """The running strategy's text: what a page's editor opens (not the file on disk, which may differ)."""
+    path: str = ""
+    """The file it was loaded as (the editor's Apply names it strategies/NAME.yaml, saved or not)."""
+    pending: str = ""
+    """The name of a strategy applied but not running yet: it takes over at the next Look ('' none)."""
+    pending_text: str = ""
     type: Literal["diagram"] = "diagram"
 
 

@@ -14,6 +14,7 @@ import contextlib
 import time
 from collections.abc import Callable
 from concurrent.futures import Future
+from dataclasses import replace
 from pathlib import Path
 from typing import TypeVar
 
@@ -57,6 +58,8 @@ class Session:
         self.scene: SceneSpec = load_scene(str(settings.scene))
         self.strategy: Strategy = load_strategy(str(settings.strategy))
         self.selection = M.Selection(0, 0, "server")
+        self.overlays = {"contacts": False, "forces": False}
+        """The 3D view's overlays, as every tab (and a reloaded one) is shown them."""
         self.timeline = Timeline()
         self.loop = RunLoop(settings.speed)
         self.lease = ControlLease(lambda controller: self._publish("lease", M.Lease(controller)))
@@ -173,10 +176,24 @@ class Session:
 
     def current_frame(self) -> M.Frame:
         """The frame of the point the timeline shows, as it stands now."""
-        return frames.shown(self.timeline.current.frame, len(self.timeline), self._context(), self.gate.held)
+        frame = frames.shown(self.timeline.current.frame, len(self.timeline), self._context(), self.gate.held)
+        held, acting = frame.held, self.ep.acting
+        if held is not None and acting is not None:  # the step being made, not the one the frame shows
+            index = acting.transition.index if acting.transition is not None else -1
+            held = replace(held, transition=index, fired_from=acting.state)
+        return replace(frame, held=held, overlays=dict(self.overlays))
 
     def diagram_msg(self) -> M.DiagramMsg:
-        return M.DiagramMsg(self.ep.engine.diagram().to_dict())
+        """The running strategy (its automaton and text) and the one applied to take over, if any."""
+        running = self.ep.engine.strategy
+        pending = self.strategy if self.strategy is not running else None
+        return M.DiagramMsg(
+            self.ep.engine.diagram().to_dict(),
+            text=running.source,
+            path=running.path,
+            pending=pending.name if pending is not None else "",
+            pending_text=pending.source if pending is not None else "",
+        )
 
     def _publish(self, key: str, msg: object) -> None:
         self.hub.publish(key, views.encode(msg))
@@ -316,6 +333,7 @@ class Session:
             self.scene, self.scene_path = new_scene, new_path
             if seed is not None:
                 self.seed = seed
+            self.select(M.Selection(0, 0, "server"))  # region and object ids name nothing in a new episode
             self._new_episode(self.ep)
             self.timeline.restored = 0
             return self.current_frame()
@@ -337,6 +355,8 @@ class Session:
                 else "the session switches to it at the next Look"
             )
             self._note(frames.info(self.timeline.cursor, f"strategy {strategy.name} applied: {when}"))
+            self._publish("diagram", self.diagram_msg())  # every tab's header and editor follow
+            self._publish_frame()
             return when
 
         return self.call(go)
@@ -363,6 +383,8 @@ class Session:
         viewer = self.viewer
         if viewer is None:
             raise SessionError("this server has no 3D view (started without viser)")
+        self.overlays = {"contacts": show_contacts, "forces": show_forces}
+        self._publish_frame()
         if self.gate.held is not None:  # the worker is parked inside the action: its state holds still
             viewer.set_overlays(show_contacts, show_forces, self.ep.cell.d)
             return
