@@ -78,7 +78,7 @@ def test_every_page_is_sent_the_running_strategys_text_and_the_one_applied_to_fo
     steps(client, 1)  # past the first Look: an applied strategy waits for the next one
     running = greeting(client, {"diagram"})["diagram"]
     assert running["diagram"]["name"] == "strategy-1" and "name: strategy-1" in running["text"]
-    assert running["pending"] == ""
+    assert running["pending"] == "" and running["saved"]
     edited = (
         running["text"]
         .replace("max_failures: 4", "max_failures: 5")
@@ -92,7 +92,7 @@ def test_every_page_is_sent_the_running_strategys_text_and_the_one_applied_to_fo
     steps(client, 1)  # the next Look: it runs now
     now = greeting(client, {"diagram"})["diagram"]
     assert now["diagram"]["name"] == "strategy-1-edited" and now["text"] == edited and now["pending"] == ""
-    assert now["path"] == "strategies/unsaved.yaml"
+    assert now["path"] == "strategies/unsaved.yaml" and not now["saved"]
     back = client.get("/api/strategies/strategy-1").json()["text"]
     client.post("/api/strategies/apply", json={"text": back, "name": "strategy-1"}, headers=H)
     client.post("/api/session/reset", json={}, headers=H)

@@ -127,6 +127,8 @@ class DiagramMsg:
     """The running strategy's text: what a page's editor opens (not the file on disk, which may differ)."""
     path: str = ""
     """The file it was loaded as (the editor's Apply names it strategies/NAME.yaml, saved or not)."""
+    saved: bool = False
+    """Whether `text` is that file as it is on disk (False: an edit applied, not saved)."""
     pending: str = ""
     """The name of a strategy applied but not running yet: it takes over at the next Look ('' none)."""
     pending_text: str = ""

@@ -191,9 +191,20 @@ class Session:
             self.ep.engine.diagram().to_dict(),
             text=running.source,
             path=running.path,
+            saved=self._on_disk(running),
             pending=pending.name if pending is not None else "",
             pending_text=pending.source if pending is not None else "",
         )
+
+    def _on_disk(self, strategy: Strategy) -> bool:
+        """Whether `strategy`'s text is its file's as the file is now (an edit applied unsaved is not)."""
+        path = Path(strategy.path)
+        if not path.is_absolute():  # applied from the editor as strategies/NAME.yaml
+            path = self.settings.strategies_dir / path.name
+        try:
+            return path.read_text(encoding="utf-8") == strategy.source
+        except OSError:
+            return False
 
     def _publish(self, key: str, msg: object) -> None:
         self.hub.publish(key, views.encode(msg))

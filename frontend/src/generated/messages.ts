@@ -89,6 +89,7 @@ export interface DiagramMsg {
   diagram: Record<string, unknown>;
   text: string;
   path: string;
+  saved: boolean;
   pending: string;
   pending_text: string;
   type: "diagram";
