@@ -1,6 +1,8 @@
 // The page's shell (header bar, grid, side column of tabs, footer) and the panels mounted in it by place.
+// Every section of the grid has a button that maximises it over the whole grid (presentation.ts).
 import "./layout.css";
 import type { Page, Panel, PanelModule, Place } from "./panel";
+import { maximise, maximised } from "./presentation";
 
 export interface Mounted {
   readonly module: PanelModule;
@@ -46,9 +48,22 @@ class Shell {
     switch (place.slot) {
       case "bar": return this.inline(this.bar, id);
       case "footer": return this.inline(this.footer, id);
-      case "grid": return this.grid.appendChild(element("section", { class: "panel", id: `panel-${id}` }));
+      case "grid": return this.section(id);
       case "tab": return this.tab(id, place.label);
     }
+  }
+
+  /** A section of the grid (the panel builds what is inside it; its maximise button comes after). */
+  private section(id: string): HTMLElement {
+    return this.grid.appendChild(element("section", { class: "panel", id: `panel-${id}` }));
+  }
+
+  /** The button in the corner of grid section `id` that maximises it over the grid (and back). */
+  private maximiseButton(section: HTMLElement, id: string): void {
+    const button = section.appendChild(element("button", { class: "maximise", "data-maximise": id,
+      title: "Maximise this panel (M)", "aria-label": `maximise ${id}` }));
+    button.textContent = "⤢";
+    button.addEventListener("click", () => maximise(maximised() === id ? null : id));
   }
 
   /** A group of the bar's (or footer's) items: `display: contents`, so they lay out as the bar's own. */
@@ -58,7 +73,8 @@ class Shell {
 
   private tab(id: string, label: string): HTMLElement {
     if (!this.side) {
-      const section = this.grid.appendChild(element("section", { class: "panel", id: "panel-side" }));
+      const section = this.section("side");
+      this.maximiseButton(section, "side");
       const nav = section.appendChild(element("nav", { class: "tabs" }));
       nav.addEventListener("click", (e) => {
         const b = (e.target as HTMLElement).closest<HTMLButtonElement>("button[data-tab]");
@@ -78,6 +94,7 @@ class Shell {
 
   mounted(m: Mounted): void {
     if (m.module.place.slot === "tab") this.tabs.set(m.module.id, m);
+    if (m.module.place.slot === "grid") this.maximiseButton(m.root, m.module.id);
   }
 
   /** Show tab `id`, hide the others. */

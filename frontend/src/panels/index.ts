@@ -7,6 +7,8 @@ const ORDER = [
   "run",
   "scene",
   "lease",
+  "present",
+  "help",
   "view3d", // the grid (each panel's CSS places it)
   "range",
   "digraph",

@@ -6,7 +6,7 @@ import type { Panel, PanelModule } from "../panel";
 
 const MARKUP = `<span class="sep"></span>
     <span id="lease" class="muted"></span>
-    <button id="btn-take" hidden>Take control</button>
+    <button id="btn-take" hidden title="Take control of the session from the tab that has it">Take control</button>
     <span id="conn" class="pill">connecting…</span>`;
 
 class LeasePanel implements Panel {
@@ -23,15 +23,19 @@ class LeasePanel implements Panel {
   }
 
   lease(controller: string | null, mine: boolean): void {
-    this.label.textContent = controller === null ? "free: your first control takes it"
-      : mine ? "you control" : `watching (${controller} controls)`;
-    this.label.title = "One tab controls the session at a time; the others watch.";
+    // Short words (the bar is one row); the title says the rest.
+    const word = controller === null ? "free" : mine ? "you control" : "watching";
+    this.label.innerHTML = `<span class="lease-word">${word}</span>`;
+    this.label.title = (controller === null ? "Nobody controls the session: your first control takes it. "
+      : mine ? "This tab controls the session. " : `Tab ${controller} controls the session: this one watches. `) +
+      "One tab controls the session at a time; the others watch.";
     this.label.className = `lease ${controller === null ? "free" : mine ? "mine" : "other"}`;
     this.take.hidden = mine || controller === null;
   }
 
   connection(open: boolean): void {
-    this.conn.textContent = open ? "connected" : "disconnected";
+    this.conn.innerHTML = open ? `●<span class="word2"> connected</span>` : "disconnected";
+    this.conn.title = open ? "Connected to the server" : "Not connected: trying again every second";
     this.conn.className = open ? "pill ok" : "pill";
   }
 }

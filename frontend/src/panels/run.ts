@@ -1,13 +1,16 @@
 // Run, pause, step (a transition or one primitive) and the speed between transitions.
+import "./run.css";
 import { byId } from "../dom";
 import type { Frame } from "../generated/messages";
 import type { Page, Panel, PanelModule } from "../panel";
 
-const MARKUP = `<button id="btn-run" title="Run the automaton">▶ Run</button>
-    <button id="btn-pause" title="Pause after the current step">❚❚ Pause</button>
-    <button id="btn-step" title="Fire one transition (while an action is held: finish it)">Step</button>
-    <button id="btn-step-primitive" title="Run the action up to the end of its next primitive and hold it there">Step primitive</button>
-    <label>speed <input id="speed" type="range" min="-1.3" max="2" step="0.1" value="0" title="0.05× to 100×: the pause between transitions (actions themselves run as fast as they can)" /><span id="speed-label">1×</span></label>`;
+// Each button is a symbol and a word (the word goes when the bar is narrow: layout.css).
+const MARKUP = `<button id="btn-run" title="Run the automaton (Space)">▶<span class="word">Run</span></button>
+    <button id="btn-pause" title="Pause after the current step (Space)">❚❚<span class="word">Pause</span></button>
+    <button id="btn-step" title="Fire one transition; while an action is held: finish it (→)">⇥<span class="word">Step</span></button>
+    <button id="btn-step-primitive" title="Run the action up to the end of its next primitive and hold it there (Shift+→)">▸<span class="word">Step primitive</span></button>
+    <label title="0.05× to 100×: the pause between transitions (actions themselves run as fast as they can)"><span class="word2">speed</span>
+      <input id="speed" type="range" min="-1.3" max="2" step="0.1" value="0" /><span id="speed-label">1×</span></label>`;
 
 class RunPanel implements Panel {
   private run: HTMLButtonElement;

@@ -1,14 +1,16 @@
 // The scene and seed to start from (Reset; choosing a scene loads it), and saving the heap as a scene file.
-import { api, ApiError } from "../api";
+import "./scene.css";
+import { api, type SavedScene } from "../api";
 import { byId } from "../dom";
+import { nameProblem, saveWithConfirm } from "../files";
 import type { Frame } from "../generated/messages";
 import type { Page, Panel, PanelModule } from "../panel";
 
 const MARKUP = `<span class="sep"></span>
-    <label>scene <select id="scene-select"></select></label>
-    <label>seed <input id="seed" type="number" value="0" style="width:4em" /></label>
-    <button id="btn-reset" title="Start again: this scene and seed">Reset</button>
-    <button id="btn-save-scene" title="Save the heap as it is now as a scene file">Save heap…</button>`;
+    <label title="The scene to start from (choosing one resets)"><span class="word2">scene</span> <select id="scene-select"></select></label>
+    <label id="seed-label" title="The heap's random seed (Reset starts with it)"><span class="word2">seed</span> <input id="seed" type="number" value="0" /></label>
+    <button id="btn-reset" title="Start again: this scene and seed (Backspace)">↺<span class="word2">Reset</span></button>
+    <button id="btn-save-scene" title="Save the heap as it is now as a scene file">⤓<span class="word2">Save heap…</span></button>`;
 
 class ScenePanel implements Panel {
   private select: HTMLSelectElement;
@@ -21,7 +23,7 @@ class ScenePanel implements Panel {
     const reset = (): Promise<boolean> => page.control("reset", { seed: Number(this.seed.value) || 0, scene: this.select.value || null });
     byId(root, "btn-reset").onclick = () => void reset();
     this.select.onchange = () => void reset();
-    byId(root, "btn-save-scene").onclick = () => void this.save();
+    byId(root, "btn-save-scene").onclick = () => void this.save().catch((e: Error) => page.say(e.message, true));
   }
 
   start(): void {
@@ -42,18 +44,13 @@ class ScenePanel implements Panel {
   private async save(): Promise<void> {
     const f = this.page.state.frame;
     const name = window.prompt("Save the heap as scenes/NAME.yaml — name:", `${f?.scene ?? "heap"}-step${f?.step ?? 0}`);
-    if (!name) return;
-    try {
-      await api("POST", "/api/scenes/save", { name });
-    } catch (e) {
-      if (!(e instanceof ApiError && e.status === 409 && window.confirm(`${e.message}. Overwrite?`))) {
-        this.page.say((e as Error).message, true);
-        return;
-      }
-      await api("POST", "/api/scenes/save", { name, overwrite: true });
-    }
-    this.page.say(`saved scenes/${name}.yaml`);
-    await this.list();
+    if (name === null || name === "") return;
+    const problem = nameProblem(name, "scenes");
+    if (problem) { this.page.say(problem, true); return; }
+    const saved = await saveWithConfirm<SavedScene>("/api/scenes/save", { name });
+    if (!saved.ok) { this.page.say(saved.error, true); return; }
+    this.page.say(`saved scenes/${saved.reply.file}`);
+    await this.list();  // a failure here is said by the click's catch
   }
 }
 
