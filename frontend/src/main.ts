@@ -131,7 +131,7 @@ function dispatch(m: ServerMessage): void {
       renderLease();
       break;
     case "frame": pending.frame = m; state.stats.frames += 1; break;
-    case "diagram": each((p) => p.diagram?.(m.diagram as unknown as Diagram)); break;
+    case "diagram": each((p) => p.diagram?.(m.diagram as unknown as Diagram, m)); break;
     case "log":
       state.log.push(m);
       if (m.kind === "breakpoint") say(m.text);  // the run stopped: say why where the user looks

@@ -2,7 +2,7 @@
 // A panel is a file `panels/<name>.ts` whose default export is its `PanelModule`; its line in ORDER
 // (`panels/index.ts`) puts it on the page: the layout makes its root where `place` says, `mount` builds its
 // DOM (and imports its CSS) there, and the page calls the hooks it defines.
-import type { Frame, LogEntry, RangeImageMsg } from "./generated/messages";
+import type { DiagramMsg, Frame, LogEntry, RangeImageMsg } from "./generated/messages";
 
 /** Where a panel's root goes. Within a slot, panels follow the registry's order. */
 export type Place =
@@ -16,7 +16,14 @@ export type Place =
   | { readonly slot: "footer" };
 
 interface DiagramState { name: string; kind: string; note: string }
-interface DiagramEdge { transition: number; source: string; target: string; action: string; label: string }
+interface DiagramEdge {
+  transition: number; source: string; target: string; action: string; label: string;
+  /** What the page calls the transition: the file's name, else its note, else its label. */
+  name: string;
+  /** The file entry it was expanded from (`transitions[3]`), shared by every copy of an `@any` entry. */
+  entry: string;
+  line: number | null;
+}
 /** The automaton of the session's strategy, as the server's `diagram` message carries it. */
 export interface Diagram { name: string; initial: string; goal: string; states: DiagramState[]; edges: DiagramEdge[] }
 
@@ -69,8 +76,9 @@ export interface Panel {
   log?(entries: readonly LogEntry[]): void;
   /** The selection changed (in this tab or another). */
   selection?(objectId: number, regionId: number): void;
-  /** The session's strategy, drawn as an automaton (on connect and when a strategy is applied). */
-  diagram?(diagram: Diagram): void;
+  /** The session's strategy, drawn as an automaton (on connect and when a strategy is applied); `message`
+   * also carries its text and the strategy applied to take over at the next Look. */
+  diagram?(diagram: Diagram, message: DiagramMsg): void;
   /** Who controls the session changed; `mine`: this tab does. */
   lease?(controller: string | null, mine: boolean): void;
   /** The websocket opened (true) or closed (false). */

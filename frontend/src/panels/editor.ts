@@ -1,22 +1,29 @@
 // The strategy editor: CodeMirror (YAML), a form for the parameters, Validate / Apply / Save / Revert.
-// It opens the session's strategy with the first frame.
+// It shows the text the session runs (or the one applied to take over at the next Look), not the file on
+// disk; an error moves the cursor to its line; unsaved edits are kept for this tab, and leaving the page
+// with some asks first.
 import "./editor.css";
 import { basicSetup, EditorView } from "codemirror";
+import { EditorSelection } from "@codemirror/state";
 import { yaml } from "@codemirror/lang-yaml";
 import { lintGutter, setDiagnostics, type Diagnostic } from "@codemirror/lint";
-import { api, ApiError, type StrategyText, type ValidationReport } from "../api";
+import { api, type SavedStrategy, type StrategyText, type ValidationReport } from "../api";
 import { byId, esc } from "../dom";
-import type { Frame } from "../generated/messages";
-import type { Page, Panel, PanelModule } from "../panel";
+import { nameProblem, saveWithConfirm } from "../files";
+import type { DiagramMsg } from "../generated/messages";
+import type { Diagram, Panel, PanelModule } from "../panel";
+import { applyText, running, type Running } from "../strategy";
 
 type Report = ValidationReport;
+/** This tab's unsaved edits (sessionStorage: a reload keeps them, another tab has its own). */
+const DRAFT_KEY = "heapseg.editor.draft";
 
 const MARKUP = `<div class="row">
-    <select id="strategy-select"></select>
+    <select id="strategy-select" title="Open a strategy file (the session keeps running its own until you Apply)"></select>
     <button id="btn-validate">Validate</button>
-    <button id="btn-apply">Apply</button>
+    <button id="btn-apply" title="Run this text: from the next Look (Reset starts with it)">Apply</button>
     <button id="btn-save-strategy">Save as…</button>
-    <button id="btn-revert">Revert</button>
+    <button id="btn-revert" title="Back to the text the session runs">Revert</button>
   </div>
   <div id="editor-status" class="status"></div>
   <div id="editor" class="editor"></div>
@@ -25,28 +32,66 @@ const MARKUP = `<div class="row">
 export class StrategyEditor implements Panel {
   view: EditorView;
   name = "strategy-1";
+  /** The text as last opened, applied or saved: the editor has unsaved edits when it differs. */
+  clean = "";
   private status: HTMLElement;
   private form: HTMLFormElement;
   private select: HTMLSelectElement;
+  private session: Running | null = null;
 
-  constructor(root: HTMLElement, page: Page) {
+  constructor(root: HTMLElement) {
     root.innerHTML = MARKUP;
     this.status = byId(root, "editor-status");
     this.form = byId<HTMLFormElement>(root, "params-form");
     this.select = byId<HTMLSelectElement>(root, "strategy-select");
-    this.view = new EditorView({ parent: byId(root, "editor"), extensions: [basicSetup, yaml(), lintGutter()] });
+    const keep = EditorView.updateListener.of((u) => { if (u.docChanged) this.keepDraft(); });
+    this.view = new EditorView({ parent: byId(root, "editor"), extensions: [basicSetup, yaml(), lintGutter(), keep] });
     this.select.addEventListener("change", () => void this.open(this.select.value));
     byId(root, "btn-validate").onclick = () => void this.validate();
     byId(root, "btn-apply").onclick = () => void this.apply();
-    byId(root, "btn-save-strategy").onclick = () => void this.save().catch((e: Error) => page.say(e.message, true));
-    byId(root, "btn-revert").onclick = () => void this.open(this.name);
+    byId(root, "btn-save-strategy").onclick = () => void this.save().catch((e: Error) => this.say(`not saved: ${e.message}`, "error"));
+    byId(root, "btn-revert").onclick = () => this.revert();
+    // An error's "line N" in the status jumps there.
+    this.status.addEventListener("click", (e) => {
+      const a = (e.target as HTMLElement).closest<HTMLElement>("[data-line]");
+      if (a) this.jumpTo(Number(a.dataset.line));
+    });
+    window.addEventListener("beforeunload", (e) => {
+      if (!this.dirty) return;
+      e.preventDefault();
+      e.returnValue = "";  // the browser asks whether to leave: the edits are not applied nor saved
+    });
   }
 
-  /** The first frame names the session's strategy: open it. */
-  frame(f: Frame, previous: Frame | null): void {
-    if (previous) return;
-    const stem = f.strategy_path.split("/").pop()!.replace(/\.yaml$/, "");
-    void this.list(stem).then(() => this.open(stem)).catch(() => undefined);
+  start(): void {
+    void this.list().catch((e: Error) => this.say(`strategies: ${e.message}`, "error"));
+  }
+
+  /** The session's strategy (on connect, on every Apply, in any tab): open it unless the user is editing. */
+  diagram(_d: Diagram, m: DiagramMsg): void {
+    const first = this.session === null;
+    const now = this.session = running(m);
+    const text = now.pending ? now.pendingText : now.text;
+    const name = now.pending ? now.pending : now.file;
+    if (first) {
+      const draft = this.draft();
+      if (draft && draft.base === text && draft.text !== text) {
+        this.load(name, text);
+        this.setText(draft.text);
+        this.say(`your unsaved edits of ${name} are back (Revert drops them)`, "");
+        return;
+      }
+    }
+    if (!text) return;
+    if (this.dirty && text !== this.text) {
+      if (!first) this.say(`the session now runs ${now.pending || now.name}: Revert to see its text (your edits are kept until then)`, "");
+      return;
+    }
+    if (text !== this.text || first) {
+      this.load(name, text);
+      this.say(now.pending ? `the session runs ${now.name} until the next Look, then this (${name})` : `the text the session runs (${name})`, "");
+      void this.validate(false);
+    }
   }
 
   /** CodeMirror measures nothing while its tab is hidden. */
@@ -56,29 +101,71 @@ export class StrategyEditor implements Panel {
 
   get text(): string { return this.view.state.doc.toString(); }
 
+  get dirty(): boolean { return this.text !== this.clean; }
+
   setText(text: string): void {
     this.view.dispatch({ changes: { from: 0, to: this.view.state.doc.length, insert: text } });
     this.view.dispatch(setDiagnostics(this.view.state, []));
   }
 
-  async list(current: string): Promise<void> {
-    const items = await api("GET", "/api/strategies");
-    this.select.innerHTML = items.map((i) => `<option value="${i.name}">${i.name}${i.shipped ? "" : " (yours)"}</option>`).join("");
-    this.select.value = current;
+  /** Show `text` as the clean text of strategy `name`. */
+  private load(name: string, text: string): void {
+    this.name = name;
+    this.clean = text;
+    this.setText(text);
+    if ([...this.select.options].some((o) => o.value === name)) this.select.value = name;
+    sessionStorage.removeItem(DRAFT_KEY);
   }
 
+  private keepDraft(): void {
+    if (this.dirty) sessionStorage.setItem(DRAFT_KEY, JSON.stringify({ base: this.clean, text: this.text }));
+    else sessionStorage.removeItem(DRAFT_KEY);
+  }
+
+  private draft(): { base: string; text: string } | null {
+    try {
+      const d = JSON.parse(sessionStorage.getItem(DRAFT_KEY) ?? "null") as { base?: unknown; text?: unknown } | null;
+      return d && typeof d.base === "string" && typeof d.text === "string" ? { base: d.base, text: d.text } : null;
+    } catch {
+      return null;
+    }
+  }
+
+  /** The strategy files, the one shown selected (a name with no file, applied unsaved, selects none). */
+  async list(): Promise<void> {
+    const items = await api("GET", "/api/strategies");
+    this.select.innerHTML = items.map((i) => `<option value="${esc(i.name)}">${esc(i.name)}${i.shipped ? "" : " (yours)"}</option>`).join("");
+    this.select.value = this.name;
+  }
+
+  /** Open strategies/NAME.yaml (the file on disk; the session runs on until Apply). */
   async open(name: string): Promise<void> {
     const r = await api<StrategyText>("GET", `/api/strategies/${encodeURIComponent(name)}`);
-    this.name = name;
-    this.select.value = name;
-    this.setText(r.text);
-    this.say(`opened strategies/${name}.yaml`, "");
+    this.load(name, r.text);
+    this.say(`opened strategies/${name}.yaml (the session runs ${this.session?.name ?? "its own"} until you Apply)`, "");
     await this.validate(false);
+  }
+
+  /** Back to the text the session runs (or the one applied to follow it). */
+  private revert(): void {
+    const now = this.session;
+    if (!now) return;
+    this.load(now.pending || now.file, now.pending ? now.pendingText : now.text);
+    this.say(`reverted to the text the session runs (${this.name})`, "");
+    void this.validate(false);
   }
 
   private say(text: string, cls: "" | "ok" | "error"): void {
     this.status.textContent = text;
     this.status.className = `status ${cls}`;
+  }
+
+  /** Put the cursor on `line` (1-based), scrolled into view, with the focus. */
+  jumpTo(line: number): void {
+    const doc = this.view.state.doc;
+    const at = doc.line(Math.min(Math.max(line, 1), doc.lines));
+    this.view.dispatch({ selection: EditorSelection.cursor(at.from), effects: EditorView.scrollIntoView(at.from, { y: "center" }) });
+    this.view.focus();
   }
 
   private show(report: Report): void {
@@ -89,11 +176,17 @@ export class StrategyEditor implements Panel {
     });
     this.view.dispatch(setDiagnostics(this.view.state, diags));
     if (report.ok) {
-      const warn = report.checks.filter((c) => c.warning && !c.ok).length;
-      this.say(`valid: ${report.checks.length} checks hold${warn ? `, ${warn} warnings` : ""}`, "ok");
+      const warn = report.checks.filter((c) => c.warning && !c.ok);
+      this.say(`valid: ${report.checks.length} checks hold${warn.length ? `, ${warn.length} with a warning: ` +
+        warn.map((c) => `${c.name} — ${c.summary}`).join("; ") : ""}`, "ok");
     } else {
-      this.say(report.errors.map((e) => (e.line && !e.where.startsWith("line ") ? `line ${e.line}: ` : "") +
-        `${e.where} — ${e.message}`).join("\n"), "error");
+      this.status.className = "status error";
+      this.status.innerHTML = report.errors.map((e) => (e.line && !e.where.startsWith("line ")
+        ? `<a data-line="${e.line}">line ${e.line}</a>: ` : "") +
+        (e.line && e.where.startsWith("line ") ? `<a data-line="${e.line}">${esc(e.where)}</a>` : esc(e.where)) +
+        ` — ${esc(e.message)}`).join("<br>");
+      const first = report.errors.find((e) => e.line);
+      if (first?.line) this.jumpTo(first.line);
     }
     if (report.params) this.fillForm(report.params, report.param_help ?? {});
   }
@@ -106,31 +199,36 @@ export class StrategyEditor implements Panel {
   }
 
   async apply(): Promise<void> {
-    try {
-      const r = await api("POST", "/api/strategies/apply", { text: this.text, name: this.name });
+    const text = this.text;
+    const outcome = await applyText(text, this.name);
+    if (outcome.ok) {
+      this.clean = text;
+      this.keepDraft();
       this.view.dispatch(setDiagnostics(this.view.state, []));
-      this.say(`applied: ${r.applied ?? "the session switches to it at the next Look"}`, "ok");
-    } catch (e) {
-      if (e instanceof ApiError && e.status === 422) this.show(e.detail as Report);
-      else this.say(String((e as Error).message), "error");
-    }
+      this.say(`applied: ${outcome.applied}`, "ok");
+    } else if (outcome.report) this.show(outcome.report);
+    else this.say(outcome.message, "error");
   }
 
   async save(): Promise<void> {
     const name = window.prompt("Save as strategies/NAME.yaml — name:", `${this.name}-edited`);
-    if (!name) return;
-    try {
-      await api("POST", "/api/strategies/save", { name, text: this.text });
-    } catch (e) {
-      if (e instanceof ApiError && e.status === 409 && window.confirm(`${e.message}. Overwrite?`)) {
-        await api("POST", "/api/strategies/save", { name, text: this.text, overwrite: true });
-      } else if (e instanceof ApiError && e.status === 422) { this.show(e.detail as Report); return; }
-      else if (e instanceof ApiError && e.status === 409) return;
-      else throw e;
+    if (name === null || name === "") return;
+    const problem = nameProblem(name, "strategies");
+    if (problem) { this.say(problem, "error"); return; }
+    const text = this.text;
+    const saved = await saveWithConfirm<SavedStrategy>("/api/strategies/save", { name, text });
+    if (!saved.ok) {
+      const report = saved.detail as Report | undefined;
+      if (report && Array.isArray(report.errors) && Array.isArray(report.checks)) this.show(report);  // not valid: where
+      else this.say(saved.error, "error");
+      return;
     }
-    this.name = name;
-    await this.list(name);
-    this.say(`saved strategies/${name}.yaml`, "ok");
+    const stem = saved.reply.file.replace(/\.yaml$/, "");
+    this.name = stem;
+    this.clean = text;
+    this.keepDraft();
+    await this.list();
+    this.say(`saved strategies/${saved.reply.file}`, "ok");
   }
 
   private fillForm(params: Record<string, unknown>, help: Record<string, string>): void {
@@ -164,4 +262,4 @@ export class StrategyEditor implements Panel {
   }
 }
 
-export default { id: "editor", place: { slot: "tab", label: "Strategy" }, mount: (root, page) => new StrategyEditor(root, page) } satisfies PanelModule;
+export default { id: "editor", place: { slot: "tab", label: "Strategy" }, mount: (root) => new StrategyEditor(root) } satisfies PanelModule;

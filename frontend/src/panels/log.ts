@@ -7,6 +7,9 @@ import type { Page, Panel, PanelModule } from "../panel";
 class LogPanel implements Panel {
   private list: HTMLOListElement;
   private step = -1;
+  private lookingBack = false;
+  /** Follow the newest entry unless the user scrolled up (kept while the tab is hidden). */
+  private follow = true;
 
   constructor(private root: HTMLElement, page: Page) {
     root.innerHTML = `<ol id="log"></ol>`;
@@ -17,21 +20,41 @@ class LogPanel implements Panel {
       e.preventDefault();
       void page.control("seek", { step: Number(a.dataset.step) });
     });
+    root.addEventListener("scroll", () => { if (!root.hidden) this.follow = this.atEnd(); }, { passive: true });
   }
 
   log(entries: readonly LogEntry[]): void {
-    // The tab scrolls, not the list: follow the newest entry unless scrolled up.
-    const box = this.root;
-    const atEnd = box.scrollHeight - box.scrollTop - box.clientHeight < 40;
     this.list.innerHTML = entries.map((e) => `<li class="${e.kind}" data-step="${e.step}"><a href="#step-${e.step}" data-step="${e.step}">` +
       `<span class="muted">step ${e.step}</span> ${esc(e.text)}</a></li>`).join("");
-    if (atEnd) box.scrollTop = box.scrollHeight;
     this.mark();
+    this.scroll();
   }
 
   frame(f: Frame): void {
+    const moved = f.step !== this.step;
     this.step = f.step;
+    this.lookingBack = f.step < f.history - 1;
+    if (moved && !this.lookingBack) this.follow = true;  // back at the newest step: follow it again
     this.mark();
+    if (moved) this.scroll();
+  }
+
+  /** A hidden tab scrolls nothing: catch up now. */
+  shown(): void {
+    this.scroll();
+  }
+
+  private atEnd(): boolean {
+    const box = this.root;
+    return box.scrollHeight - box.scrollTop - box.clientHeight < 40;
+  }
+
+  /** Looking back (scrubbed): the current step's entries in view; else the newest, when following. */
+  private scroll(): void {
+    if (this.root.hidden) return;
+    const current = this.list.querySelector<HTMLElement>("li.current");
+    if (this.lookingBack && current) current.scrollIntoView({ block: "nearest" });
+    else if (this.follow) this.root.scrollTop = this.root.scrollHeight;
   }
 
   private mark(): void {
