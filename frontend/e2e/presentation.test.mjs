@@ -49,10 +49,13 @@ function small(min) {
       const px = parseFloat(getComputedStyle(el).fontSize);
       if (shown(el) && px < floor) out.push(`${el.id || el.tagName}: ${px}px`);
     }
+    // A graph's label renders at its font size times the graph's zoom.
     for (const id of ["automaton", "digraph"]) {
-      for (const l of window.heapseg[id].labels()) {
-        if (l.px < floor) out.push(`${id} label “${l.text}” ${l.px.toFixed(1)}px`);
-      }
+      const cy = window.heapseg[id].cy;
+      cy.elements(":visible").forEach((e) => {
+        const text = String(e.style("label") ?? ""), px = parseFloat(e.style("font-size")) * cy.zoom();
+        if (text && px < floor) out.push(`${id} label “${text}” ${px.toFixed(1)}px`);
+      });
     }
     return out;
   }, min);
@@ -80,10 +83,11 @@ async function everyPanel(min) {
 }
 
 test("defect 7: every label reads at >= 10 px, and at >= 12 px in the presentation mode (1280x720, 20 regions)", async () => {
-  const labels = await page.evaluate(() => ({ automaton: window.heapseg.automaton.labels().length,
-    digraph: window.heapseg.digraph.labels().length }));
+  const labels = await page.evaluate(() => Object.fromEntries(["automaton", "digraph"].map((id) =>
+    [id, window.heapseg[id].cy.elements(":visible").filter((e) => String(e.style("label") ?? "") !== "").length])));
   assert.ok(labels.automaton >= 8 && labels.digraph === 20, JSON.stringify(labels));
-  assert.deepEqual(await everyPanel(10), [], "normal mode: text under 10 px");
+  assert.deepEqual(await small(10), [], "normal mode: text under 10 px (the graphs, the event log)");
+  assert.deepEqual(await everyPanel(10), [], "normal mode: text under 10 px (every tab, failures, the help)");
   await shot(page, "e2e-a-normal-1280");
   await page.keyboard.press("p");
   await waitFor(async () => (await body("presenting")) === "true", 3000, "presentation mode");
@@ -319,4 +323,41 @@ test("the 3D view: camera presets, and a switch that turns it off", async () => 
   assert.equal(await page.isVisible("#view3d-off"), true);
   await page.selectOption("#camera-preset", "oblique").catch(() => undefined);
   assert.deepEqual(errors, [], "no uncaught page error in the whole file");
+});
+
+test("the README's first session: ambiguous projected at 1280x720, the scene-change breakpoint, a primitive, the help", async () => {
+  await page.locator("#panel-digraph h2").click();
+  if ((await body("presenting")) !== "true") await page.keyboard.press("p");
+  await page.selectOption("#scene-select", "ambiguous");
+  await waitFor(async () => (await page.evaluate(() => window.heapseg.state.frame?.scene)) === "ambiguous" && (await body("step")) === "0",
+    60000, "the ambiguous scene");
+  await page.click('.tabs button[data-tab="tools"]');
+  await page.check("#bp-scene");
+  await page.click("#btn-breakpoints");
+  await waitFor(() => page.evaluate(() => window.heapseg.state.frame.breakpoints.scene_change.length === 1), 10000, "the breakpoint");
+  await page.locator("#panel-digraph h2").click();
+  await page.keyboard.press(" ");
+  await waitFor(async () => (await body("step")) === "1", 60000, "the first Look");
+  await waitFor(() => page.evaluate(() => window.heapseg.digraph.cy.nodes(".cycle").length > 0), 10000, "the cycle drawn");
+  await waitFor(async () => Number(await body("step")) > 1 && (await body("running")) === "false", 120000, "the breakpoint to pause the run");
+  const log = await page.evaluate(() => window.heapseg.state.log.filter((e) => e.kind === "breakpoint").map((e) => e.text));
+  assert.deepEqual(log, ["breakpoint at step 4: the scene state changed: AMBIGUOUS → OVERLAPPED"], "as the README says");
+  await waitFor(() => page.evaluate(() => window.heapseg.digraph.cy.nodes().length > 0 && window.heapseg.digraph.cy.nodes(".cycle").length === 0),
+    10000, "the cycle broken");
+  assert.deepEqual(await small(12), [], "every label readable, presenting");
+  await page.click('.tabs button[data-tab="tools"]');
+  await page.uncheck("#bp-scene");
+  await page.click("#btn-breakpoints");
+  await page.locator("#panel-digraph h2").click();
+  await page.keyboard.press("Shift+ArrowRight");
+  await waitFor(async () => (await body("held")) !== "", 60000, "one primitive");
+  assert.match(await page.textContent("#decision .held"), /^Held inside \w+ .* started by “[^”]+” from OVERLAPPED/);
+  await page.keyboard.press("?");
+  await page.waitForSelector("dialog#help[open]");
+  await shot(page, "e2e-a-readme-session");
+  await page.keyboard.press("Escape");
+  await page.keyboard.press("ArrowRight");
+  await waitFor(async () => (await body("held")) === "" && (await body("step")) === "5", 60000, "the action finished");
+  await page.keyboard.press("p");
+  assert.deepEqual(errors, [], "no uncaught page error");
 });

@@ -68,11 +68,6 @@ test("stepping: numbers after a scrub (defect 1), a held action's cause (3), a m
   try {
     await reset();
     await step();
-    // The fired edge and the decision say the transition's name from the file (its note here).
-    const fired = await page.evaluate(() => window.heapseg.automaton.cy.edges(".fired").map((e) => e.style("label")));
-    assert.deepEqual(fired, ["the first Look"]);
-    assert.match(await page.textContent("#decision .cause"), /by “the first Look”/);
-
     // Defect 3: held inside the next step's action, the decision names that step's transition.
     const looked = await frame();
     await page.click("#btn-step-primitive");
@@ -132,6 +127,12 @@ test("stepping: numbers after a scrub (defect 1), a held action's cause (3), a m
     await waitFor(() => page.evaluate(() => document.querySelectorAll("#log li").length >= 22), 10000, "more lines");
     await tab("log");
     await waitFor(() => inView("#log li:last-child"), 5000, "the newest entry in view after the tab was hidden");
+
+    // The fired edge and the decision say the transition's name from the file (its note here), not a number.
+    await scrub(1);
+    const fired = await page.evaluate(() => window.heapseg.automaton.cy.edges(".fired").map((e) => e.style("label")));
+    assert.deepEqual(fired, ["the first Look"]);
+    assert.match(await page.textContent("#decision .cause"), /by “the first Look”/);
 
     // Defect 15: Reset clears the selection (region ids name nothing in a new episode).
     await post("/api/session/select", { object_id: region.object_id, region_id: 0 });

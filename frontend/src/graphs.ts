@@ -41,10 +41,3 @@ export function keepInView(cy: cytoscape.Core, node: cytoscape.NodeSingular, mar
   const dy = b.y1 < margin ? margin - b.y1 : b.y2 > cy.height() - margin ? cy.height() - margin - b.y2 : 0;
   if (dx || dy) cy.panBy({ x: dx, y: dy });
 }
-
-/** Every label a graph shows now and the CSS px it renders at (font size x zoom): what the e2e tests read. */
-export function renderedLabels(cy: cytoscape.Core): { text: string; px: number }[] {
-  const zoom = cy.zoom();
-  return cy.elements(":visible").filter((e) => String(e.style("label") ?? "") !== "").map((e) => ({
-    text: String(e.style("label")), px: parseFloat(String(e.style("font-size"))) * zoom }));
-}

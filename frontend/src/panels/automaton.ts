@@ -9,7 +9,7 @@ import { byId, esc } from "../dom";
 import type { AlternativeView, Frame } from "../generated/messages";
 import type { Diagram, Page, Panel, PanelModule } from "../panel";
 import { KIND_COLOURS } from "../colormap";
-import { fitReadable, keepInView, renderedLabels, textWidth } from "../graphs";
+import { fitReadable, keepInView, textWidth } from "../graphs";
 import { onViewChange } from "../presentation";
 import { ringLayout } from "../ring";
 
@@ -156,11 +156,6 @@ export class AutomatonPanel implements Panel {
       fired.connectedNodes().addClass("shown");
       this.cy.getElementById(this.active).addClass("shown");
     });
-  }
-
-  /** Every label drawn now and the CSS px it renders at (the e2e tests check them). */
-  labels(): { text: string; px: number }[] {
-    return renderedLabels(this.cy);
   }
 
   /** Fit what is drawn, labels readable; a larger graph keeps the active state in view. */

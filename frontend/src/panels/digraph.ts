@@ -7,7 +7,7 @@ import { byId } from "../dom";
 import type { Frame } from "../generated/messages";
 import type { Page, Panel, PanelModule } from "../panel";
 import { SHAPE_COLOURS } from "../colormap";
-import { fitReadable, renderedLabels, textWidth } from "../graphs";
+import { fitReadable, textWidth } from "../graphs";
 import { onViewChange } from "../presentation";
 import { route, segments, type Vertex } from "../routing";
 
@@ -77,11 +77,6 @@ export class DigraphPanel implements Panel {
 
   selection(_objectId: number, regionId: number): void {
     this.select(regionId);
-  }
-
-  /** Every label drawn now and the CSS px it renders at (the e2e tests check them). */
-  labels(): { text: string; px: number }[] {
-    return renderedLabels(this.cy);
   }
 
   /** Fit the graph, labels readable; a graph larger than the panel keeps the selected region in view. */
