@@ -238,6 +238,43 @@ test("defect 13: one header row that does not jump, headings not cut, at 1280x72
   }
 });
 
+test("the README's first session: ambiguous projected at 1280x720, the scene-change breakpoint, a primitive, the help", async () => {
+  await page.locator("#panel-digraph h2").click();
+  if ((await body("presenting")) !== "true") await page.keyboard.press("p");
+  await page.selectOption("#scene-select", "ambiguous");
+  await waitFor(async () => (await page.evaluate(() => window.heapseg.state.frame?.scene)) === "ambiguous" && (await body("step")) === "0",
+    60000, "the ambiguous scene");
+  await page.click('.tabs button[data-tab="tools"]');
+  await page.check("#bp-scene");
+  await page.click("#btn-breakpoints");
+  await waitFor(() => page.evaluate(() => window.heapseg.state.frame.breakpoints.scene_change.length === 1), 10000, "the breakpoint");
+  await page.locator("#panel-digraph h2").click();
+  await page.keyboard.press(" ");
+  await waitFor(async () => (await body("step")) === "1", 60000, "the first Look");
+  await waitFor(() => page.evaluate(() => window.heapseg.digraph.cy.nodes(".cycle").length > 0), 10000, "the cycle drawn");
+  await waitFor(async () => Number(await body("step")) > 1 && (await body("running")) === "false", 120000, "the breakpoint to pause the run");
+  const log = await page.evaluate(() => window.heapseg.state.log.filter((e) => e.kind === "breakpoint").map((e) => e.text));
+  assert.deepEqual(log, ["breakpoint at step 4: the scene state changed: AMBIGUOUS → OVERLAPPED"], "as the README says");
+  await waitFor(() => page.evaluate(() => window.heapseg.digraph.cy.nodes().length > 0 && window.heapseg.digraph.cy.nodes(".cycle").length === 0),
+    10000, "the cycle broken");
+  assert.deepEqual(await small(12), [], "every label readable, presenting");
+  await page.click('.tabs button[data-tab="tools"]');
+  await page.uncheck("#bp-scene");
+  await page.click("#btn-breakpoints");
+  await page.locator("#panel-digraph h2").click();
+  await page.keyboard.press("Shift+ArrowRight");
+  await waitFor(async () => (await body("held")) !== "", 60000, "one primitive");
+  assert.match(await page.textContent("#decision .held"), /^Held inside \w+ .* started by “[^”]+” from OVERLAPPED/);
+  await page.keyboard.press("?");
+  await page.waitForSelector("dialog#help[open]");
+  await shot(page, "e2e-a-readme-session");
+  await page.keyboard.press("Escape");
+  await page.keyboard.press("ArrowRight");
+  await waitFor(async () => (await body("held")) === "" && (await body("step")) === "5", 60000, "the action finished");
+  await page.keyboard.press("p");
+  assert.deepEqual(errors, [], "no uncaught page error");
+});
+
 test("presentation mode, maximised panel, full screen, the help and the shortcuts", async () => {
   if ((await body("presenting")) === "true") await page.keyboard.press("p");
   // `?` opens the help, which lists the shortcuts; Esc closes it.
@@ -276,7 +313,16 @@ test("presentation mode, maximised panel, full screen, the help and the shortcut
   await page.keyboard.press("f");
   await waitFor(() => page.evaluate(() => document.fullscreenElement === null), 5000, "full screen left");
   await page.keyboard.press("p");
-  // Space runs and pauses, → steps, ← scrubs back, Backspace resets; nothing fires while typing.
+  // Space runs and pauses (slowly: the run waits 5 s between steps), → steps, ← scrubs back, Backspace resets;
+  // nothing fires while typing.
+  const speed = (v) => page.evaluate((x) => fetch("/api/session/speed", { method: "POST", headers: { "Content-Type": "application/json",
+    "X-Client-Id": window.heapseg.clientId }, body: JSON.stringify({ speed: x }) }), v);
+  await speed(0.05);
+  await page.keyboard.press(" ");
+  await waitFor(async () => (await body("running")) === "true", 20000, "Space ran");
+  await page.keyboard.press(" ");
+  await waitFor(async () => (await body("running")) === "false", 60000, "Space paused");
+  await speed(1);
   const at = Number(await body("step"));
   await page.keyboard.press("ArrowRight");
   await waitFor(async () => Number(await body("step")) === at + 1, 60000, "→ stepped");
@@ -285,10 +331,6 @@ test("presentation mode, maximised panel, full screen, the help and the shortcut
   await page.keyboard.press("ArrowRight");
   await waitFor(async () => Number(await body("step")) === at + 1, 20000, "→ scrubbed forward (no fork)");
   assert.equal(await page.evaluate(() => window.heapseg.state.frame.history), at + 2);
-  await page.keyboard.press(" ");
-  await waitFor(async () => (await body("running")) === "true", 10000, "Space ran");
-  await page.keyboard.press(" ");
-  await waitFor(async () => (await body("running")) === "false", 60000, "Space paused");
   await page.click("#seed");
   await page.keyboard.press("Backspace");
   await page.waitForTimeout(300);
@@ -323,41 +365,4 @@ test("the 3D view: camera presets, and a switch that turns it off", async () => 
   assert.equal(await page.isVisible("#view3d-off"), true);
   await page.selectOption("#camera-preset", "oblique").catch(() => undefined);
   assert.deepEqual(errors, [], "no uncaught page error in the whole file");
-});
-
-test("the README's first session: ambiguous projected at 1280x720, the scene-change breakpoint, a primitive, the help", async () => {
-  await page.locator("#panel-digraph h2").click();
-  if ((await body("presenting")) !== "true") await page.keyboard.press("p");
-  await page.selectOption("#scene-select", "ambiguous");
-  await waitFor(async () => (await page.evaluate(() => window.heapseg.state.frame?.scene)) === "ambiguous" && (await body("step")) === "0",
-    60000, "the ambiguous scene");
-  await page.click('.tabs button[data-tab="tools"]');
-  await page.check("#bp-scene");
-  await page.click("#btn-breakpoints");
-  await waitFor(() => page.evaluate(() => window.heapseg.state.frame.breakpoints.scene_change.length === 1), 10000, "the breakpoint");
-  await page.locator("#panel-digraph h2").click();
-  await page.keyboard.press(" ");
-  await waitFor(async () => (await body("step")) === "1", 60000, "the first Look");
-  await waitFor(() => page.evaluate(() => window.heapseg.digraph.cy.nodes(".cycle").length > 0), 10000, "the cycle drawn");
-  await waitFor(async () => Number(await body("step")) > 1 && (await body("running")) === "false", 120000, "the breakpoint to pause the run");
-  const log = await page.evaluate(() => window.heapseg.state.log.filter((e) => e.kind === "breakpoint").map((e) => e.text));
-  assert.deepEqual(log, ["breakpoint at step 4: the scene state changed: AMBIGUOUS → OVERLAPPED"], "as the README says");
-  await waitFor(() => page.evaluate(() => window.heapseg.digraph.cy.nodes().length > 0 && window.heapseg.digraph.cy.nodes(".cycle").length === 0),
-    10000, "the cycle broken");
-  assert.deepEqual(await small(12), [], "every label readable, presenting");
-  await page.click('.tabs button[data-tab="tools"]');
-  await page.uncheck("#bp-scene");
-  await page.click("#btn-breakpoints");
-  await page.locator("#panel-digraph h2").click();
-  await page.keyboard.press("Shift+ArrowRight");
-  await waitFor(async () => (await body("held")) !== "", 60000, "one primitive");
-  assert.match(await page.textContent("#decision .held"), /^Held inside \w+ .* started by “[^”]+” from OVERLAPPED/);
-  await page.keyboard.press("?");
-  await page.waitForSelector("dialog#help[open]");
-  await shot(page, "e2e-a-readme-session");
-  await page.keyboard.press("Escape");
-  await page.keyboard.press("ArrowRight");
-  await waitFor(async () => (await body("held")) === "" && (await body("step")) === "5", 60000, "the action finished");
-  await page.keyboard.press("p");
-  assert.deepEqual(errors, [], "no uncaught page error");
 });

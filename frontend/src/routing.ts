@@ -140,13 +140,14 @@ function around(a: Vertex, b: Vertex, others: readonly Vertex[], used: Map<numbe
   }
   path.unshift({ x: a.x, y: a.y });
   path[path.length - 1] = { x: b.x, y: b.y };
-  // Pull tight: from each kept point, the farthest one in sight.
+  // Pull tight: from each kept point, on along the path while the next point is still in sight.
   const kept: P[] = [];
+  const last = path.length - 1;
   let i = 0;
-  while (i < path.length - 1) {
-    let j = path.length - 1;
-    while (j > i + 1 && !clear(path[i]!, path[j]!, others)) j--;
-    if (j < path.length - 1) kept.push(path[j]!);
+  while (i < last) {
+    let j = i + 1;
+    while (j < last && clear(path[i]!, path[j + 1]!, others)) j++;
+    if (j < last) kept.push(path[j]!);
     i = j;
   }
   return kept;
