@@ -76,7 +76,10 @@ class ActionExecutor:
             if region.shape == Shape.TUBE:
                 ctx.plan[Shape.TUBE] = 1.0
         spec = self._spec(request)
-        auto, handlers = selector(spec.automaton)(request, tool_for(request, region))
+        tool = tool_for(request, region)
+        auto, handlers = selector(spec.automaton)(request, tool)
+        if self.observer is not None:
+            self.observer.action_started(request, tool)
         if self.cell.robot.damaged and spec.role is not Role.END:
             final_name, final = "DAMAGED", FinalState("damaged", Pathological.SENSOR_DAMAGED)
         else:

@@ -9,6 +9,7 @@ from typing import Protocol
 import mujoco
 
 from heapseg.actions.outcome import PrimitiveRecord
+from heapseg.control.model import ActionRequest
 
 
 class ActionAborted(Exception):
@@ -16,6 +17,10 @@ class ActionAborted(Exception):
 
 
 class ActionObserver(Protocol):
+    def action_started(self, request: ActionRequest, tool: str) -> None:
+        """Before an action's first primitive, with the tool it acts with (to show what the robot means to
+        do while it does it)."""
+
     def stepped(self, d: mujoco.MjData) -> None:
         """After every physics step of an action: must be cheap (hundreds of calls per simulated second)."""
 

@@ -41,6 +41,42 @@ class ObjectView:
     name: str
     kind: str
     in_tray: bool
+    where: Literal["tray", "bin", "held", "lost"] = "tray"
+    """Simulation truth (the robot never reads it): in the tray, in the release bin, still held by the
+    robot, or lost (anywhere else: on the floor, thrown by a shake)."""
+
+
+@dataclass(frozen=True)
+class Threshold:
+    """A line on a sensor's chart: a limit the actions compare that reading with."""
+
+    sensor: str
+    value: float
+    label: str
+
+
+@dataclass(frozen=True)
+class SensorTraceView:
+    """Sensor readings sampled through a step's action (simulation time), not one reading per step."""
+
+    times: list[float]
+    """Seconds of simulation time since the action began."""
+    readings: dict[str, list[float]]
+    """One list per sensor, aligned with `times`."""
+    thresholds: list[Threshold]
+
+
+@dataclass(frozen=True)
+class IntentShape:
+    """A shape of what the robot means to do: a point, points, a polygon or a path (finger footprints, a
+    seal point, a push path), in the tray frame and in the range image's pixels."""
+
+    kind: Literal["point", "points", "polygon", "path"]
+    label: str
+    points: list[list[float]]
+    """Tray frame (origin at the centre of the tray surface, z up), metres."""
+    pixels: list[list[float]]
+    """The same points projected into the range image, (u, v)."""
 
 
 @dataclass(frozen=True)
@@ -54,6 +90,40 @@ class HeldView:
     result: str
     sim_time: float
     readings: dict[str, float]
+
+
+@dataclass(frozen=True)
+class Intent:
+    """Server -> client: what the robot is doing now (sent as an action begins; `action` "" when it is
+    idle), to draw in the 3D view and on the range image. Other planners add their own `shapes`."""
+
+    step: int
+    """The step the action will make."""
+    action: str
+    tool: str
+    target_region: int
+    """The region of the last Look the action acts on (0: none)."""
+    target_point: list[float] | None
+    """Where the tool is applied, tray frame."""
+    direction: list[float] | None
+    """A push's direction, a unit vector in the tray's xy plane."""
+    notes: list[str]
+    """The rules that shaped the request."""
+    shapes: list[IntentShape]
+    type: Literal["intent"] = "intent"
+
+
+@dataclass(frozen=True)
+class SensorSamples:
+    """Server -> client: readings sampled while an action runs, `first` the index of the first sample in
+    the action's trace (the step's frame then carries the whole trace)."""
+
+    step: int
+    first: int
+    times: list[float]
+    readings: dict[str, list[float]]
+    thresholds: list[Threshold]
+    type: Literal["sensor_samples"] = "sensor_samples"
 
 
 @dataclass(frozen=True)
@@ -108,6 +178,13 @@ class Frame:
     breakpoints: dict[str, list[str]]
     held: HeldView | None = None
     """Set while an action is held after a primitive (the step and its Look are the point before it)."""
+    truth_note: str = ""
+    """Simulation truth the robot does not know (objects lost: fallen out of the tray), apart from what its
+    sensors reported; "" when truth has nothing to add."""
+    sensor_trace: SensorTraceView | None = None
+    """The readings sampled through this step's action (None: step 0, or a step without one)."""
+    intent: Intent | None = None
+    """What this step's action meant to do (None: step 0, or a look or stop)."""
     type: Literal["frame"] = "frame"
 
 
@@ -124,10 +201,12 @@ class LogEntry:
     """Server -> client: one event of the run; `step` links it to the timeline."""
 
     step: int
-    kind: Literal["transition", "pathological", "manual", "breakpoint", "info", "fork"]
+    kind: Literal["transition", "pathological", "manual", "breakpoint", "info", "fork", "lost"]
     text: str
     state_before: str
     state_after: str
+    detail: str = ""
+    """Why, in the action's own terms: the primitive that failed and what its sensors read."""
     type: Literal["log"] = "log"
 
 
@@ -227,9 +306,19 @@ SERVER_MESSAGES: tuple[type, ...] = (
     ErrorMsg,
     RangeImageMsg,
     Pong,
+    Intent,
+    SensorSamples,
 )
 CLIENT_MESSAGES: tuple[type, ...] = (ClientHello, Selection, Ping, Ack)
-PARTS: tuple[type, ...] = (RegionView, AlternativeView, ObjectView, HeldView)
+PARTS: tuple[type, ...] = (
+    RegionView,
+    AlternativeView,
+    ObjectView,
+    HeldView,
+    Threshold,
+    SensorTraceView,
+    IntentShape,
+)
 BINARY: tuple[type, ...] = (RangeImageMsg,)
 
 
@@ -283,6 +372,8 @@ __all__ = [
     "ErrorMsg",
     "Frame",
     "Hello",
+    "Intent",
+    "IntentShape",
     "Lease",
     "LogEntry",
     "LogReset",
@@ -293,6 +384,9 @@ __all__ = [
     "RangeImageMsg",
     "RegionView",
     "Selection",
+    "SensorSamples",
+    "SensorTraceView",
+    "Threshold",
     "message_type",
     "parse_client",
     "to_dict",

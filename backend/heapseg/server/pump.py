@@ -16,9 +16,11 @@ import numpy as np
 from heapseg.actions.outcome import PrimitiveRecord
 from heapseg.cell.config import CellConfig
 from heapseg.cell.sensor import RangeSensor
+from heapseg.control.model import ActionRequest
 from heapseg.perception.image import RangeImage
 from heapseg.server.hub import Hub
 from heapseg.server.mirror import StateMirror
+from heapseg.server.sampling import SensorSampler
 from heapseg.server.stepping import PrimitiveGate
 from heapseg.server.view3d import View3D
 from heapseg.threads import name_os_thread
@@ -30,15 +32,36 @@ NOISE_SEED = 12345
 
 
 class Watcher:
-    """What the session watches in every action: physics steps (for the mirror), primitives (for the gate)."""
+    """What the session watches in every action: physics steps (for the mirror and the sensor charts),
+    primitives (for the gate), each action's start (to show what the robot is doing)."""
 
-    def __init__(self, mirror: StateMirror, gate: PrimitiveGate) -> None:
-        self.mirror, self.gate = mirror, gate
+    def __init__(
+        self,
+        mirror: StateMirror,
+        gate: PrimitiveGate,
+        sampler: SensorSampler | None = None,
+        started: Callable[[ActionRequest, str], None] | None = None,
+        paced: Callable[[float], None] | None = None,
+    ) -> None:
+        """`started(request, tool)` as an action begins; `paced(sim_time)` after every physics step (may
+        sleep: a slow-motion replay)."""
+        self.mirror, self.gate, self.sampler = mirror, gate, sampler
+        self._started, self._paced = started, paced
+
+    def action_started(self, request: ActionRequest, tool: str) -> None:
+        if self._started is not None:
+            self._started(request, tool)
 
     def stepped(self, d: mujoco.MjData) -> None:
         self.mirror.offer(d)
+        if self.sampler is not None:
+            self.sampler.offer(float(d.time))
+        if self._paced is not None:
+            self._paced(float(d.time))
 
     def primitive_done(self, action: str, record: PrimitiveRecord) -> None:
+        if self.sampler is not None:
+            self.sampler.flush()  # the page's chart is up to date where the gate may hold the action
         self.gate.primitive_done(action, record)
 
 

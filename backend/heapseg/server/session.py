@@ -26,14 +26,15 @@ from heapseg.perception.image import RangeImage
 from heapseg.scene import load_scene
 from heapseg.scene.spec import SceneSpec
 from heapseg.scene.writer import scene_document
-from heapseg.server import files, frames, views
+from heapseg.server import files, frames, replay, views
 from heapseg.server import messages as M
 from heapseg.server.errors import SessionError
 from heapseg.server.hub import Hub
 from heapseg.server.lease import ControlLease
 from heapseg.server.manual import ManualAction, manual_request
 from heapseg.server.mirror import StateMirror
-from heapseg.server.pump import LivePump, Watcher
+from heapseg.server.narrator import Narrator
+from heapseg.server.pump import LivePump
 from heapseg.server.runloop import Breakpoints, RunLoop
 from heapseg.server.settings import Settings
 from heapseg.server.stepping import Held, PrimitiveGate
@@ -56,6 +57,8 @@ class Session:
         self.seed = settings.seed
         self.scene: SceneSpec = load_scene(str(settings.scene))
         self.strategy: Strategy = load_strategy(str(settings.strategy))
+        self.strategy_text = settings.strategy.read_text(encoding="utf-8")
+        """The running strategy's text (a scenario carries it)."""
         self.selection = M.Selection(0, 0, "server")
         self.timeline = Timeline()
         self.loop = RunLoop(settings.speed)
@@ -65,6 +68,7 @@ class Session:
         """The command running the step whose action the gate holds."""
         self.pump = LivePump(hub, viewer, settings.live_hz, self._holding, self._live_message)
         self._mirror: StateMirror | None = None
+        self.narrator = Narrator(self._publish, viewer)
         self.worker = Worker("heapseg-session", self._idle)
         self.worker.start()
         self.worker.call(lambda: self._new_episode(None))
@@ -115,13 +119,14 @@ class Session:
             previous.close()
         ep = self.ep = Episode(self.scene, self.strategy, seed=self.seed)
         self._mirror = self.pump.attach(ep.cell.m, ep.cell.config)
-        ep.hands.observe(Watcher(self._mirror, self.gate))
+        ep.hands.observe(self.narrator.watcher(ep, self._mirror, self.gate))
         self.timeline.clear()
         self._record(None)
         if self.viewer is not None:
             self.viewer.build(ep.cell.m, ep.cell.d, ep.cell.geom_to_object)
         self._publish("diagram", self.diagram_msg())
         self._publish("log", M.LogReset(self.timeline.entries()))
+        self.narrator.idle(0)
         self._show(self.timeline.current)
 
     def _step(self, manual: ActionRequest | None = None) -> Point:
@@ -131,16 +136,19 @@ class Session:
             self._publish("log", M.LogReset(timeline.entries()))
             self._note(frames.fork(timeline.cursor))
         before = ep.engine.strategy
+        self.narrator.begin(len(timeline))
         try:
             with self.pump.action():
                 rec = ep.manual(manual) if manual is not None else ep.step()
         except ActionAborted:
+            self.narrator.idle(timeline.cursor)
             ep.restore(timeline.current.snapshot)  # back to the point before the action
             timeline.restored = timeline.cursor
             self._note(frames.info(timeline.cursor, "action abandoned mid-way: back to this step"))
             self._show(timeline.current)
             raise
         point = self._record(rec, fired_at=time.time())
+        self.narrator.idle(point.step)
         if ep.engine.strategy is not before:
             self.strategy = ep.engine.strategy
             self._publish("diagram", self.diagram_msg())
@@ -148,14 +156,9 @@ class Session:
         return point
 
     def _record(self, rec: StepRecord | None, fired_at: float = 0.0) -> Point:
-        ep = self.ep
-        look = ep.look
-        owners = views.region_objects(look, ep.cell.label_image()) if look is not None else {}
-        step = len(self.timeline)
-        frame = frames.frame(ep, rec, step, fired_at, owners, self._context())
-        image = views.encode_binary(views.range_image(step, ep.image, look, live=False))
-        log = [frames.log_entry(rec)] if rec is not None else []
-        point = Point(step, ep.snapshot(), frame, image, log)
+        narrated = self.narrator.finish() if rec is not None else (None, None)
+        before = self.timeline.points[-1].frame.objects if len(self.timeline) else []
+        point = frames.point(self.ep, rec, len(self.timeline), fired_at, self._context(), narrated, before)
         self.timeline.append(point)
         return point
 
@@ -322,13 +325,16 @@ class Session:
 
         return self.call(go)
 
-    def apply_strategy(self, strategy: Strategy, path: Path | None) -> str:
-        """Swap `strategy` in at the episode's next Look, and for every reset from now on; says when."""
+    def apply_strategy(self, strategy: Strategy, path: Path | None, text: str | None = None) -> str:
+        """Swap `strategy` (whose file's `text` it is) in at the episode's next Look, and for every reset
+        from now on; says when."""
 
         def go() -> str:
             self._restore_cursor()
             self.ep.set_strategy(strategy)
             self.strategy = strategy  # a reset before that Look starts with it too
+            if text is not None:
+                self.strategy_text = text
             if path is not None:
                 self.strategy_path = path
             when = (
@@ -352,6 +358,17 @@ class Session:
             return self.current_frame()
 
         return self.call(go)
+
+    def replay(self, rate: float) -> M.Frame:
+        """The physics of the step shown again at `rate` times real time, through the live pump (3D view,
+        live images, sensor charts); the state is the recorded one afterwards."""
+
+        def go() -> M.Frame:
+            self.loop.running = False
+            self._show(replay.replay(self.ep, self.timeline, self.pump.action, self.narrator, rate))
+            return self.current_frame()
+
+        return self.call(go, timeout=600)
 
     def set_breakpoints(self, states: list[str], transitions: list[int], scene_change: bool) -> None:
         self.loop.breakpoints = Breakpoints.checked(

@@ -16,6 +16,8 @@ import trimesh
 from numpy.typing import NDArray
 
 from heapseg.cell.build.groups import CAMERA, GROUP_FIXTURE
+from heapseg.server import messages as M
+from heapseg.server.intent3d import IntentDrawing
 from heapseg.server.overlays import contacts
 
 SELECTED = np.array([255, 214, 0], np.uint8)
@@ -82,6 +84,7 @@ class View3D:
         self.show_forces = False
         self._overlay: dict[str, Any] = {}
         self._frustum: Any = None
+        self.intent = IntentDrawing(server)
         server.scene.set_up_direction("+z")
 
     def build(self, m: mujoco.MjModel, d: mujoco.MjData, geom_object: NDArray[np.int32]) -> None:
@@ -249,6 +252,10 @@ class View3D:
     def overlay_counts(self) -> dict[str, int]:
         """How many contact points and force segments are drawn (for tests)."""
         return {k: len(h.points) if h.visible else 0 for k, h in self._overlay.items()}
+
+    def show_intent(self, intent: M.Intent) -> None:
+        """Draw what the robot is doing now (nothing when `intent.action` is "")."""
+        self.intent.show(intent)
 
     def select(self, object_id: int) -> None:
         if object_id == self.selected:

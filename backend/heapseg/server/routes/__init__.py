@@ -3,11 +3,24 @@ check it themselves (the auth routes, the websockets, viser's page); `frontend` 
 
 from fastapi import APIRouter
 
-from heapseg.server.routes import auth, debug, frontend, live, scenes, session, strategies, viser
+from heapseg.server.routes import auth, debug, frontend, live, scenes, session, share, strategies, viser
 
-GUARDED: tuple[APIRouter, ...] = (session.router, strategies.router, scenes.router, debug.router)
+GUARDED: tuple[APIRouter, ...] = (
+    session.router,
+    strategies.router,
+    scenes.router,
+    debug.router,
+    share.router,
+)
 OPEN: tuple[APIRouter, ...] = (auth.router, live.router, viser.router)
-REST: tuple[APIRouter, ...] = (session.router, strategies.router, scenes.router, auth.router, debug.router)
+REST: tuple[APIRouter, ...] = (
+    session.router,
+    strategies.router,
+    scenes.router,
+    auth.router,
+    debug.router,
+    share.router,
+)
 """The REST routers, whose replies the page's TypeScript types are generated from."""
 
 __all__ = ["GUARDED", "OPEN", "REST", "frontend"]

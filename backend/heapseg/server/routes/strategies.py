@@ -47,7 +47,7 @@ def apply(body: TextBody, session: SessionDep, settings: SettingsDep, client: Cl
     if strategy is None or not report.ok:
         raise InvalidStrategy(report)
     path = settings.strategies_dir / f"{body.name}.yaml"
-    when = session.apply_strategy(strategy, path if path.is_file() else None)
+    when = session.apply_strategy(strategy, path if path.is_file() else None, body.text)
     return Applied(**report.model_dump(), applied=when)
 
 
