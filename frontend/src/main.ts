@@ -1,13 +1,12 @@
 // The workbench page: one websocket for live state, REST for controls, panels linked by one selection.
 // The panels (panels/index.ts) build their own DOM; the page keeps the shared state and dispatches to them.
 import "./style.css";
-import { decode } from "@msgpack/msgpack";
 import { api, ApiError, clientId, setClientId } from "./api";
 import { authorize } from "./auth";
 import { mountAll } from "./layout";
 import type { Diagram, Page, Panel, Stats } from "./panel";
 import { PANELS } from "./panels";
-import { PROTOCOL_VERSION, type Frame, type LogEntry, type RangeImageMsg, type ServerMessage } from "./generated/messages";
+import { PROTOCOL_VERSION, type Frame, type LogEntry, type ServerMessage } from "./generated/messages";
 
 const state = {
   frame: null as Frame | null,
@@ -18,8 +17,9 @@ const state = {
   stats: { received: 0, frames: 0, images: 0, lastFrameAt: 0, highlight: [], offset: 0, rtt: Infinity } as Stats,
 };
 
-// Superseding messages wait here for the next animation frame; only the newest is drawn.
-const pending = { frame: null as Frame | null, image: null as ArrayBuffer | null, log: false, scheduled: false };
+// Superseding messages wait here for the next animation frame; only the newest is drawn. (Range images go
+// straight to the range panel's worker, which paints them off the main thread.)
+const pending = { frame: null as Frame | null, log: false, scheduled: false };
 let lastFired = 0;
 
 const page: Page = { state, select: (objectId, regionId) => select(objectId, regionId), control, say };
@@ -85,13 +85,6 @@ function render(): void {
   const f = pending.frame;
   pending.frame = null;
   if (f) onFrame(f);
-  if (pending.image) {
-    const msg = decode(new Uint8Array(pending.image)) as RangeImageMsg;
-    pending.image = null;
-    let painted = false;
-    each((p) => { painted = (p.rangeImage?.(msg) ?? false) || painted; });
-    if (painted) state.stats.images += 1;
-  }
   if (pending.log) {
     pending.log = false;
     each((p) => p.log?.(state.log));
@@ -142,6 +135,8 @@ function dispatch(m: ServerMessage): void {
     case "error": say(m.message, true); break;
     case "range_image": break;  // binary: see connect()
     case "pong": onPong(m.t, m.server_time); break;
+    case "intent": each((p) => p.intent?.(m)); break;
+    case "sensor_samples": each((p) => p.sensorSamples?.(m)); break;
   }
 }
 
@@ -176,7 +171,10 @@ function connect(): void {
   ws.onmessage = (ev) => {
     state.stats.received += 1;
     if (typeof ev.data === "string") dispatch(JSON.parse(ev.data) as ServerMessage);
-    else pending.image = ev.data as ArrayBuffer;  // decoded in the animation frame, newest only
+    else {
+      state.stats.images += 1;
+      each((p) => p.rangeBuffer?.(ev.data as ArrayBuffer));
+    }
     // Every message is drawn (if it draws anything) and acknowledged from the next animation frame, those
     // that paint nothing (pong, lease, diagram) too: else a window of them left the server waiting for an
     // ack until its timeout (1 s).

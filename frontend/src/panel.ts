@@ -2,7 +2,7 @@
 // A panel is a file `panels/<name>.ts` whose default export is its `PanelModule`; its line in ORDER
 // (`panels/index.ts`) puts it on the page: the layout makes its root where `place` says, `mount` builds its
 // DOM (and imports its CSS) there, and the page calls the hooks it defines.
-import type { Frame, LogEntry, RangeImageMsg } from "./generated/messages";
+import type { Frame, Intent, LogEntry, SensorSamples } from "./generated/messages";
 
 /** Where a panel's root goes. Within a slot, panels follow the registry's order. */
 export type Place =
@@ -24,7 +24,7 @@ export interface Stats {
   /** Messages handled (acknowledged to the server for flow control). */
   received: number;
   frames: number;
-  /** Range images painted. */
+  /** Range images handed to the panels (the range panel counts those it painted). */
   images: number;
   lastFrameAt: number;
   /** Seconds from the server firing a transition to the page painting its highlight (server clock). */
@@ -63,8 +63,13 @@ export interface Panel {
   start?(): void;
   /** A new frame; `previous` is the one shown before (null: this is the first). */
   frame?(frame: Frame, previous: Frame | null): void;
-  /** A range image, the newest one; true when it was painted. */
-  rangeImage?(image: RangeImageMsg): boolean;
+  /** A range_image message as it arrived (msgpack, undecoded: the range panel's worker decodes it off the
+   * main thread). The buffer is the panel's: it may transfer it. */
+  rangeBuffer?(data: ArrayBuffer): void;
+  /** What the robot is doing now (`action` "": nothing). */
+  intent?(intent: Intent): void;
+  /** Sensor readings sampled while an action runs (the step's frame then carries the whole trace). */
+  sensorSamples?(samples: SensorSamples): void;
   /** The event log changed: every entry kept so far. */
   log?(entries: readonly LogEntry[]): void;
   /** The selection changed (in this tab or another). */

@@ -24,6 +24,7 @@ export interface ObjectView {
   name: string;
   kind: string;
   in_tray: boolean;
+  where: "tray" | "bin" | "held" | "lost";
 }
 
 /** An action held mid-way by "step one primitive": the primitive that just ran and what it read. */
@@ -34,6 +35,28 @@ export interface HeldView {
   result: string;
   sim_time: number;
   readings: Record<string, number>;
+}
+
+/** A line on a sensor's chart: a limit the actions compare that reading with. */
+export interface Threshold {
+  sensor: string;
+  value: number;
+  label: string;
+}
+
+/** Sensor readings sampled through a step's action (simulation time), not one reading per step. */
+export interface SensorTraceView {
+  times: number[];
+  readings: Record<string, number[]>;
+  thresholds: Threshold[];
+}
+
+/** A shape of what the robot means to do: a point, points, a polygon or a path (finger footprints, a */
+export interface IntentShape {
+  kind: "point" | "points" | "polygon" | "path";
+  label: string;
+  points: number[][];
+  pixels: number[][];
 }
 
 /** Server -> client on connect. */
@@ -78,6 +101,9 @@ export interface Frame {
   fired_at: number;
   breakpoints: Record<string, string[]>;
   held: HeldView | null;
+  truth_note: string;
+  sensor_trace: SensorTraceView | null;
+  intent: Intent | null;
   type: "frame";
 }
 
@@ -90,10 +116,11 @@ export interface DiagramMsg {
 /** Server -> client: one event of the run; `step` links it to the timeline. */
 export interface LogEntry {
   step: number;
-  kind: "transition" | "pathological" | "manual" | "breakpoint" | "info" | "fork";
+  kind: "transition" | "pathological" | "manual" | "breakpoint" | "info" | "fork" | "lost";
   text: string;
   state_before: string;
   state_after: string;
+  detail: string;
   type: "log";
 }
 
@@ -142,6 +169,29 @@ export interface Pong {
   type: "pong";
 }
 
+/** Server -> client: what the robot is doing now (sent as an action begins; `action` "" when it is */
+export interface Intent {
+  step: number;
+  action: string;
+  tool: string;
+  target_region: number;
+  target_point: number[] | null;
+  direction: number[] | null;
+  notes: string[];
+  shapes: IntentShape[];
+  type: "intent";
+}
+
+/** Server -> client: readings sampled while an action runs, `first` the index of the first sample in */
+export interface SensorSamples {
+  step: number;
+  first: number;
+  times: number[];
+  readings: Record<string, number[]>;
+  thresholds: Threshold[];
+  type: "sensor_samples";
+}
+
 /** Client -> server, first message. */
 export interface ClientHello {
   protocol: number;
@@ -160,7 +210,7 @@ export interface Ack {
   type: "ack";
 }
 
-export type ServerMessage = Hello | Frame | DiagramMsg | LogEntry | LogReset | Lease | Selection | ErrorMsg | RangeImageMsg | Pong;
+export type ServerMessage = Hello | Frame | DiagramMsg | LogEntry | LogReset | Lease | Selection | ErrorMsg | RangeImageMsg | Pong | Intent | SensorSamples;
 
 export type ClientMessage = ClientHello | Selection | Ping | Ack;
 

@@ -209,6 +209,47 @@ export interface ViewerState {
   overlays: Record<string, number>;
 }
 
+/** The last Look against the simulation's truth. */
+export interface TruthReport {
+  step: number;
+  /** False before the first Look (nothing to compare). */
+  looked: boolean;
+  vision_state: string;
+  truth_state: string;
+  agrees: boolean;
+  /** Objects in the tray no pixel of which the sensor sees: only contact can find them. */
+  hidden: string[];
+  /** True edges the image could show that vision did not find. */
+  missed: TruthEdge[];
+  /** Edges vision found that are not true. */
+  invented: TruthEdge[];
+  /** True edges onto a hidden object (vision cannot find them). */
+  unseen_edges: TruthEdge[];
+  /** Region id -> the object it mostly shows (its name; "tray" for a phantom). */
+  regions: Record<string, string>;
+  note: string;
+}
+
+/** A moment of a session: scene, strategy, seed and step. */
+export interface Scenario {
+  format: "heapseg-scenario/1";
+  /** The scene's file name where it was made (shown; the text is what is loaded). */
+  scene_file: string;
+  /** The scene file's text (heapseg-scene/1). */
+  scene: string;
+  strategy_file: string;
+  /** The running strategy's text (heapseg-strategy/1), as applied, saved or not. */
+  strategy: string;
+  seed: number;
+  /** The step the timeline showed. */
+  step: number;
+}
+
+export interface ReplayBody {
+  /** Simulated seconds per real second (0.25: four times slower than real time). */
+  rate: number;
+}
+
 /** Simulation truth at the end, for evaluation (the robot never reads it). */
 export interface TruthCounts {
   objects_in_bin: number;
@@ -246,6 +287,14 @@ export interface SelectedInstance {
   geom: number;
 }
 
+/** `above` lies over `below` (object names; the regions showing them, 0: none). */
+export interface TruthEdge {
+  above: string;
+  below: string;
+  above_region: number;
+  below_region: number;
+}
+
 /** Every REST route: its JSON body (undefined: none) and its reply, by method and path. */
 export interface RestRoutes {
   GET: {
@@ -257,6 +306,8 @@ export interface RestRoutes {
     "/api/scenes": { body: undefined; reply: FileEntry[] };
     "/api/config": { body: undefined; reply: AuthConfig };
     "/api/debug/viewer": { body: undefined; reply: ViewerState };
+    "/api/session/truth": { body: undefined; reply: TruthReport };
+    "/api/scenario": { body: undefined; reply: Scenario };
   };
   POST: {
     "/api/session/lease": { body: LeaseBody; reply: Controller };
@@ -276,6 +327,8 @@ export interface RestRoutes {
     "/api/strategies/save": { body: SaveBody; reply: SavedStrategy };
     "/api/scenes/save": { body: SaveSceneBody; reply: SavedScene };
     "/api/auth": { body: AuthBody; reply: Authorized };
+    "/api/scenario": { body: Scenario; reply: Frame };
+    "/api/session/replay": { body: ReplayBody; reply: Frame };
   };
   DELETE: {
     "/api/session/lease": { body: undefined; reply: Controller };

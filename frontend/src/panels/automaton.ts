@@ -66,7 +66,7 @@ export class AutomatonPanel implements Panel {
   }
 
   frame(f: Frame): void {
-    this.stateLabel.textContent = `${f.automaton_state}${f.done ? ` — ${f.end_reason}` : ""}`;
+    this.stateLabel.textContent = `${f.automaton_state}${f.done ? ` — ${f.end_reason}` : ""}${f.truth_note ? ` (${f.truth_note})` : ""}`;
     this.stateLabel.title = this.stateLabel.textContent;
     this.update(f);
   }

@@ -15,6 +15,9 @@ const ORDER = [
   "editor",
   "sensors",
   "tools",
+  "summary",
+  "truth",
+  "export",
   "timeline", // the footer
   "status",
 ];

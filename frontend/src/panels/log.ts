@@ -1,4 +1,6 @@
-// The event log: one line per event of the run, the current step's marked; a click seeks to its step.
+// The event log: one line per event of the run, the current step's marked; a click seeks to its step. A
+// failed action's line says why (the primitive that decided it and what it read); an object lost is said
+// as the simulation's truth, apart from the robot's own account.
 import "./log.css";
 import { byId, esc } from "../dom";
 import type { Frame, LogEntry } from "../generated/messages";
@@ -24,7 +26,8 @@ class LogPanel implements Panel {
     const box = this.root;
     const atEnd = box.scrollHeight - box.scrollTop - box.clientHeight < 40;
     this.list.innerHTML = entries.map((e) => `<li class="${e.kind}" data-step="${e.step}"><a href="#step-${e.step}" data-step="${e.step}">` +
-      `<span class="muted">step ${e.step}</span> ${esc(e.text)}</a></li>`).join("");
+      `<span class="muted">step ${e.step}</span> ${e.kind === "lost" ? `<span class="pill truth">truth</span> ` : ""}${esc(e.text)}</a>` +
+      `${e.detail ? `<div class="detail">${esc(e.detail)}</div>` : ""}</li>`).join("");
     if (atEnd) box.scrollTop = box.scrollHeight;
     this.mark();
   }
