@@ -10,15 +10,19 @@ speed:
   (paused) and running; "serving" leaves out the session's simulation and live-image threads, whose work
   does not depend on the tabs, so what a client costs is not lost in the simulation's noise.
 
-Targets: poses >= 30 Hz, range images >= 10 Hz, highlight delay median <= 100 ms. Needs the built frontend
-and Chromium (`make bench` sees to both). Usage: .venv/bin/python bench/ui_rates.py [--seconds 20]
-[--root DIR]: DIR runs another tree's server and page (a copy of backend/, scenes/, strategies/ and
-frontend/dist/), measured by this tree's bench, for before/after figures.
+Targets: one tab: poses >= 30 Hz, range images >= 10 Hz, highlight delay median <= 100 ms; three tabs: range
+images >= 5 Hz and highlight median <= 300 ms in each. `--busy` measures with another process keeping one core
+busy the whole time (a machine that is not idle). Needs the built frontend and Chromium (`make bench` sees to
+both). Usage: .venv/bin/python bench/ui_rates.py [--seconds 20] [--busy] [--root DIR] [--baseline DIR]:
+`--root DIR` runs another tree's server and page (a copy of backend/, scenes/, strategies/ and
+frontend/dist/), measured by this tree's bench; `--baseline DIR` measures DIR and then this tree in the same
+run and prints the ratios (the machine's load changes less within one run than between runs).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import subprocess
@@ -26,6 +30,7 @@ import sys
 import tempfile
 import time
 import urllib.request
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -146,15 +151,29 @@ def per_client(phases: dict[int, dict[str, Any]], mode: str, kind: str, n: int) 
     return (phases[n][mode][kind] - phases[0][mode][kind]) / n
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--seconds", type=float, default=20.0, help="each window (a step takes ~1-3 s here)")
-    ap.add_argument("--port", type=int, default=8795)
-    ap.add_argument("--root", type=Path, default=None, help="another tree's server and page to measure")
-    args = ap.parse_args()
+BUSY_LOOP = "while True: pass"
+"""The other process of `--busy`: one core kept busy in plain Python."""
+
+
+@contextlib.contextmanager
+def busy_core(on: bool) -> Iterator[None]:
+    """Another process keeping one core busy while the block runs (nothing when not `on`)."""
+    if not on:
+        yield
+        return
+    hog = subprocess.Popen([sys.executable, "-c", BUSY_LOOP])
+    try:
+        yield
+    finally:
+        hog.kill()
+        hog.wait(10)
+
+
+def measure(root: Path | None, port: int, seconds: float) -> dict[int, dict[str, Any]]:
+    """The phases (0, 1 and 3 tabs) with `root`'s server and page (None: this tree's)."""
     env = dict(os.environ)
-    if args.root is not None:
-        env["PYTHONPATH"] = str(args.root.resolve() / "backend")
+    if root is not None:
+        env["PYTHONPATH"] = str(root.resolve() / "backend")
     with tempfile.TemporaryDirectory() as tmp:
         scene = Path(tmp) / "bench-30.yaml"
         scene.write_text(SCENE)
@@ -163,30 +182,34 @@ def main() -> int:
                 str(ROOT / ".venv" / "bin" / "heapseg"),
                 "serve",
                 "--port",
-                str(args.port),
+                str(port),
                 "--scene",
                 str(scene),
             ],
-            cwd=args.root or ROOT,
+            cwd=root or ROOT,
             env=env,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
         )
-        base = f"http://127.0.0.1:{args.port}"
+        base = f"http://127.0.0.1:{port}"
         try:
             wait_until_serving(base, server)
-            phases = {n: run_phase(base, server.pid, n, args.seconds) for n in (0, 1, 3)}
+            return {n: run_phase(base, server.pid, n, seconds) for n in (0, 1, 3)}
         finally:
             server.terminate()
             server.wait(10)
+
+
+def report(phases: dict[int, dict[str, Any]], label: str, seconds: float) -> dict[str, float]:
+    """Print one tree's figures; the headline figures, for ratios."""
     one, three = phases[1], phases[3]
     pose = min(one["pose_hz"])
     image = min(one["image_hz"])
     hl = one["highlight_ms"][0]
     mode = one.get("view3d") or "full"
     print(
-        f"ui_rates ({args.root or 'this tree'}; 30-object heap, Chromium headless, software WebGL; "
-        f"3D view: {mode}, {args.seconds:.0f} s windows)"
+        f"ui_rates ({label}; 30-object heap, Chromium headless, software WebGL; "
+        f"3D view: {mode}, {seconds:.0f} s windows)"
     )
     print(f"  pose updates reaching the 3D view: {pose:.1f} Hz (target >= 30)")
     print(f"  range images painted per second:   {image:.1f} Hz (target >= 10)")
@@ -207,11 +230,53 @@ def main() -> int:
     hl3 = [h["median"] for h in three["highlight_ms"]]
     print(
         f"  three tabs: poses {[round(x, 1) for x in three['pose_hz']]} Hz, "
-        f"images {[round(x, 1) for x in three['image_hz']]} Hz, "
-        f"highlight medians {[round(x) for x in hl3]} ms"
+        f"images {[round(x, 1) for x in three['image_hz']]} Hz (target >= 5), "
+        f"highlight medians {[round(x) for x in hl3]} ms (target <= 300)"
     )
-    ok = pose >= 30 and image >= 10 and hl["median"] <= 100
-    return 0 if ok else 1
+    fps = one.get("view3d_fps")
+    if fps:
+        print(f"  3D view rendered {fps:.1f} frames/s (one tab; it adapts to the frame time in light mode)")
+    return {
+        "pose_hz": pose,
+        "image_hz": image,
+        "highlight_ms": hl["median"],
+        "three_image_hz": min(three["image_hz"]),
+        "three_highlight_ms": max(hl3),
+    }
+
+
+def meets_targets(r: dict[str, float]) -> bool:
+    return (
+        r["pose_hz"] >= 30
+        and r["image_hz"] >= 10
+        and r["highlight_ms"] <= 100
+        and r["three_image_hz"] >= 5
+        and r["three_highlight_ms"] <= 300
+    )
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--seconds", type=float, default=20.0, help="each window (a step takes ~1-3 s here)")
+    ap.add_argument("--port", type=int, default=8795)
+    ap.add_argument("--root", type=Path, default=None, help="another tree's server and page to measure")
+    ap.add_argument("--baseline", type=Path, default=None, help="a tree to measure first, for ratios")
+    ap.add_argument("--busy", action="store_true", help="another process keeps one core busy throughout")
+    args = ap.parse_args()
+    load = "one core kept busy by another process" if args.busy else "no other load started"
+    with busy_core(args.busy):
+        before = None
+        if args.baseline is not None:
+            before = report(
+                measure(args.baseline, args.port, args.seconds), f"{args.baseline}; {load}", args.seconds
+            )
+        after = report(
+            measure(args.root, args.port, args.seconds), f"{args.root or 'this tree'}; {load}", args.seconds
+        )
+    if before is not None:
+        ratios = ", ".join(f"{k} x{after[k] / before[k]:.2f}" for k in after if before[k])
+        print(f"  after / before (same run): {ratios}")
+    return 0 if meets_targets(after) else 1
 
 
 if __name__ == "__main__":

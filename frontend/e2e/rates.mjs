@@ -101,9 +101,13 @@ const q = (xs, p) => {
   return s.length ? s[Math.min(s.length - 1, Math.floor(p * s.length))] * 1000 : NaN;
 };
 const view3d = await pages[0].evaluate(() => document.getElementById("view3d-mode")?.textContent?.trim() || "");
+// What the 3D view rendered (frames/s), where its page measures it (an adaptive view does).
+const view3dFps = await pages[0].frames().find((f) => new URL(f.url()).pathname.startsWith("/viser"))
+  ?.evaluate(() => window.__view3d?.fps ?? 0) ?? 0;
 console.log("DONE " + JSON.stringify({
   seconds: dt,
   view3d,
+  view3d_fps: view3dFps,
   pose_hz: v1.map((v, i) => (v - v0[i]) / dt),
   image_hz: i1.map((v, i) => (v - i0[i]) / dt),
   highlight_ms: hl.map((h) => ({ median: q(h.samples, 0.5), p95: q(h.samples, 0.95), n: h.samples.length,

@@ -3,8 +3,10 @@
 //
 // How the embedded 3D view (viser) renders. With software WebGL (no GPU: SwiftShader, llvmpipe) every 3D
 // frame is drawn by the CPU in the browser's GPU process, and an uncapped view starves the other panels:
-// measured in bench/ui_rates.py, range images fell to about 1 per second. "light" caps the view at 20
-// frames per second at half resolution; "full" leaves viser alone. "auto" picks by the WebGL renderer.
+// measured in bench/ui_rates.py, range images fell to about 1 per second. "light" renders at half
+// resolution, at most 30 frames per second and fewer when frames cost more: its rate adapts so that the
+// view takes at most a quarter of the time (server/embed/viser-embed.js measures each frame); "full"
+// leaves viser alone. "auto" picks by the WebGL renderer.
 import "./view3d.css";
 import { api } from "../api";
 import { byId } from "../dom";
@@ -13,7 +15,7 @@ import type { Page, Panel, PanelModule } from "../panel";
 type Quality = "auto" | "full" | "light";
 
 const KEY = "heapseg.view3d";
-const LIGHT = { maxFps: 20, dpr: 0.5 };
+const LIGHT = { maxFps: 30, dpr: 0.5, share: 0.25 };
 
 /** True when WebGL is drawn by the CPU. */
 function softwareWebGL(): boolean {
@@ -38,14 +40,14 @@ function saveQuality(q: Quality): void {
 /** The iframe's URL for `quality` (`auto` resolved here), and the mode it resolved to. */
 function viewerUrl(base: string, quality: Quality): { url: string; mode: "full" | "light" } {
   const mode = quality === "auto" ? (softwareWebGL() ? "light" : "full") : quality;
-  const url = mode === "light" ? `${base}?maxFps=${LIGHT.maxFps}&fixedDpr=${LIGHT.dpr}` : base;
+  const url = mode === "light" ? `${base}?maxFps=${LIGHT.maxFps}&share=${LIGHT.share}&fixedDpr=${LIGHT.dpr}` : base;
   return { url, mode };
 }
 
 const MARKUP = `<h2>3D scene <span class="muted">(click to select)</span>
     <label class="muted" title="Draw the simulation's contact points (red)"><input type="checkbox" id="show-contacts" /> contacts</label>
     <label class="muted" title="Draw the contact forces (orange, 2 cm per newton)"><input type="checkbox" id="show-forces" /> forces</label>
-    <select id="view3d-quality" title="How the 3D view renders: light = 20 frames/s at half resolution (chosen automatically without a GPU, so the other panels stay live)">
+    <select id="view3d-quality" title="How the 3D view renders: light = half resolution, at most 30 frames/s and fewer when frames cost more (chosen automatically without a GPU, so the other panels stay live)">
       <option value="auto">auto</option><option value="full">full</option><option value="light">light</option>
     </select><span id="view3d-mode" class="muted"></span></h2>
   <iframe id="viser" title="3D scene" src="about:blank"></iframe>`;

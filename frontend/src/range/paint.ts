@@ -66,11 +66,14 @@ export function drawIntent(g: OffscreenCanvasRenderingContext2D | CanvasRenderin
       g.stroke();
       if (s.kind === "path" && p.length >= 2) arrowHead(g, p[p.length - 2]!, p[p.length - 1]!);
     }
+    // The label beside the first point, kept inside the image.
     const [u, v] = p[0]!;
+    const tw = g.measureText(s.label).width;
+    const x = u! + 8 + tw > g.canvas.width ? u! - 8 - tw : u! + 8, y = v! - 6 < 10 ? v! + 16 : v! - 6;
     g.lineWidth = 3;
     g.strokeStyle = "#000a";
-    g.strokeText(s.label, u! + 8, v! - 6);
-    g.fillText(s.label, u! + 8, v! - 6);
+    g.strokeText(s.label, x, y);
+    g.fillText(s.label, x, y);
     g.lineWidth = 2;
     g.strokeStyle = INTENT;
   }
