@@ -64,8 +64,9 @@ class Narrator:
         manipulation)."""
         assert self.ep is not None
         camera = self.ep.image.camera if self.ep.image is not None else None
-        now = intent.intent(self._step, request, tool, camera)
-        if self.meant is None and request.kind != ActionKind.LOOK:
+        looking = request.kind == ActionKind.LOOK
+        now = intent.intent(self._step, request, "" if looking else tool, camera)
+        if self.meant is None and not looking:
             self.meant = now
         self.tell(now)
 

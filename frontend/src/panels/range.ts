@@ -159,7 +159,8 @@ export class RangePanel implements Panel {
     const target = i.target_region ? ` region ${i.target_region}` : "";
     const dir = i.direction ? ` towards (${i.direction.map((v) => v.toFixed(2)).join(", ")})` : "";
     const notes = i.notes.length ? ` · ${i.notes.join("; ")}` : "";
-    this.intentLine.innerHTML = `<b>${live ? "now" : `step ${i.step}`}:</b> ${esc(i.action)}${i.tool ? ` with ${esc(i.tool)}` : ""}` +
+    const what = i.action === "look" ? "look (the arm parks out of view)" : i.action;
+    this.intentLine.innerHTML = `<b>${live ? "now" : `step ${i.step}`}:</b> ${esc(what)}${i.tool ? ` with ${esc(i.tool)}` : ""}` +
       `${esc(target)}${esc(dir)}<span class="notes">${esc(notes)}</span>`;
   }
 
