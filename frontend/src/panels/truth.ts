@@ -43,6 +43,7 @@ class TruthPanel implements Panel {
       ${list("Edges vision could not see", r.unseen_edges.map(edge), "unseen")}
       ${list("Edges vision missed", r.missed.map(edge), "missed")}
       ${list("Edges vision invented", r.invented.map(edge), "invented")}
+      ${list("What each region shows", Object.entries(r.regions).map(([id, name]) => `<li>region ${esc(id)}: ${esc(name)}</li>`), "regions")}
       <p class="muted">${esc(r.note)}. Simulation truth, for evaluation: the robot never reads it.</p>`;
   }
 }
