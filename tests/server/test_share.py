@@ -75,6 +75,18 @@ def test_a_scenario_reopens_the_same_moment(client: TestClient) -> None:
     assert Path(status["scene_path"]).name == "flat-over-box.yaml"
 
 
+def test_a_scenario_of_an_edited_scene_can_be_shared_again(client: TestClient) -> None:
+    scenario = client.get("/api/scenario").json()
+    edited = dict(
+        scenario, scene=scenario["scene"].replace("name: flat-over-box", "name: edited-heap"), step=1
+    )
+    assert edited["scene"] != scenario["scene"]
+    frame = client.post("/api/scenario", json=edited, headers=H).json()
+    assert (frame["scene"], frame["step"]) == ("edited-heap", 1)
+    again = client.get("/api/scenario").json()
+    assert again["scene"] == edited["scene"] and again["scene_file"] == "flat-over-box.yaml"
+
+
 def test_an_applied_strategy_text_is_what_the_scenario_carries(client: TestClient) -> None:
     text = (ROOT / "strategies" / "strategy-1.yaml").read_text().replace("max_failures: 4", "max_failures: 6")
     r = client.post("/api/strategies/apply", json={"name": "edited", "text": text}, headers=H)
@@ -87,7 +99,7 @@ def test_a_broken_scenario_is_refused_naming_the_part_and_the_line(client: TestC
     bad = dict(scenario, scene=scenario["scene"] + "\nobjects: [\n")
     r = client.post("/api/scenario", json=bad, headers=H)
     assert r.status_code == 400
-    assert "scenario scene" in r.json()["detail"] and "line" in r.json()["detail"]
+    assert "the scenario's scene (flat-over-box.yaml): line" in r.json()["detail"], r.json()
     r = client.post("/api/scenario", json=dict(scenario, strategy="format: heapseg-strategy/1\n"), headers=H)
     assert r.status_code == 422 and r.json()["detail"]["ok"] is False
     r = client.post("/api/scenario", json=dict(scenario, format="other/1"), headers=H)

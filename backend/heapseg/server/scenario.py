@@ -7,6 +7,8 @@ loaders like any file, with errors naming the scenario's part, the line and the 
 
 from __future__ import annotations
 
+import hashlib
+import tempfile
 from pathlib import Path
 from typing import Literal
 
@@ -60,27 +62,41 @@ def current(scene_path: Path, strategy_path: Path, strategy_text: str, seed: int
     )
 
 
-def checked(s: Scenario) -> tuple[SceneSpec, Strategy]:
+def checked(s: Scenario, scenes_dir: Path) -> tuple[SceneSpec, Strategy]:
     """The scenario's scene spec and strategy; a `SceneError` or `InvalidStrategy` naming the part, the
     line and the field when either does not load."""
-    where = f"scenario scene ({s.scene_file})"
-    data, lines = parse_yaml(s.scene, where, SceneError)
-    scene = parse_scene(data, where, lines)
+    # Parsed as if it were in scenes/ (mesh files are named relative to it); errors name the scenario.
+    as_file = str(scenes_dir / Path(s.scene_file).name)
+    try:
+        data, lines = parse_yaml(s.scene, as_file, SceneError)
+        scene = parse_scene(data, as_file, lines)
+    except SceneError as exc:
+        raise SceneError(f"the scenario's scene ({s.scene_file})", exc.where, exc.detail) from None
     strategy, report = reports.validate(s.strategy, f"scenario strategy ({s.strategy_file})")
     if strategy is None or not report.ok:
         raise InvalidStrategy(report)
     return scene, strategy
 
 
+def scene_file(s: Scenario, scenes_dir: Path) -> Path:
+    """A file holding the scenario's scene text: the one in `scenes_dir` when it is the same, else a copy
+    in a temporary folder (so the session's scene can be shared again as it came)."""
+    same = scenes_dir / Path(s.scene_file).name
+    if same.is_file() and same.read_text(encoding="utf-8") == s.scene:
+        return same
+    digest = hashlib.sha256(s.scene.encode()).hexdigest()[:16]
+    copy = Path(tempfile.gettempdir()) / "heapseg-scenarios" / digest / Path(s.scene_file).name
+    copy.parent.mkdir(parents=True, exist_ok=True)
+    copy.write_text(s.scene, encoding="utf-8")
+    return copy
+
+
 def load(session: Session, s: Scenario, scenes_dir: Path, strategies_dir: Path) -> M.Frame:
     """Reset `session` to the scenario's scene, strategy and seed and step it to the scenario's step (or
     to the run's end, if it ends before)."""
-    scene, strategy = checked(s)
+    scene, strategy = checked(s, scenes_dir)
     session.pause()
-    same = scenes_dir / Path(s.scene_file).name
-    session.scene_path = (
-        same if same.is_file() and same.read_text(encoding="utf-8") == s.scene else Path(s.scene_file)
-    )
+    session.scene_path = scene_file(s, scenes_dir)
     session.scene = scene
     session.strategy, session.strategy_text = strategy, s.strategy
     session.strategy_path = strategies_dir / Path(s.strategy_file).name
