@@ -17,6 +17,9 @@ const ORDER = [
   "editor",
   "sensors",
   "tools",
+  "summary",
+  "truth",
+  "export",
   "timeline", // the footer
   "status",
 ];

@@ -4,8 +4,10 @@
 //
 // How the embedded 3D view (viser) renders. With software WebGL (no GPU: SwiftShader, llvmpipe) every 3D
 // frame is drawn by the CPU in the browser's GPU process, and an uncapped view starves the other panels:
-// measured in bench/ui_rates.py, range images fell to about 1 per second. "light" caps the view at 20
-// frames per second at half resolution; "full" leaves viser alone. "auto" picks by the WebGL renderer.
+// measured in bench/ui_rates.py, range images fell to about 1 per second. "light" renders at half
+// resolution, at most 30 frames per second and fewer when frames cost more: its rate adapts so that the
+// view takes at most a quarter of the time (server/embed/viser-embed.js measures each frame); "full"
+// leaves viser alone. "auto" picks by the WebGL renderer.
 import "./view3d.css";
 import { api } from "../api";
 import { byId } from "../dom";
@@ -26,7 +28,7 @@ export const CAMERAS: Record<string, { label: string; position: [number, number,
   front: { label: "front", position: [0, -0.95, 0.18] },
   side: { label: "side", position: [0.95, 0, 0.25] },
 };
-const LIGHT = { maxFps: 20, dpr: 0.5 };
+const LIGHT = { maxFps: 30, dpr: 0.5, share: 0.25 };
 
 /** True when WebGL is drawn by the CPU. */
 function softwareWebGL(): boolean {
@@ -57,7 +59,11 @@ function savedCamera(): string {
 function viewerUrl(base: string, quality: Quality, camera: string): { url: string; mode: "full" | "light" } {
   const mode = quality === "auto" ? (softwareWebGL() ? "light" : "full") : quality;
   const params = new URLSearchParams();
-  if (mode === "light") { params.set("maxFps", String(LIGHT.maxFps)); params.set("fixedDpr", String(LIGHT.dpr)); }
+  if (mode === "light") {
+    params.set("maxFps", String(LIGHT.maxFps));
+    params.set("share", String(LIGHT.share));
+    params.set("fixedDpr", String(LIGHT.dpr));
+  }
   const cam = CAMERAS[camera] ?? CAMERAS.oblique!;
   params.set("initialCameraPosition", cam.position.join(","));
   params.set("initialCameraLookAt", "0,0,0");
@@ -70,7 +76,7 @@ const MARKUP = `<h2>3D scene
     <label class="muted" title="Draw the contact forces (orange, 2 cm per newton)"><input type="checkbox" id="show-forces" /> forces</label>
     <select id="camera-preset" title="Camera preset (C: the next one); drag in the view to turn it">
       ${Object.entries(CAMERAS).map(([k, c]) => `<option value="${k}">${c.label}</option>`).join("")}</select>
-    <select id="view3d-quality" title="How the 3D view renders: light = 20 frames/s at half resolution (chosen automatically without a GPU, so the other panels stay live)">
+    <select id="view3d-quality" title="How the 3D view renders: light = half resolution, at most 30 frames/s and fewer when frames cost more (chosen automatically without a GPU, so the other panels stay live)">
       <option value="auto">auto</option><option value="full">full</option><option value="light">light</option>
     </select><span id="view3d-mode" class="muted"></span>
     <button id="btn-view3d-power" title="Switch the 3D view off (V): the other panels get the CPU it draws with">off</button></h2>
