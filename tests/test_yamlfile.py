@@ -52,7 +52,9 @@ def test_a_syntax_error_names_line_and_column() -> None:
 
 
 def test_no_tag_builds_a_python_object() -> None:
-    with pytest.raises(InputFileError, match="YAML syntax error"):
+    with pytest.raises(
+        InputFileError, match=r"line 1, a: the tag !!python/object/apply:os.system is not allowed"
+    ):
         parse_yaml("a: !!python/object/apply:os.system ['true']\n", "t.yaml")
 
 
@@ -61,7 +63,7 @@ def test_missing_and_unreadable_files(tmp_path: Path) -> None:
         read_yaml(tmp_path / "none.yaml", SceneError)
     bad = tmp_path / "latin1.yaml"
     bad.write_bytes(b"name: caf\xe9\n")
-    with pytest.raises(SceneError, match="cannot read"):
+    with pytest.raises(SceneError, match=r"latin1.yaml: line 1, column 10: not UTF-8 text \(byte 0xe9\)"):
         read_yaml(bad, SceneError)
 
 
