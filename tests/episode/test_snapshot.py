@@ -84,7 +84,7 @@ def play(ep: Episode, move: Move) -> dict[str, Any]:
 
 def outcome(ep: Episode) -> dict[str, Any]:
     """The episode's summary, wall time aside."""
-    return {k: v for k, v in ep.summary().items() if k != "wall_seconds"}
+    return {k: v for k, v in ep.summary().to_dict().items() if k != "wall_seconds"}
 
 
 def cell_state(ep: Episode) -> tuple[object, ...]:

@@ -17,18 +17,20 @@ from typing import Any
 
 import jsonschema
 
+from heapseg.control.catalogue import ACTIONS, default_targets
 from heapseg.control.guards import GuardError, Namespace, parse_guard
 from heapseg.control.model import StateSpec, Strategy, Transition, frozen_map
 from heapseg.control.rules import RULES, RuleConfig
-from heapseg.control.schema import FORMAT, load_published_schema
+from heapseg.control.schema import FORMAT, validator
 from heapseg.control.vocabulary import (
-    ACTIONS,
     DEFAULT_STOPPED,
     PATHOLOGICAL_STATES,
+    PERCEIVED,
     SCENE_STATES,
-    default_targets,
+    StateKind,
 )
 from heapseg.errors import StrategyError
+from heapseg.vocabulary import Role, SceneState
 from heapseg.yamlfile import Lines, parse_yaml
 
 PathT = tuple[str | int, ...]
@@ -100,8 +102,7 @@ def _schema_error(err: jsonschema.ValidationError, marks: _Marks) -> StrategyErr
 
 
 def _validate(data: dict[str, Any], marks: _Marks) -> None:
-    validator = jsonschema.Draft202012Validator(load_published_schema())
-    best = jsonschema.exceptions.best_match(validator.iter_errors(data))
+    best = jsonschema.exceptions.best_match(validator().iter_errors(data))
     if best is not None:
         raise _schema_error(best, marks)
 
@@ -136,15 +137,15 @@ def _declared_states(data: Any, goal: str, marks: _Marks) -> dict[str, StateSpec
     for name, kind, note, at in entries:
         problem = ""
         if name in SCENE_STATES:
-            want = "goal" if name == goal else "scene"
+            want = (StateKind.GOAL if name == goal else StateKind.SCENE).value  # quoted as a file spells it
             if kind != want:
-                role = "the goal" if want == "goal" else "a scene state"
+                role = "the goal" if want == StateKind.GOAL else "a scene state"
                 problem = f"{name} is {role}: kind must be {want!r}"
         elif name in PATHOLOGICAL_STATES:
-            if kind != "pathological":
+            if kind != StateKind.PATHOLOGICAL:
                 problem = f"{name} is a pathological state: kind must be 'pathological'"
-        elif kind in ("scene", "pathological", "goal"):
-            known = SCENE_STATES if kind in ("scene", "goal") else PATHOLOGICAL_STATES
+        elif kind in (*PERCEIVED, StateKind.PATHOLOGICAL):
+            known = SCENE_STATES if kind in PERCEIVED else PATHOLOGICAL_STATES
             close = difflib.get_close_matches(name, list(known), n=1)
             hint = f"did you mean {close[0]!r}?" if close else f"known: {', '.join(known)}"
             problem = f"unknown {kind} state {name!r}; {hint}"
@@ -168,7 +169,7 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
     data, marks = _read(path, text)
     _validate(data, marks)
 
-    goal = data.get("goal", "EMPTY")
+    goal = data.get("goal", SceneState.EMPTY.value)
     if goal not in SCENE_STATES:
         raise marks.error(
             ["goal"], f"the goal must be a scene state ({', '.join(SCENE_STATES)}), got {goal!r}"
@@ -178,7 +179,8 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
     states = _declared_states(data.get("states", []), goal, marks)
     for name in SCENE_STATES:
         if name not in states:
-            states[name] = StateSpec(name, "goal" if name == goal else "scene", declared=False)
+            kind = StateKind.GOAL if name == goal else StateKind.SCENE
+            states[name] = StateSpec(name, kind.value, declared=False)
     initial = data["initial"]
     if initial not in states:
         if initial in PATHOLOGICAL_STATES:
@@ -192,24 +194,25 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
             raise marks.error(
                 ["initial"], f"the initial state {initial} is not declared and no transition leaves it{hint}"
             )
-        states[initial] = StateSpec(initial, "start", declared=False, line=marks.lines.get(("initial",)))
-    elif states[initial].kind != "start":
+        line = marks.lines.get(("initial",))
+        states[initial] = StateSpec(initial, StateKind.START.value, declared=False, line=line)
+    elif states[initial].kind != StateKind.START:
         raise marks.error(
             ["initial"], f"the initial state must have kind 'start', {initial} is {states[initial].kind}"
         )
     raw_transitions: list[dict[str, Any]] = data["transitions"]
-    if any(t["action"] == "stop" for t in raw_transitions) and not any(
-        s.kind == "stopped" for s in states.values()
+    if any(ACTIONS[t["action"]].role is Role.END for t in raw_transitions) and not any(
+        s.kind == StateKind.STOPPED for s in states.values()
     ):
-        states[DEFAULT_STOPPED] = StateSpec(DEFAULT_STOPPED, "stopped", declared=False)
-    stopped = [s.name for s in states.values() if s.kind == "stopped"]
+        states[DEFAULT_STOPPED] = StateSpec(DEFAULT_STOPPED, StateKind.STOPPED.value, declared=False)
+    stopped = [s.name for s in states.values() if s.kind == StateKind.STOPPED]
 
     # Outcomes of every transition (explicit or default) join the state set before groups are expanded.
     outcomes: list[tuple[str, ...]] = []
     for i, raw in enumerate(raw_transitions):
         action = raw["action"]
         possible = default_targets(action, stopped[0] if stopped else DEFAULT_STOPPED)
-        if action == "stop":
+        if ACTIONS[action].role is Role.END:
             possible = tuple(stopped)
         if "to" in raw:
             targets = tuple(dict.fromkeys(_names(raw["to"])))
@@ -227,7 +230,7 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
         outcomes.append(targets)
         for name in targets:
             if name not in states:
-                states[name] = StateSpec(name, "pathological", declared=False)
+                states[name] = StateSpec(name, StateKind.PATHOLOGICAL.value, declared=False)
 
     groups: dict[str, list[str]] = {
         "@scene": [s for s in SCENE_STATES if s != goal],
@@ -256,16 +259,15 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
             except GuardError as exc:
                 raise marks.error((*at, "when"), f"bad guard {raw['when']!r}: {exc}") from None
         for source in dict.fromkeys(sources):
-            if states[source].kind == "stopped":
+            if states[source].kind == StateKind.STOPPED:
                 raise marks.error((*at, "from"), f"{source} is a stopped state: nothing can follow it")
-            if (
-                action == "push"
-                and source == "unable_to_pick"
-                and rules["displace_non_graspable"].enabled is False
-            ):
-                raise marks.error(
-                    (*at, "from"), "a push from unable_to_pick needs rule displace_non_graspable (rule 4)"
-                )
+            spec = ACTIONS[action]
+            for rule in RULES.values():
+                needed = rule.required_for is not None and rule.required_for(source, spec.role)
+                if needed and rule.name in spec.rules and not rules[rule.name].enabled:
+                    raise marks.error(
+                        (*at, "from"), f"a {action} from {source} needs rule {rule.name} (rule {rule.number})"
+                    )
             transitions.append(
                 Transition(
                     index=len(transitions),
