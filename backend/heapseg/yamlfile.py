@@ -46,7 +46,7 @@ class YamlLimits:
     max_depth: int = 32
     """Levels of nesting, the document itself the first: a scene's deepest values are 5 levels down."""
     max_values: int = 20_000
-    """Values (scalars, lists, mappings) in the document with every alias expanded."""
+    """Values (scalars and keys, lists, mappings) in the document with every alias expanded."""
 
 
 LIMITS = YamlLimits()

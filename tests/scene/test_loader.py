@@ -80,7 +80,7 @@ BAD: dict[str, tuple[str, list[str]]] = {
     "misspelt": (OBJ.replace("position:", "positon:"), ["field 'positon'", "did you mean 'position'"]),
     "type": (OBJ.replace("[0.1, 0.1, 0.05]", "[0.1, '0.1', 0.05]"), ["field 'size.1'", "number"]),
     "nan": (OBJ.replace("[0.1, 0.1, 0.05]", "[0.1, .nan, 0.05]"), ["field 'size.1'", "number"]),
-    "size": (OBJ.replace("[0.1, 0.1, 0.05]", "[0.1, 0.0, 0.05]"), ["field 'size'", "> 0"]),
+    "size": (OBJ.replace("[0.1, 0.1, 0.05]", "[0.1, 0.0, 0.05]"), ["field 'size'", ">= 0.002", "2 mm"]),
     "size-items": (OBJ.replace("[0.1, 0.1, 0.05]", "[0.1, 0.1]"), ["field 'size'", "3 items, got 2"]),
     "tube-size": (OBJ.replace("parcel", "tube"), ["field 'size'", "2 items, got 3", "diameter"]),
     "larger-than-tray": (OBJ.replace("[0.1, 0.1, 0.05]", "[0.7, 0.1, 0.05]"), ["field 'size'", "tray"]),
@@ -107,7 +107,7 @@ BAD: dict[str, tuple[str, list[str]]] = {
     ),
     "seed": ("format: heapseg-scene/1\nrandom: {count: 5, seed: x}\n", ["random.seed", "integer"]),
     "negative-seed": ("format: heapseg-scene/1\nrandom: {count: 5, seed: -1}\n", ["random.seed", ">= 0"]),
-    "count": ("format: heapseg-scene/1\nrandom: {count: 61}\n", ["random.count", "<= 60"]),
+    "count": ("format: heapseg-scene/1\nrandom: {count: 41}\n", ["random.count", "<= 40"]),
     "count-float": ("format: heapseg-scene/1\nrandom: {count: 5.0}\n", ["random.count", "integer"]),
     "mix": (
         "format: heapseg-scene/1\nrandom: {count: 5, mix: {box: 1}}\n",

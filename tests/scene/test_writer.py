@@ -45,9 +45,11 @@ def test_a_saved_heap_loads_as_the_same_objects(heap: Cell, tmp_path: Path) -> N
     scene = load_scene(saved)
     assert scene.name == "saved" and not scene.settle and scene.tray_size == heap.config.tray_size
     assert [o.kind for o in scene.objects] == ["parcel", "flat", "flat", "tube", "mesh"]
-    for entry, state, loaded in zip(heap.objects, heap.object_states(), scene.objects, strict=True):
+    for entry, loaded in zip(heap.objects, scene.objects, strict=True):
         spec = entry.spec
-        assert loaded.name == (spec.name or state.name)
+        assert loaded.name == (
+            spec.name or f"{spec.kind}-{entry.id}"
+        )  # a name the loader takes, not the body's
         assert loaded.kind == spec.kind and loaded.mass == spec.mass and loaded.mesh == spec.mesh
         assert loaded.size == pytest.approx(spec.size, abs=1e-5)
         flags = ("porous", "hole", "cavity", "flexible")

@@ -15,13 +15,14 @@ from numpy.typing import NDArray
 from heapseg.cell.build.objects import ObjectEntry
 from heapseg.cell.build.spec import build_spec
 from heapseg.cell.config import CellConfig
-from heapseg.cell.heap import SettleReport, in_tray, place, pour, settle
+from heapseg.cell.failures import compile_cell, heap_deadline, heap_failure
+from heapseg.cell.heap import SettleReport, SimulationError, in_tray, place, pour, settle
 from heapseg.cell.objects import sample_objects
 from heapseg.cell.physics import PhysicsState
 from heapseg.cell.robot import Robot, RobotState
 from heapseg.cell.sensor import RangeSensor
 from heapseg.perception.image import RangeImage
-from heapseg.scene.spec import SceneSpec
+from heapseg.scene.spec import SceneSpec, check_seed
 
 
 @dataclass(frozen=True)
@@ -55,20 +56,23 @@ class Cell:
     def __init__(self, scene: SceneSpec, config: CellConfig | None = None, seed: int | None = None) -> None:
         base = config or CellConfig()
         self.config = replace(base, tray_size=scene.tray_size)
-        self.scene = scene.with_seed(seed)
+        self.scene = scene.with_seed(check_seed(seed, "the cell's seed"))
         self.seed = seed if seed is not None else (self.scene.random.seed if self.scene.random else 0)
         self.rng = np.random.default_rng(self.seed)
         objects = list(self.scene.objects)
         if self.scene.random is not None:
             objects += sample_objects(self.scene.random, self.scene.tray_size)
         self.spec, self.objects = build_spec(self.config, objects)
-        self.m = self.spec.compile()
+        self.m = compile_cell(self.spec, self.scene, self.objects)
         self.d = mujoco.MjData(self.m)
         self.body_ids = [mujoco.mj_name2id(self.m, mujoco.mjtObj.mjOBJ_BODY, e.body) for e in self.objects]
         self.geom_to_object = self._geom_to_object()
         self.robot = Robot(self.m, self.d, self.config, self.objects)
         mujoco.mj_forward(self.m, self.d)
-        self.settle_report = self._build_heap()
+        try:
+            self.settle_report = self._build_heap(heap_deadline())
+        except SimulationError as exc:
+            raise heap_failure(exc, self.scene, self.objects, self.body_ids) from None
         self.sensor = RangeSensor(self.m, self.config)
 
     def _geom_to_object(self) -> NDArray[np.int32]:
@@ -77,7 +81,7 @@ class Cell:
             out[self.m.geom_bodyid == body] = entry.id
         return out
 
-    def _build_heap(self) -> SettleReport:
+    def _build_heap(self, deadline: float) -> SettleReport:
         n_declared = len(self.scene.objects)
         declared, poured = self.objects[:n_declared], self.objects[n_declared:]
         for e in declared:
@@ -86,10 +90,10 @@ class Cell:
         report = SettleReport(0.0, 0.0, 0, 0, True)
         if poured:
             spread = self.scene.random.spread if self.scene.random else 0.5
-            report = pour(self.m, self.d, poured, self.config.inner_half, spread, self.rng)
+            report = pour(self.m, self.d, poured, self.config.inner_half, spread, self.rng, deadline=deadline)
         if self.scene.settle and declared:
             t0 = time.perf_counter()
-            seconds, at_rest = settle(self.m, self.d, self.body_ids)
+            seconds, at_rest = settle(self.m, self.d, self.body_ids, deadline=deadline)
             report = replace(
                 report,
                 sim_seconds=report.sim_seconds + seconds,

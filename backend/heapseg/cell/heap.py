@@ -15,11 +15,31 @@ from heapseg.errors import HeapsegError
 
 
 class SimulationError(HeapsegError):
-    """MuJoCo diverged (and reset its state): the heap is no longer what it was."""
+    """MuJoCo diverged (and reset its state), or the heap ran out of its budget: it is no longer what it was.
+
+    `body` is the body where MuJoCo first found a bad value, if it said (its DOF or qpos index)."""
+
+    def __init__(self, message: str, body: int | None = None) -> None:
+        self.body = body
+        super().__init__(message)
 
 
 REST_SPEED = 0.005
 """m/s: below this every object counts as at rest (or MuJoCo has put it to sleep)."""
+SETTLE_SECONDS = 6.0
+"""Simulated seconds one settle may take before it gives up (the heap is then not at rest)."""
+HEAP_SECONDS = 60.0
+"""Simulated seconds pouring a whole heap may take: past it no wave is settled or dropped again. A 40-object
+heap takes about 13 s; without a bound, objects that keep escaping cost up to 6 settles per wave."""
+HEAP_WALL_SECONDS = 300.0
+"""Wall-clock seconds building a heap may take, whatever the machine: past it the build fails (a clear
+error, not a hang). About 20 times what the largest heap needs on a busy machine."""
+_BAD_STATE = (
+    mujoco.mjtWarning.mjWARN_BADQACC,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+)
+"""MuJoCo's warnings that it found NaN or a huge value in the state, and reset it."""
 
 
 @dataclass(frozen=True)
@@ -124,21 +144,53 @@ def in_tray(pos: np.ndarray, inner_half: tuple[float, float], margin: float = 0.
     )
 
 
+def _bad_counts(d: mujoco.MjData) -> list[int]:
+    return [int(d.warning[w].number) for w in _BAD_STATE]
+
+
+def _bad_body(m: mujoco.MjModel, d: mujoco.MjData, before: list[int]) -> int | None:
+    """The body whose DOF (or qpos entry) MuJoCo found bad first, among the warnings raised since `before`."""
+    for w, count in zip(_BAD_STATE, before, strict=True):
+        if int(d.warning[w].number) == count:
+            continue
+        index = int(d.warning[w].lastinfo)
+        if w == mujoco.mjtWarning.mjWARN_BADQPOS:
+            joints = np.flatnonzero(m.jnt_qposadr <= index)
+            return int(m.jnt_bodyid[joints[-1]]) if len(joints) else None
+        return int(m.dof_bodyid[index]) if 0 <= index < m.nv else None
+    return None
+
+
 def settle(
-    m: mujoco.MjModel, d: mujoco.MjData, bodies: list[int], max_seconds: float = 6.0, min_seconds: float = 0.3
+    m: mujoco.MjModel,
+    d: mujoco.MjData,
+    bodies: list[int],
+    max_seconds: float = SETTLE_SECONDS,
+    min_seconds: float = 0.3,
+    deadline: float | None = None,
 ) -> tuple[float, bool]:
-    """Step until every body is asleep or slower than REST_SPEED. Returns (sim seconds, at rest)."""
+    """Step until every body is asleep or slower than REST_SPEED, for at most `max_seconds` simulated.
+    Returns (sim seconds, at rest).
+
+    Raises `SimulationError` when MuJoCo finds NaN or a diverging value (naming the body), or when the
+    wall clock passes `deadline` (`time.perf_counter()` seconds)."""
     wake_all(m, d)
     start = d.time
     check_every = max(1, int(0.05 / m.opt.timestep))
     steps = 0
-    bad = int(d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number)
+    bad = _bad_counts(d)
     while d.time - start < max_seconds:
         mujoco.mj_step(m, d)
         steps += 1
-        if d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number != bad:
-            raise SimulationError(f"the simulation became unstable while settling at t={d.time:.3f} s")
-        if steps % check_every or d.time - start < min_seconds:
+        if _bad_counts(d) != bad:
+            raise SimulationError(
+                f"the simulation became unstable while settling at t={d.time:.3f} s", _bad_body(m, d, bad)
+            )
+        if steps % check_every:
+            continue
+        if deadline is not None and time.perf_counter() > deadline:
+            raise SimulationError(f"settling took longer than its wall-clock budget (at t={d.time:.3f} s)")
+        if d.time - start < min_seconds:
             continue
         if all(is_asleep(m, d, b) for b in bodies) or max_speed(m, d, bodies) < REST_SPEED:
             return d.time - start, True
@@ -153,8 +205,13 @@ def pour(
     spread: float,
     rng: np.random.Generator,
     wave_size: int = 4,
+    deadline: float | None = None,
+    max_seconds: float = HEAP_SECONDS,
 ) -> SettleReport:
-    """Pour `entries` in waves onto the tray; objects that leave it are dropped again."""
+    """Pour `entries` in waves onto the tray; objects that leave it are dropped again.
+
+    Settling stops once `max_seconds` of simulated time are spent (the rest of the waves are placed but
+    not settled, and the report is not at rest); `deadline` bounds the wall clock as in `settle`."""
     wall = time.perf_counter()
     sim = 0.0
     redropped = 0
@@ -169,7 +226,11 @@ def pour(
             place(m, d, e)
             poured.append(e)
         for attempt in range(6):
-            seconds, at_rest = settle(m, d, [ids[e.id] for e in poured])
+            if sim >= max_seconds:
+                at_rest = False
+                break
+            budget = min(SETTLE_SECONDS, max_seconds - sim)
+            seconds, at_rest = settle(m, d, [ids[e.id] for e in poured], budget, deadline=deadline)
             sim += seconds
             escaped = [e for e in poured if not in_tray(d.xpos[ids[e.id]], inner_half, 0.005)]
             if not escaped or attempt == 5:

@@ -17,9 +17,20 @@ from typing import Any
 import jsonschema
 
 from heapseg.errors import SceneError
+from heapseg.names import BadNameError, check_name
 from heapseg.scene.meshes import MeshFileError, mesh_extents
 from heapseg.scene.schema import FLAGS, FORMAT, load_published_schema
-from heapseg.scene.spec import CLASSES, DEFAULT_TRAY, MESH, MeshRef, ObjectSpec, RandomSpec, SceneSpec
+from heapseg.scene.spec import (
+    CLASSES,
+    DEFAULT_TRAY,
+    MAX_OBJECTS,
+    MESH,
+    MIN_SIDE,
+    MeshRef,
+    ObjectSpec,
+    RandomSpec,
+    SceneSpec,
+)
 from heapseg.vocabulary import MailClass
 from heapseg.yamlfile import Lines, PathKey, line_of, read_yaml
 
@@ -129,7 +140,17 @@ def _problem(err: jsonschema.ValidationError) -> Problem:
         return at, _with_reason(f"expected a list of {count} items, got {len(value)}", schema)
     if rule in ("not", "const"):
         return at, str(schema.get("description") or err.message)
+    if rule in ("pattern", "maxLength") and isinstance(value, str):
+        return at, _name_problem(value, schema)
     return at, err.message
+
+
+def _name_problem(value: str, schema: Any) -> str:
+    try:
+        check_name(value)
+    except BadNameError as exc:
+        return str(exc.reason)
+    return _with_reason("too long", schema)
 
 
 def _first_problem(data: Any, places: _Places) -> Problem | None:
@@ -173,6 +194,19 @@ def parse_scene(data: Any, path: str = "<scene>", lines: Lines | None = None) ->
             raise places.error(("objects", i, "name"), f"duplicate name (also objects[{seen[obj.name]}])")
         seen[obj.name] = i
     random = _random(places, data["random"]) if data.get("random") is not None else None
+    if random is not None and len(objects) + random.count > MAX_OBJECTS:
+        raise places.error(
+            ("random", "count"),
+            f"at most {MAX_OBJECTS} objects in a cell: {len(objects)} explicit and {random.count} random",
+        )
+    names: list[tuple[PathKey, str | None]] = [(("name",), data.get("name"))]
+    names += [(("objects", i, "name"), obj.name) for i, obj in enumerate(objects)]
+    for key, value in names:
+        if value is not None:
+            try:
+                check_name(value)
+            except BadNameError as exc:  # what a schema pattern lets through ("a\n"; `$` takes a newline)
+                raise places.error(key, exc.reason) from None
     return SceneSpec(
         name=data.get("name", Path(path).stem),
         description=data.get("description", ""),
@@ -198,10 +232,15 @@ def _object(places: _Places, obj: dict[str, Any], i: int, tray: tuple[float, flo
     else:
         size = _floats(obj["size"])
     longest = max(tray)
+    field = "scale" if mesh is not None else "size"
     if max(size) > longest:
-        field = "scale" if mesh is not None else "size"
         raise places.error(
-            (*key, field), f"larger than the tray: no side may be longer than {longest:g} m, got {list(size)}"
+            (*key, field),
+            f"larger than the tray: no side may be longer than {longest:g} m, got {_metres(size)}",
+        )
+    if min(size) < MIN_SIDE:  # only a scaled mesh can be: the schema bounds every size
+        raise places.error(
+            (*key, field), f"too thin: every side at least {MIN_SIDE * 1000:g} mm, got {_metres(size)}"
         )
     position = _floats(obj["position"])
     hx, hy = tray[0] / 2, tray[1] / 2
@@ -213,8 +252,20 @@ def _object(places: _Places, obj: dict[str, Any], i: int, tray: tuple[float, flo
     mass = float(obj["mass"]) if "mass" in obj else None
     flags = {f: bool(obj.get(f, False)) for f in FLAGS}
     return ObjectSpec(
-        kind, size, position, (r[0], r[1], r[2]), mass, name=obj.get("name"), mesh=mesh, **flags
+        kind,
+        size,
+        position,
+        (r[0], r[1], r[2]),
+        mass,
+        name=obj.get("name"),
+        mesh=mesh,
+        line=line_of(places.lines, key),
+        **flags,
     )
+
+
+def _metres(values: tuple[float, ...]) -> str:
+    return "[" + ", ".join(f"{v:.4g}" for v in values) + "] m"
 
 
 def _mesh(places: _Places, obj: dict[str, Any], key: PathKey) -> tuple[MeshRef, tuple[float, ...]]:
@@ -245,4 +296,5 @@ def _random(places: _Places, r: dict[str, Any]) -> RandomSpec:
         cavity=float(r.get("cavity", 0.0)),
         seed=r.get("seed", 0),
         spread=float(r.get("spread", default.spread)),
+        line=line_of(places.lines, ("random",)),
     )

@@ -15,6 +15,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+from heapseg.names import MAX_NAME_LENGTH, NAME_CHARACTERS, NAME_PATTERN
 from heapseg.scene.spec import (
     CLASSES,
     FLAT_THICKNESS,
@@ -23,14 +24,22 @@ from heapseg.scene.spec import (
     MAX_COUNT,
     MAX_HEIGHT,
     MAX_MASS,
+    MAX_MESH_BYTES,
+    MAX_MESH_FACES,
+    MAX_OBJECTS,
+    MAX_PATH_LENGTH,
     MAX_SCALE,
     MAX_SEED,
     MESH,
+    MIN_MASS,
+    MIN_SCALE,
+    MIN_SIDE,
     MIN_SPREAD,
     TRAY_SIDE,
     RandomSpec,
 )
 from heapseg.vocabulary import MailClass
+from heapseg.yamlfile import LIMITS
 
 SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "scene.schema.json"
 FORMAT = "heapseg-scene/1"
@@ -38,10 +47,21 @@ FLAGS = ("porous", "hole", "cavity", "flexible")
 """The boolean properties of an object."""
 
 _MAX_HALF = TRAY_SIDE[1] / 2
+MAX_WEIGHT = 1e6
+"""A mix weight's bound: weights are relative, and a sum of huge ones overflows to infinity."""
 
 
 def _number(description: str, **bounds: float) -> dict[str, Any]:
     return {"type": "number", **bounds, "description": description}
+
+
+def _name(description: str) -> dict[str, Any]:
+    return {
+        "type": "string",
+        "pattern": f"^{NAME_PATTERN}$",
+        "maxLength": MAX_NAME_LENGTH,
+        "description": f"{description}; {NAME_CHARACTERS}, at most {MAX_NAME_LENGTH}",
+    }
 
 
 def _fraction(description: str, minimum: float = 0.0) -> dict[str, Any]:
@@ -65,7 +85,9 @@ def _forbidden(description: str) -> dict[str, Any]:
 
 
 def _object_schema() -> dict[str, Any]:
-    size_item = _number("metres", exclusiveMinimum=0, maximum=TRAY_SIDE[1])
+    size_item = _number(
+        f"metres, at least {MIN_SIDE * 1000:g} mm, the thinnest flat", minimum=MIN_SIDE, maximum=TRAY_SIDE[1]
+    )
     lo, hi = FLAT_THICKNESS
     thin = f"a flat is {lo * 1000:g} to {hi * 1000:g} mm thick"
     return {
@@ -77,7 +99,7 @@ def _object_schema() -> dict[str, Any]:
                 "description": f"one of {', '.join(KINDS)}: a piece of mail, or a user's object from a mesh "
                 "file",
             },
-            "name": {"type": "string", "description": "unique within the file; the object's name in traces"},
+            "name": _name("unique within the file; the object's name in traces"),
             "size": {
                 "type": "array",
                 "minItems": 2,
@@ -111,8 +133,8 @@ def _object_schema() -> dict[str, Any]:
             },
             "yaw": _angle("degrees about the vertical (the same as rpy [0, 0, yaw])"),
             "mass": _number(
-                f"kg; every object weighs under one pound, {MAX_MASS:g} kg",
-                exclusiveMinimum=0,
+                f"kg, at least {MIN_MASS:g} (a letter) and under one pound, {MAX_MASS:g}",
+                minimum=MIN_MASS,
                 exclusiveMaximum=MAX_MASS,
             ),
             "porous": {"type": "boolean", "description": "the suction cup cannot seal on it"},
@@ -125,17 +147,21 @@ def _object_schema() -> dict[str, Any]:
             "file": {
                 "type": "string",
                 "minLength": 1,
-                "description": "mesh: an OBJ or STL file, relative to the scene file",
+                "maxLength": MAX_PATH_LENGTH,
+                "description": f"mesh: an OBJ or STL file, relative to the scene file (at most "
+                f"{MAX_MESH_BYTES >> 20} MiB and {MAX_MESH_FACES} triangles)",
             },
             "scale": {
                 "type": ["number", "array"],
-                "exclusiveMinimum": 0,
+                "minimum": MIN_SCALE,
                 "maximum": MAX_SCALE,
                 "minItems": 3,
                 "maxItems": 3,
-                "items": _number("scale factor", exclusiveMinimum=0, maximum=MAX_SCALE),
-                "description": f"mesh: one factor or [sx, sy, sz], each > 0 and at most {MAX_SCALE:g}; 0.001 "
-                "reads a file in millimetres",
+                "items": _number(
+                    f"scale factor, {MIN_SCALE:g} to {MAX_SCALE:g}", minimum=MIN_SCALE, maximum=MAX_SCALE
+                ),
+                "description": f"mesh: one factor or [sx, sy, sz], each {MIN_SCALE:g} to {MAX_SCALE:g}; "
+                f"0.001 reads a file in millimetres; no side of the scaled mesh under {MIN_SIDE * 1000:g} mm",
             },
             "class": {
                 "enum": list(CLASSES),
@@ -196,11 +222,15 @@ def _random_schema() -> dict[str, Any]:
                 "type": "integer",
                 "minimum": 0,
                 "maximum": MAX_COUNT,
-                "description": f"objects in the heap, 0 to {MAX_COUNT}",
+                "description": f"objects in the heap, 0 to {MAX_COUNT}, and at most {MAX_OBJECTS} with the "
+                "explicit objects",
             },
             "mix": {
                 "type": "object",
-                "properties": {str(cls): _number("relative weight, >= 0", minimum=0) for cls in CLASSES},
+                "properties": {
+                    str(cls): _number(f"relative weight, 0 to {MAX_WEIGHT:g}", minimum=0, maximum=MAX_WEIGHT)
+                    for cls in CLASSES
+                },
                 "additionalProperties": False,
                 "description": "relative weights of the mail classes, not all zero; default "
                 + ", ".join(f"{c} {w:g}" for c, w in default.mix),
@@ -234,11 +264,13 @@ def scene_schema() -> dict[str, Any]:
         "description": "What is in the tray before the first Look: explicit objects (parcels, flats, tubes, "
         "and meshes standing for one of them) and/or a random heap. Lengths in metres in the tray frame "
         "(origin at the centre of the tray surface, z up), angles in degrees, masses in kg. Numbers are "
-        "finite; integers are whole numbers written without a decimal point.",
+        "finite; integers are whole numbers written without a decimal point. A file is at most "
+        f"{LIMITS.max_bytes >> 10} KiB of UTF-8, nests at most {LIMITS.max_depth} levels and holds at most "
+        f"{LIMITS.max_values} values with its aliases expanded.",
         "type": "object",
         "properties": {
             "format": {"const": FORMAT, "description": "the file format and its version"},
-            "name": {"type": "string", "description": "defaults to the file's stem"},
+            "name": _name("defaults to the file's stem"),
             "description": {"type": "string"},
             "tray": {
                 "type": "object",
@@ -264,8 +296,10 @@ def scene_schema() -> dict[str, Any]:
             },
             "objects": {
                 "type": ["array", "null"],
+                "maxItems": MAX_OBJECTS,
                 "items": {"$ref": "#/$defs/object"},
-                "description": "explicit objects, placed in order; nothing for none",
+                "description": "explicit objects, placed in order; nothing for none; at most "
+                f"{MAX_OBJECTS} with the random ones",
             },
             "random": {"$ref": "#/$defs/random"},
         },

@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Final, Literal
 
+from heapseg.errors import HeapsegError
 from heapseg.vocabulary import MailClass
 
 MESH: Final = "mesh"
@@ -20,6 +21,11 @@ CLASSES: tuple[MailClass, ...] = tuple(MailClass)
 
 MAX_MASS = 0.45
 """Every object weighs under one pound, as in the paper's experiments."""
+MIN_MASS = 0.005
+"""kg, about a letter: a lighter body under a heavier one makes MuJoCo's contact solver stiff and unstable."""
+MIN_SIDE = 0.002
+"""No side is thinner than the thinnest flat, 2 mm: a thinner body falls between the sensor's pixels, and its
+inertia sinks toward MuJoCo's floor (a 1e-9 m box does not compile)."""
 FLAT_THICKNESS = (0.002, 0.006)
 """Flats are thin plates, 2 to 6 mm."""
 DEFAULT_TRAY = (0.60, 0.45)
@@ -31,11 +37,35 @@ MAX_ANGLE_DEG = 360.0
 """Angles (rpy, yaw) are degrees within one turn either way."""
 MAX_SCALE = 1000.0
 """A mesh's scale factor: 0.001 reads a file in millimetres, 1 one in metres; more is surely a mistake."""
-MAX_COUNT = 60
-"""Objects in a random heap: more do not fit the tray in a few layers."""
+MIN_SCALE = 1e-4
+"""A mesh's smallest scale factor (a file in tenths of a millimetre); the scaled object keeps `MIN_SIDE`."""
+MAX_OBJECTS = 40
+"""Objects in a cell, explicit and random together. More do not fit the tray in a few layers: 40 settled in
+13 s simulated (10 s of CPU), while 60 kept escaping the tray and took 110 s simulated (170 s of CPU)."""
+MAX_COUNT = MAX_OBJECTS
+"""Objects in a random heap."""
 MAX_SEED = 2**31 - 1
+MAX_MESH_BYTES = 8 << 20
+"""A mesh file's size: an ASCII STL of `MAX_MESH_FACES` triangles takes about 5 MiB."""
+MAX_MESH_FACES = 20_000
+"""Triangles in a mesh file: enough for any parcel-sized object; each one costs the convex decomposition."""
+MAX_PATH_LENGTH = 1024
+"""Characters of a mesh file's path as a scene file writes it."""
 MIN_SPREAD = 0.1
 """A random heap is poured over at least a tenth of the tray per axis (less piles it into a tower)."""
+
+
+class SeedError(HeapsegError):
+    """A seed outside 0 to `MAX_SEED`."""
+
+
+def check_seed(seed: int | None, what: str = "seed") -> int | None:
+    """`seed` if it is None or a whole number 0 to `MAX_SEED`, what numpy's generators and the schema take."""
+    if seed is not None and (
+        isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED
+    ):
+        raise SeedError(f"{what} must be a whole number 0 to {MAX_SEED}, got {seed!r}")
+    return seed
 
 
 @dataclass(frozen=True)
@@ -67,6 +97,8 @@ class ObjectSpec:
     name: str | None = None
     mesh: MeshRef | None = None
     """Set for kind mesh; then `size` is the scaled mesh's bounding box (x, y, z)."""
+    line: int | None = field(default=None, compare=False)
+    """The line of the scene file that declares it, for messages about it (a compile error, instability)."""
 
     def __post_init__(self) -> None:
         # Code may build specs from plain strings ("parcel"); the value holds the vocabulary's member.
@@ -110,6 +142,8 @@ class RandomSpec:
     seed: int = 0
     spread: float = 0.45
     """Fraction of the tray (per axis) over which objects are poured: smaller piles higher."""
+    line: int | None = field(default=None, compare=False)
+    """The line of the scene file's random block."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "mix", tuple((MailClass(c), w) for c, w in self.mix))
@@ -130,6 +164,7 @@ class SceneSpec:
 
     def with_seed(self, seed: int | None) -> SceneSpec:
         """The same scene with the random block's seed replaced (the CLI's --seed)."""
+        check_seed(seed)
         if seed is None or self.random is None:
             return self
         return replace(self, random=replace(self.random, seed=seed))

@@ -30,6 +30,17 @@ def _shape_fields(spec: ObjectSpec, folder: Path | None) -> dict[str, Any]:
     return {"kind": MESH, "file": file, "scale": scale, "class": str(spec.mesh.cls)}
 
 
+def _unique(name: str, taken: set[str]) -> str:
+    """`name`, or `name-2`, `name-3`...: the first not yet written (an explicit object may already be called
+    what the cell calls an unnamed one)."""
+    out, n = name, 1
+    while out in taken:
+        n += 1
+        out = f"{name}-{n}"
+    taken.add(out)
+    return out
+
+
 def scene_document(cell: Cell, name: str, folder: Path | None = None) -> str:
     """The heap as it is now, as a heapseg-scene/1 file with explicit poses (position + rpy), not settled.
 
@@ -41,6 +52,7 @@ def scene_document(cell: Cell, name: str, folder: Path | None = None) -> str:
 
     tray = cell.d.xpos[mujoco.mj_name2id(cell.m, mujoco.mjtObj.mjOBJ_BODY, "tray")]
     objects = []
+    taken: set[str] = set()
     for entry, state, body in zip(cell.objects, cell.object_states(), cell.body_ids, strict=True):
         if not state.in_tray:
             continue
@@ -53,7 +65,7 @@ def scene_document(cell: Cell, name: str, folder: Path | None = None) -> str:
             **_shape_fields(spec, folder),
             "position": [round(float(a - b), 5) for a, b in zip(state.position, tray, strict=True)],
             "rpy": [round(roll, 3), round(pitch, 3), round(yaw, 3)],
-            "name": spec.name or state.name,
+            "name": _unique(spec.name or f"{spec.kind}-{entry.id}", taken),
         }
         if spec.mass is not None:
             obj["mass"] = spec.mass
