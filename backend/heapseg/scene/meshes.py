@@ -40,6 +40,8 @@ def _parse(raw: bytes, name: str, file_type: str) -> tuple[NDArray[np.float64], 
 
     try:
         loaded = trimesh.load(io.BytesIO(raw), file_type=file_type, force="mesh", process=False)
+    except IndexError:  # what trimesh raises on a face beyond the vertices
+        raise MeshFileError(f"{name}: a face refers to a vertex the file does not have") from None
     except Exception as exc:  # trimesh raises many kinds on a bad file
         raise MeshFileError(f"{name}: cannot read the mesh ({type(exc).__name__})") from None
     try:
