@@ -24,7 +24,7 @@ BOX = ObjectSpec("parcel", (0.10, 0.08, 0.05), (0.0, 0.0, 0.025), name="box", li
     [
         (
             (5e-324, 0.1, 0.1),
-            "size 0 must be positive",
+            "size 0 must be positive in geom",
         ),  # a denormal: positive for the loader, zero for MuJoCo
         ((1e-9, 1e-9, 1e-9), "mass and inertia of moving bodies must be larger than mjMINVAL"),
     ],
