@@ -140,6 +140,8 @@ def _problem(err: jsonschema.ValidationError) -> Problem:
         return at, _with_reason(f"expected a list of {count} items, got {len(value)}", schema)
     if rule in ("not", "const"):
         return at, str(schema.get("description") or err.message)
+    if rule == "minLength":
+        return at, "must not be empty"
     if rule in ("pattern", "maxLength") and isinstance(value, str):
         return at, _name_problem(value, schema)
     return at, err.message
