@@ -18,7 +18,10 @@ from heapseg.errors import HeapsegError
 MAX_NAME_LENGTH: Final = 64
 NAME_CHARACTERS: Final = "ASCII letters, digits, '-' and '_', starting with a letter or a digit"
 NAME_PATTERN: Final = f"[A-Za-z0-9][A-Za-z0-9_-]{{0,{MAX_NAME_LENGTH - 1}}}"
-"""The rule as a regular expression, to be matched in full (`re.fullmatch`; a JSON Schema anchors it)."""
+"""The rule as a regular expression, to be matched in full (`re.fullmatch`)."""
+SCHEMA_PATTERN: Final = f"^{NAME_PATTERN}(?!\\n)$"
+"""The rule for a JSON Schema: anchored, and the lookahead keeps Python's ``$`` from taking a trailing newline
+(jsonschema searches with `re`; ECMA regular expressions, as editors use, read it the same)."""
 _NAME = re.compile(NAME_PATTERN)
 
 

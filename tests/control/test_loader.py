@@ -67,7 +67,7 @@ def test_bad_file_is_a_strategy_error_with_line_and_field(path: Path) -> None:
 
 
 def test_missing_file() -> None:
-    with pytest.raises(StrategyError, match="cannot read"):
+    with pytest.raises(StrategyError, match="no such file"):
         load_strategy("/nonexistent/strategy.yaml")
 
 

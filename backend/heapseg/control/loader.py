@@ -31,7 +31,7 @@ from heapseg.control.vocabulary import (
 )
 from heapseg.errors import StrategyError
 from heapseg.vocabulary import Role, SceneState
-from heapseg.yamlfile import Lines, parse_yaml
+from heapseg.yamlfile import Lines, parse_yaml, read_text
 
 PathT = tuple[str | int, ...]
 GROUPS = ("@scene", "@pathological", "@any")
@@ -97,8 +97,35 @@ def _schema_error(err: jsonschema.ValidationError, marks: _Marks) -> StrategyErr
             )
             return marks.error([*at, key], f"unknown {what} {key!r}{hint}")
     if err.validator == "const" and at == ["format"]:
-        return marks.error(at, f"format must be {FORMAT!r}, got {err.instance!r}")
-    return marks.error(at, err.message)
+        return marks.error(at, f"format must be {FORMAT!r}, got {_shown(err.instance)}")
+    return marks.error(at, _message(err))
+
+
+_RANGE_WORDS = {"minimum": ">=", "exclusiveMinimum": ">", "maximum": "<=", "exclusiveMaximum": "<"}
+
+
+def _shown(value: Any, width: int = 40) -> str:
+    text = repr(value)
+    return text if len(text) <= width else text[:width] + f"... ({len(text)} characters)"
+
+
+def _message(err: jsonschema.ValidationError) -> str:
+    """A schema violation in a reader's words, never echoing a huge value whole."""
+    value, rule = err.instance, err.validator
+    reason = err.schema.get("description") if isinstance(err.schema, dict) else None
+    if rule in _RANGE_WORDS and isinstance(value, int | float) and not isinstance(value, bool):
+        message = f"must be {_RANGE_WORDS[str(rule)]} {err.validator_value:g}, got {value:g}"
+        return f"{message} ({reason})" if reason else message
+    if rule == "maxLength" and isinstance(value, str):
+        return f"too long: {len(value)} characters, at most {err.validator_value}"
+    if rule == "maxItems" and isinstance(value, list):
+        return f"too many items: {len(value)}, at most {err.validator_value}"
+    if rule == "pattern" and isinstance(value, str):
+        return f"{_shown(value)} is not a name" + (f" ({reason})" if reason else "")
+    if rule == "type":
+        return f"{_shown(value)} is not of type {err.validator_value!r}"
+    message = err.message
+    return message if len(message) <= 300 else message[:300] + "..."
 
 
 def _validate(data: dict[str, Any], marks: _Marks) -> None:
@@ -302,8 +329,4 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
 def load_strategy(path: str | Path) -> Strategy:
     """Load and check a ``heapseg-strategy/1`` file; raises `StrategyError`."""
     name = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise StrategyError(name, "", f"cannot read the file: {exc}") from None
-    return parse_strategy(text, name)
+    return parse_strategy(read_text(path, StrategyError), name)

@@ -17,7 +17,7 @@ from typing import Any
 
 import jsonschema
 
-from heapseg.control import catalogue
+from heapseg.control import catalogue, ranges
 from heapseg.control.catalogue import ACTIONS, ActionSpec
 from heapseg.control.rules import RULES
 from heapseg.control.vocabulary import (
@@ -32,21 +32,29 @@ from heapseg.control.vocabulary import (
     TOOL_ARGS,
     TOOLS,
 )
+from heapseg.names import MAX_NAME_LENGTH, NAME_CHARACTERS, SCHEMA_PATTERN
+from heapseg.schemacheck import validator_for
 from heapseg.vocabulary import SceneState
 
 SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "strategy.schema.json"
 FORMAT = "heapseg-strategy/1"
 
-_STATE_NAME = {"type": "string", "pattern": "^@?[A-Za-z][A-Za-z0-9_]*$"}
+MAX_STATE_NAME = 64
+"""Characters of a state name: longer than any the paper or a file needs, short enough for any display."""
+STATE_NAME_PATTERN = "^@?[A-Za-z][A-Za-z0-9_]*(?!\n)$"
+"""A state name or a group (``@any``). The lookahead keeps Python's ``$`` from taking a trailing newline
+("START\n" would be a second START); JSON Schema's ECMA regular expressions read it the same."""
+_STATE_NAME = {"type": "string", "pattern": STATE_NAME_PATTERN, "maxLength": MAX_STATE_NAME + 1}
 _ARG_SCHEMAS: dict[str, dict[str, Any]] = {
     "tool": {"enum": list(TOOL_ARGS)},
     "target": {"enum": list(TARGETS)},
-    "distance": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "description": "push distance, m"},
     "direction": {"enum": list(PUSH_DIRECTIONS)},
-    "amplitude": {"type": "number", "exclusiveMinimum": 0, "description": "shake amplitude, m"},
-    "frequency": {"type": "number", "exclusiveMinimum": 0, "description": "shake frequency, Hz"},
-    "duration": {"type": "number", "exclusiveMinimum": 0, "description": "shake duration, s"},
+    **{name: r.schema(what) for name, (r, what) in ranges.ARGS.items()},
 }
+MAX_TRANSITIONS = 1000
+"""Transitions in a file: the paper's strategies have about 20; the verifier's checks grow with the square."""
+_TEXT = {"type": "string", "maxLength": 4000}
+"""A note or a description: a paragraph."""
 
 
 def _arg_schema(spec: ActionSpec, arg: str) -> Mapping[str, Any]:
@@ -72,10 +80,13 @@ def _guard_vocabulary() -> str:
 
 
 def _param_schema(name: str, doc: str) -> dict[str, Any]:
-    """The runner's parameters: budgets are counts (0 or more), the physical ones are positive."""
-    if name.startswith("max_"):
-        return {"type": "integer", "minimum": 0, "description": doc}
-    return {"type": "number", "exclusiveMinimum": 0, "description": doc}
+    """The runner's parameters: budgets are counts, the physical ones within what the cell can do."""
+    return ranges.param_range(name).schema(doc)
+
+
+def _known_params() -> dict[str, str]:
+    """The parameters the runner reads, with what they are: the vocabulary's, and the grip force."""
+    return {**KNOWN_PARAMS, "grip_force": ranges.GRIP_FORCE_DOC}
 
 
 def _rule_schema(name: str) -> dict[str, Any]:
@@ -85,9 +96,9 @@ def _rule_schema(name: str) -> dict[str, Any]:
         if isinstance(default, bool):
             props[param] = {"type": "boolean", "default": default}
         elif isinstance(default, int):
-            props[param] = {"type": "integer", "minimum": 0, "default": default}
+            props[param] = {**ranges.RULE_COUNT.schema(param), "default": default}
         else:
-            props[param] = {"type": "number", "minimum": 0, "default": default}
+            props[param] = {**ranges.RULE_NUMBER.schema(param), "default": default}
     return {
         "description": f"Rule {spec.number}: {spec.paper}\n{spec.effect}",
         "oneOf": [
@@ -102,7 +113,7 @@ def strategy_schema() -> dict[str, Any]:
     state_names = {"oneOf": [_STATE_NAME, {"type": "array", "items": _STATE_NAME, "minItems": 1}]}
     state_entry = {
         "type": "object",
-        "properties": {"name": _STATE_NAME, "kind": {"enum": list(KINDS)}, "note": {"type": "string"}},
+        "properties": {"name": _STATE_NAME, "kind": {"enum": list(KINDS)}, "note": _TEXT},
         "required": ["name", "kind"],
         "additionalProperties": False,
     }
@@ -111,7 +122,7 @@ def strategy_schema() -> dict[str, Any]:
             {"enum": list(KINDS)},
             {
                 "type": "object",
-                "properties": {"kind": {"enum": list(KINDS)}, "note": {"type": "string"}},
+                "properties": {"kind": {"enum": list(KINDS)}, "note": _TEXT},
                 "required": ["kind"],
                 "additionalProperties": False,
             },
@@ -144,9 +155,9 @@ def strategy_schema() -> dict[str, Any]:
             "action": {"enum": list(ACTIONS)},
             "args": {"type": "object"},
             "when": {"type": "string", "minLength": 1, "description": _guard_vocabulary()},
-            "priority": {"type": "number", "default": 0},
+            "priority": {**ranges.PRIORITY.schema("higher first"), "default": 0},
             "to": {**state_names, "description": "narrow the action's possible outcomes"},
-            "note": {"type": "string"},
+            "note": _TEXT,
         },
         "required": ["from", "action"],
         "additionalProperties": False,
@@ -167,17 +178,28 @@ def strategy_schema() -> dict[str, Any]:
         "type": "object",
         "properties": {
             "format": {"const": FORMAT},
-            "name": {"type": "string", "minLength": 1},
-            "description": {"type": "string"},
+            "name": {
+                "type": "string",
+                "pattern": SCHEMA_PATTERN,
+                "maxLength": MAX_NAME_LENGTH,
+                "description": f"{NAME_CHARACTERS}, at most {MAX_NAME_LENGTH}",
+            },
+            "description": _TEXT,
             "initial": {**_STATE_NAME, "description": "the start state"},
             "goal": {**_STATE_NAME, "default": SceneState.EMPTY.value},
             "choice": {"enum": ["priority", "random"], "default": "priority"},
-            "seed": {"type": "integer", "minimum": 0},
+            "seed": ranges.SEED.schema("the seed of random choices"),
             "params": {
                 "type": "object",
-                "propertyNames": {"pattern": "^[a-z][a-z0-9_]*$"},
-                "properties": {name: _param_schema(name, doc) for name, doc in KNOWN_PARAMS.items()},
-                "additionalProperties": {"type": ["number", "string", "boolean"]},
+                "propertyNames": {"pattern": "^[a-z][a-z0-9_]*(?!\\n)$", "maxLength": MAX_STATE_NAME},
+                "properties": {name: _param_schema(name, doc) for name, doc in _known_params().items()},
+                "additionalProperties": {
+                    "oneOf": [
+                        ranges.OWN_NUMBER.schema("a number the file's guards read"),
+                        {"type": "string", "maxLength": ranges.MAX_TEXT},
+                        {"type": "boolean"},
+                    ]
+                },
             },
             "rules": {
                 "type": "object",
@@ -187,10 +209,19 @@ def strategy_schema() -> dict[str, Any]:
             "states": {
                 "oneOf": [
                     {"type": "array", "items": state_entry},
-                    {"type": "object", "additionalProperties": state_value},
+                    {
+                        "type": "object",
+                        "propertyNames": {**_STATE_NAME, "pattern": "^[A-Za-z][A-Za-z0-9_]*(?!\\n)$"},
+                        "additionalProperties": state_value,
+                    },
                 ]
             },
-            "transitions": {"type": "array", "items": transition, "minItems": 1},
+            "transitions": {
+                "type": "array",
+                "items": transition,
+                "minItems": 1,
+                "maxItems": MAX_TRANSITIONS,
+            },
         },
         "required": ["format", "name", "initial", "transitions"],
         "additionalProperties": False,
@@ -205,8 +236,9 @@ def validator() -> jsonschema.Draft202012Validator:
 
 @cache
 def _validator(revision: int) -> jsonschema.Draft202012Validator:
-    """One validator per `revision` of the catalogue."""
-    return jsonschema.Draft202012Validator(strategy_schema())
+    """One validator per `revision` of the catalogue, with JSON's numbers (no NaN: it passes every range)."""
+    found: jsonschema.Draft202012Validator = validator_for(strategy_schema())
+    return found
 
 
 def render_schema() -> str:

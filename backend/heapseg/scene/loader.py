@@ -9,7 +9,6 @@ problem in the file is reported (a wrong `format` before anything else: the rest
 from __future__ import annotations
 
 import difflib
-import math
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -31,6 +30,7 @@ from heapseg.scene.spec import (
     RandomSpec,
     SceneSpec,
 )
+from heapseg.schemacheck import validator_for
 from heapseg.vocabulary import MailClass
 from heapseg.yamlfile import Lines, PathKey, line_of, read_yaml
 
@@ -72,23 +72,9 @@ def _kind(value: Any) -> str:
     )
 
 
-def _is_number(_: Any, value: Any) -> bool:
-    """JSON's numbers: no booleans, and no infinity or NaN (which YAML has and JSON has not)."""
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        return False
-    return isinstance(value, int) or math.isfinite(value)
-
-
-def _is_integer(_: Any, value: Any) -> bool:
-    """Whole numbers written as such: 3, not 3.0 (JSON Schema's own check would take 3.0)."""
-    return isinstance(value, int) and not isinstance(value, bool)
-
-
 @lru_cache(maxsize=1)
 def _validator() -> Any:
-    base = jsonschema.Draft202012Validator
-    checker = base.TYPE_CHECKER.redefine_many({"number": _is_number, "integer": _is_integer})
-    return jsonschema.validators.extend(base, type_checker=checker)(load_published_schema())
+    return validator_for(load_published_schema())
 
 
 _TYPE_WORDS = {

@@ -15,7 +15,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from heapseg.names import MAX_NAME_LENGTH, NAME_CHARACTERS, NAME_PATTERN
+from heapseg.names import MAX_NAME_LENGTH, NAME_CHARACTERS, SCHEMA_PATTERN
 from heapseg.scene.spec import (
     CLASSES,
     FLAT_THICKNESS,
@@ -58,7 +58,7 @@ def _number(description: str, **bounds: float) -> dict[str, Any]:
 def _name(description: str) -> dict[str, Any]:
     return {
         "type": "string",
-        "pattern": f"^{NAME_PATTERN}$",
+        "pattern": SCHEMA_PATTERN,
         "maxLength": MAX_NAME_LENGTH,
         "description": f"{description}; {NAME_CHARACTERS}, at most {MAX_NAME_LENGTH}",
     }

@@ -6,4 +6,4 @@ transitions:
   - {from: START, action: look}
   - {from: '@scene', action: stop}
 # expect-where: line 4, params.force_limit
-# expect: -5 is less than or equal to the minimum of 0
+# expect: must be > 0, got -5 (N, wrist force above which
