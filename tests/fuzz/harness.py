@@ -114,17 +114,25 @@ class Worker:
         return answer
 
 
-def check_case(answer: dict[str, Any], argv: Sequence[str], file: str) -> None:
-    """The contract of every command on hostile input."""
+def check_case(
+    answer: dict[str, Any],
+    argv: Sequence[str],
+    file: str,
+    codes: tuple[int, ...] = (0, 2),
+    prefix: str | None = None,
+) -> None:
+    """The contract of every command on hostile input: an exit status in `codes`, and for 2 one message that
+    starts with `prefix` (by default ``heapseg COMMAND: FILE``)."""
     shown = " ".join(a if len(a) < 80 else a[:80] + "..." for a in argv)
     assert answer["traceback"] is None, f"heapseg {shown}: a traceback\n{answer['traceback']}"
     assert not answer["timeout"], f"heapseg {shown}: ran past {CASE_SECONDS} s"
     assert not answer["memory"], f"heapseg {shown}: ran out of memory"
-    assert answer["code"] in (0, 2), f"heapseg {shown}: exit {answer['code']}\n{answer['stderr']}"
+    assert answer["code"] in codes, f"heapseg {shown}: exit {answer['code']}\n{answer['stderr']}"
     assert answer["max_rss"] < MAX_RSS, f"heapseg {shown}: {answer['max_rss'] >> 20} MiB resident"
     if answer["code"] == 2:
         message = answer["stderr"].strip()
-        assert message.startswith(f"heapseg {argv[0]}: {file}"), f"heapseg {shown}: {message[:500]}"
+        expected = prefix if prefix is not None else f"heapseg {argv[0]}: {file}"
+        assert message.startswith(expected), f"heapseg {shown}: {message[:500]}"
         assert "Traceback" not in message and message.count("\n") < 3, message[:500]
 
 

@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from heapseg.actions.automaton import ActionAutomaton
+from heapseg.actions.budget import ActionBudget, ActionClock
 from heapseg.actions.outcome import StepRecord
 from heapseg.actions.params import ActionParams
 from heapseg.control.model import ActionRequest, frozen_map
@@ -27,6 +28,7 @@ class ActionContext:
         params: ActionParams,
         request: ActionRequest | None = None,
         observer: ActionObserver | None = None,
+        clock: ActionClock | None = None,
     ) -> None:
         self.cell = cell
         self.observer = observer
@@ -49,6 +51,8 @@ class ActionContext:
         self.lost_checks = 0
         self.plan: dict[str, float] = {}
         """Numbers a state computes for the next ones (target heights, expected width)."""
+        self.clock = clock or ActionClock(self.d, ActionBudget())
+        """The action's budget, checked at every physics step (`heapseg.actions.budget`)."""
 
     def record(self, primitive: str, result: str) -> str:
         """Append a step record with the current readings; return `result`."""

@@ -4,11 +4,13 @@
 from __future__ import annotations
 
 import importlib
+import threading
 from collections.abc import Callable, Mapping
 from functools import cache
 from typing import Any
 
 from heapseg.actions.automaton import ActionAutomaton, Final, run
+from heapseg.actions.budget import REFUSED, ActionBudget, ActionClock, ActionInterrupted, request_problem
 from heapseg.actions.context import ActionContext, Selection
 from heapseg.actions.observer import ActionObserver
 from heapseg.actions.outcome import ActionOutcome
@@ -60,14 +62,20 @@ class ActionRunner:
         cell: Cell,
         params: Mapping[str, Any] | ActionParams | None = None,
         observer: ActionObserver | None = None,
+        budget: ActionBudget | None = None,
     ) -> None:
         self.cell = cell
         self.params = params if isinstance(params, ActionParams) else ActionParams.from_params(params)
         self.holding: str | None = None
         self.observer = observer
+        self.budget = budget or ActionBudget()
+        self.cancel = threading.Event()
+        """Set from any thread to end the running action at its next physics step (outcome `interrupted`),
+        and every later one at its first, until the owner clears it."""
 
     def execute(self, request: ActionRequest, region: RegionInfo | None = None) -> ActionOutcome:
-        ctx = ActionContext(self.cell, self.params, request, self.observer)
+        clock = ActionClock(self.cell.d, self.budget, self.cancel)
+        ctx = ActionContext(self.cell, self.params, request, self.observer, clock)
         ctx.holding = self.holding
         if region is not None:
             ctx.plan.update(
@@ -77,11 +85,21 @@ class ActionRunner:
                 ctx.plan[Shape.TUBE] = 1.0
         spec = self._spec(request)
         auto, handlers = selector(spec.automaton)(request, tool_for(request, region))
+        problem = request_problem(request)
         if self.cell.robot.damaged and spec.role is not Role.END:
             final_name, final = "DAMAGED", Final("damaged", Pathological.SENSOR_DAMAGED)
+        elif problem is not None:  # nothing moves: a request from the workbench can hold anything
+            final_name, final = "REFUSED", Final(REFUSED)
+            ctx.measured["refused"] = 1.0
+            ctx.record(REFUSED, problem)
         else:
-            final_name = run(auto, handlers, ctx)
-            final = auto.finals[final_name]
+            try:
+                clock.check(self.cell.d)  # a cancelled runner starts nothing, even an action without steps
+                final_name = run(auto, handlers, ctx)
+                final = auto.finals[final_name]
+            except ActionInterrupted as stop:
+                final_name, final = stop.event.upper(), Final(stop.event)
+                ctx.record(stop.event, stop.why)
         self.holding = ctx.holding
         robot = self.cell.robot
         return ActionOutcome(

@@ -93,15 +93,18 @@ def shake_handlers() -> dict[str, Callable[[ActionContext], str]]:
         ax = [mujoco.mj_name2id(ctx.m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in ("stage_x", "stage_y")]
         wake_all(ctx.m, ctx.d)
         t0, dt = float(ctx.d.time), ctx.m.opt.timestep
-        for i in range(round(float(dur) / dt)):
-            phase = 2 * math.pi * float(freq) * (i * dt)
-            ramp = min(1.0, i * dt / 0.1)
-            ctx.d.ctrl[ax[0]] = ramp * amp * math.sin(phase)
-            ctx.d.ctrl[ax[1]] = ramp * amp * math.sin(phase + math.pi / 2) * 0.6
-            mujoco.mj_step(ctx.m, ctx.d)
-            if ctx.observer is not None:
-                ctx.observer.stepped(ctx.d)
-        ctx.d.ctrl[ax[0]] = ctx.d.ctrl[ax[1]] = 0.0
+        try:
+            for i in range(round(float(dur) / dt)):
+                ctx.clock.check(ctx.d)
+                phase = 2 * math.pi * float(freq) * (i * dt)
+                ramp = min(1.0, i * dt / 0.1)
+                ctx.d.ctrl[ax[0]] = ramp * amp * math.sin(phase)
+                ctx.d.ctrl[ax[1]] = ramp * amp * math.sin(phase + math.pi / 2) * 0.6
+                mujoco.mj_step(ctx.m, ctx.d)
+                if ctx.observer is not None:
+                    ctx.observer.stepped(ctx.d)
+        finally:  # an interrupted shake leaves the stage at rest, not at its last offset
+            ctx.d.ctrl[ax[0]] = ctx.d.ctrl[ax[1]] = 0.0
         ctx.measured.update(amplitude=amp, frequency=float(freq), duration=float(ctx.d.time - t0))
         return ctx.record(ActionKind.SHAKE, "done")
 

@@ -29,7 +29,9 @@ OVERLOAD_STEPS = 3
 
 
 def tick(ctx: ActionContext) -> str | None:
-    """Per-step supervision; returns 'damaged' when the force/torque sensor was overloaded."""
+    """Per-step supervision; returns 'damaged' when the force/torque sensor was overloaded. Ends the action
+    (`ActionInterrupted`) when it is out of its budget or its owner cancels it."""
+    ctx.clock.check(ctx.d)
     robot, rc = ctx.robot, ctx.rc
     if ctx.observer is not None:
         ctx.observer.stepped(ctx.d)
