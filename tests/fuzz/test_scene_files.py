@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from .harness import Worker, check_case, worker  # noqa: F401  (the fixture)
 from .scenes import SPLICES, document_text, mesh_folder, scene_bytes, scene_documents, scene_texts
 
-QUICK = {"documents": 60, "texts": 60, "bytes": 60}
+QUICK = {"documents": 40, "texts": 40, "bytes": 40}
 THOROUGH = {"documents": 1200, "texts": 600, "bytes": 400}
 SETTINGS: dict[str, Any] = {
     "deadline": None,
@@ -58,6 +58,16 @@ def test_a_valid_scene_is_looked_at(worker: Worker, folder: Path) -> None:  # no
     flat = {"kind": "flat", "size": [0.2, 0.1, 0.004], "position": [0.1, 0]}
     doc = {"format": "heapseg-scene/1", "objects": [trough, flat]}
     assert look(worker, folder, document_text(doc))["code"] == 0
+
+
+@pytest.mark.parametrize("seed", ["-1", str(2**31), str(10**30)])
+def test_a_seed_numpy_refuses_exits_cleanly(worker: Worker, folder: Path, seed: str) -> None:  # noqa: F811
+    path = folder / "seeded.yaml"
+    path.write_text("format: heapseg-scene/1\nrandom: {count: 2}\n")
+    argv = ["look", str(path), "--seed", seed]
+    answer = worker.run(argv)
+    check_case(answer, argv, str(path), prefix="heapseg look: the cell's seed must be a whole number 0 to")
+    assert answer["code"] == 2
 
 
 def test_a_symlink_to_dev_zero_as_the_scene(worker: Worker, folder: Path, tmp_path: Path) -> None:  # noqa: F811

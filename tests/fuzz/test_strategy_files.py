@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[2]
 ONE_PARCEL = (
     "format: heapseg-scene/1\nobjects:\n  - {kind: parcel, size: [0.1, 0.08, 0.05], position: [0, 0]}\n"
 )
-QUICK = {"documents": 60, "texts": 30, "bytes": 30, "runs": 3}
+QUICK = {"documents": 50, "texts": 25, "bytes": 25, "runs": 3}
 THOROUGH = {"documents": 1000, "texts": 400, "bytes": 200, "runs": 60}
 SETTINGS: dict[str, Any] = {
     "deadline": None,

@@ -11,7 +11,7 @@ import yaml
 
 from heapseg.cell.cell import Cell
 from heapseg.cell.config import CellConfig, SensorConfig
-from heapseg.scene import load_scene
+from heapseg.scene import ObjectSpec, SceneSpec, load_scene
 from heapseg.scene.writer import scene_document
 
 TROUGH = Path(__file__).resolve().parents[2] / "scenes" / "meshes" / "trough.obj"
@@ -72,3 +72,19 @@ def test_a_mesh_is_written_as_its_file_scale_and_class(heap: Cell, tmp_path: Pat
     assert "size" not in relative and relative["scale"] == [1.2, 1.0, 0.8] and relative["class"] == "parcel"
     assert (tmp_path / relative["file"]).resolve() == TROUGH.resolve()
     assert absolute["file"] == str(TROUGH.resolve())
+
+
+def test_an_unnamed_object_never_takes_an_explicit_objects_name(tmp_path: Path) -> None:
+    """The cell calls an unnamed flat at index 2 "flat-2"; an explicit "flat-2" keeps its name, the unnamed
+    one is written as "flat-2-2", and the file loads (names unique)."""
+    scene = SceneSpec(
+        "s",
+        objects=(
+            ObjectSpec("flat", (0.2, 0.1, 0.004), (0.1, 0.0), name="flat-2"),
+            ObjectSpec("flat", (0.2, 0.1, 0.004), (-0.1, 0.0)),
+        ),
+    )
+    with Cell(scene, CONFIG, seed=0) as cell:
+        saved = tmp_path / "saved.yaml"
+        saved.write_text(scene_document(cell, "saved", folder=tmp_path))
+    assert [o.name for o in load_scene(saved).objects] == ["flat-2", "flat-2-2"]
