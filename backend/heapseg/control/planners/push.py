@@ -1,0 +1,308 @@
+"""The push planner: an edge push with the push tool's blade that moves an object clear of its neighbours.
+
+Candidates: directions around the asked one (or all round when none is asked) and, per direction, the
+blade's centre at a few offsets across it. The contact is where the blade first meets the object: the
+object's border point farthest back along the direction within the blade's width (its real edge, not a
+bounding box). The blade comes down behind it at the nearest setback where the range image shows its
+footprint free (`blade_margin` from anything higher than its edge, the object included, inside the walls)
+and the hand above it clears what stands taller. The object is then slid along the direction: a clean push
+is as long as it takes to leave `separation` of free space around it (distances to anything higher than its
+underside), short of running into anything, and never brings it nearer a wall than `wall_margin` (or than
+it already is); when no length frees it that much, the freest within reach. Where something is right ahead
+(in a heap, most ways), the push shoves it along (`shove_length`), scored lower.
+
+Score: the separation reached, a clean path, a lane free of other objects beside the blade (else it shoves
+them too), the turn from the asked direction, the blade's offset from the centroid line (a push off it
+spins the object), and the setback (a longer approach is likelier to meet something).
+"""
+
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+
+from heapseg.control.planners.clearance import (
+    distance_to,
+    footprint_clearance,
+    grid_offsets,
+    lookup,
+    place,
+    unit_axes,
+)
+from heapseg.control.planners.heightmap import F64, HeightMap
+from heapseg.control.planners.plans import Push, PushPlan, Rejection, Vec2
+from heapseg.control.planners.scene import PlanningScene, Target
+
+BLADE_BELOW_CONTACT = 0.012
+"""`actions.push`: the blade's edge goes this far below the contact point (at the object's mid-height)."""
+SHOVE_FACTOR = 0.5
+"""Score factor of a push that runs the object into something (it moves that too, or stops short)."""
+JITTER_FRACTION = 40
+"""The object's path ignores its closest 1/40 of outline points (rasterisation), at least one."""
+
+
+def plan_push(scene: PlanningScene, region_id: int, direction: Vec2 | None = None) -> PushPlan:
+    """The best edge push of region `region_id`, along `direction` or near it (any way when None)."""
+    p, hand = scene.params, scene.hand
+    bt, bw, _ = hand.blade_half
+    behind = max(p.setbacks) + 2 * bt + max(hand.palm_half)
+    target = scene.target(region_id, max(p.max_push + p.separation, behind) + p.blade_margin + 0.01)
+    hm, region, c0 = target.window, target.region, target.centroid_xy
+    mid_z = 0.5 * (target.bottom_z + region.top_z)
+    tip_z = max(hand.floor_clearance, target.bottom_z + p.height_tolerance, mid_z - BLADE_BELOW_CONTACT)
+    contact_z = tip_z + BLADE_BELOW_CONTACT
+
+    angles, turns = _directions(direction, p.push_turns_deg, p.push_directions)
+    u_ax, n_ax = unit_axes(angles)  # (D, 2) push direction, and across it (to its left)
+    offsets = np.asarray(p.blade_offsets, np.float64)
+    setbacks = np.asarray(p.setbacks, np.float64)
+    rel = target.edge - c0
+    s, lat = rel @ u_ax.T, rel @ n_ax.T  # (N, D)
+    band = np.abs(lat[:, :, None] - offsets[None, None, :]) <= bw  # (N, D, O)
+    back = np.where(band, s[:, :, None], np.inf)
+    first = np.argmin(back, axis=0)  # (D, O): the border point the blade meets first
+    s_min = np.take_along_axis(back, first[None], axis=0)[0]
+    touches = np.asarray(np.isfinite(s_min))
+    s_min = np.where(touches, s_min, 0.0)
+    contact_xy = target.edge[first]  # (D, O, 2)
+
+    # The blade comes down at the nearest free setback: its centre `bt` behind its face.
+    descent = (
+        c0
+        + (s_min[:, :, None, None] - setbacks[None, None, :, None] - bt) * u_ax[:, None, None, :]
+        + offsets[None, :, None, None] * n_ax[:, None, None, :]
+    )  # (D, O, S, 2)
+    d_count, o_count, s_count = descent.shape[:3]
+    flat_descent = descent.reshape(-1, 2)
+    u_rep = np.repeat(u_ax, o_count * s_count, axis=0)
+    n_rep = np.repeat(n_ax, o_count * s_count, axis=0)
+    blade_dist = distance_to((hm.top > tip_z + p.height_tolerance) | ~hm.inside, hm.cell)
+    blade = grid_offsets(-bt, bt, -bw, bw, p.blade_margin)
+    blade_clear = footprint_clearance(hm, blade_dist, place(flat_descent, u_rep, n_rep, blade))
+    blade_free = (blade_clear >= p.blade_margin).reshape(d_count, o_count, s_count)
+    usable = blade_free.copy()
+    check = np.flatnonzero(blade_free.ravel())  # the hand is tested only above a free blade
+    if len(check):
+        usable.ravel()[check] = _hand_free(scene, hm, flat_descent[check], u_rep[check], tip_z)
+    chosen_s = np.argmax(usable, axis=2)  # the nearest usable setback (0 when none is)
+    has_free = np.asarray(usable.any(axis=2))
+    blade_ok = np.asarray(blade_free.any(axis=2))
+    dd, oo = np.meshgrid(np.arange(d_count), np.arange(o_count), indexing="ij")
+    start = descent[dd, oo, chosen_s]  # (D, O, 2)
+    setback = setbacks[chosen_s]
+    near_wall = np.asarray(hm.wall_distance[hm.index(start)] < bw + p.blade_margin)
+
+    # The object's path: per direction, how far it can go and how free it is when it gets there.
+    length, separation, room, clean = _path(scene, target, u_ax)
+    lane_free = _lane_free(scene, target, start, u_ax, n_ax, setback + length[:, None], tip_z)
+
+    reach = hand.reachable_all(start.reshape(-1, 2), tip_z).reshape(d_count, o_count)
+    end = start + (setback + length[:, None])[..., None] * u_ax[:, None, :]
+    reach &= hand.reachable_all(end.reshape(-1, 2), tip_z).reshape(d_count, o_count)
+    tall_enough = region.top_z - tip_z >= p.min_bite
+    feasible = tall_enough & touches & has_free & room[:, None] & reach
+
+    f_sep = 0.3 + 0.7 * np.clip(separation / p.separation, 0.0, 1.0)
+    f_lane = np.where(lane_free, 1.0, 0.4)
+    f_clean = np.where(clean, 1.0, SHOVE_FACTOR)
+    f_turn = 0.3 + 0.35 * (1.0 + np.cos(np.radians(turns)))
+    f_offset = 1.0 - 0.3 * np.abs(offsets) / max(float(np.abs(offsets).max()), 1e-9)
+    f_setback = 1.0 - 0.2 * setback / float(setbacks.max())
+    score = (f_sep * f_clean * f_turn)[:, None] * f_lane * f_offset[None, :] * f_setback
+    score = np.where(feasible, score, 0.0)
+
+    travel = setback + length[:, None]  # (D, O)
+    ends = start + travel[..., None] * u_ax[:, None, :]
+    sa, sb = np.array([-1.0, 1.0, 1.0, -1.0]) * bt, np.array([-1.0, -1.0, 1.0, 1.0]) * bw
+    corner = sa[None, :, None] * u_ax[:, None, :] + sb[None, :, None] * n_ax[:, None, :]  # (D, 4, 2)
+    blades = (
+        np.stack([start[:, :, None, :], ends[:, :, None, :]], axis=2) + corner[:, None, None]
+    )  # (D, O, 2, 4, 2)
+    hull = np.asarray(
+        cv2.convexHull(np.ascontiguousarray(target.edge, np.float32)).reshape(-1, 2), np.float64
+    )
+    moved = (hull[None] + length[:, None, None] * u_ax[:, None, :]).tolist()
+    rows = zip(
+        start.tolist(),
+        travel.tolist(),
+        contact_xy.tolist(),
+        blades.tolist(),
+        score.tolist(),
+        feasible.tolist(),
+        strict=True,
+    )
+    candidates = []
+    for d, (d_start, d_travel, d_contact, d_blades, d_score, d_ok) in enumerate(rows):
+        u = (float(u_ax[d, 0]), float(u_ax[d, 1]))
+        outline = tuple((x, y) for x, y in moved[d])
+        for o in range(o_count):
+            why = None
+            if not d_ok[o]:
+                why = _rejection(
+                    tall_enough,
+                    bool(touches[d, o]),
+                    bool(reach[d, o]),
+                    bool(blade_ok[d, o]),
+                    bool(near_wall[d, o]),
+                    bool(has_free[d, o]),
+                    bool(room[d]),
+                )
+            candidates.append(
+                Push(
+                    direction=u,
+                    contact=(d_contact[o][0], d_contact[o][1], contact_z),
+                    descent=(d_start[o][0], d_start[o][1], tip_z),
+                    length=float(length[d]),
+                    travel=d_travel[o],
+                    separation=float(separation[d]),
+                    clean=bool(clean[d]),
+                    blade=(tuple(map(tuple, d_blades[o][0])), tuple(map(tuple, d_blades[o][1]))),
+                    moved=outline,
+                    score=d_score[o],
+                    rejection=why,
+                )
+            )
+    candidates.sort(key=lambda c: (c.rejection is not None, -c.score))
+    best = candidates[0] if candidates and candidates[0].feasible else None
+    return PushPlan(region_id, best, tuple(candidates))
+
+
+def _directions(direction: Vec2 | None, turns_deg: tuple[float, ...], count: int) -> tuple[F64, F64]:
+    """Push angles (degrees from +x) and their turns from the asked direction (0 when none was asked)."""
+    if direction is None:
+        return np.arange(count, dtype=np.float64) * (360.0 / count), np.zeros(count)
+    norm = math.hypot(direction[0], direction[1])
+    if norm < 1e-9:
+        raise ValueError(f"push direction {direction} has no length")
+    base = math.degrees(math.atan2(direction[1], direction[0]))
+    turns = np.asarray(turns_deg, np.float64)
+    return base + turns, turns
+
+
+def _path(scene: PlanningScene, target: Target, u_ax: F64) -> tuple[F64, F64, np.ndarray, np.ndarray]:
+    """Per direction: the push length, the free distance around the object at its end, whether the walls
+    leave room for at least `min_push`, and whether the object gets there without running into anything.
+
+    The object's border slides along; obstacles are cells higher than its underside that are not its own
+    (nor its shadow); walls bound it analytically, `wall_margin` inside. A clean push goes as far as it
+    takes to leave `separation` free around the object, or to the freest place before it would touch
+    something. Where something is right ahead (in a heap, most ways), the push shoves it along:
+    `shove_length`, within the walls, and no separation is promised."""
+    p, hm = scene.params, target.window
+    obstacles = (hm.top > target.bottom_z + p.object_tolerance) & ~(target.body | target.shadow)
+    free = distance_to(obstacles, hm.cell)
+    pts = _outline_points(target.edge, 2 * hm.cell)
+    steps = np.arange(0.0, p.max_push + 1e-9, 2 * hm.cell)  # (L,)
+    moved = pts[None, None, :, :] + steps[None, :, None, None] * u_ax[:, None, None, :]  # (D, L, P, 2)
+    # The k-th least distance, not the least: a border cell's rounding can land it on an obstacle cell
+    # diagonal to it without any overlap; a real collision covers more of the border at once.
+    k = max(1, len(pts) // JITTER_FRACTION)
+    clearance = np.partition(np.asarray(lookup(hm, free, moved), np.float64), k, axis=-1)[..., k]  # (D, L)
+    # Walls: no border point comes nearer a wall than `wall_margin`, or than it already is.
+    wall = _wall_distance(hm, moved)  # (D, L, P)
+    limit = np.minimum(p.wall_margin, wall[:, :1, :]) - 1e-9
+    inside = (wall >= limit).all(axis=-1)  # (D, L)
+    long_enough = steps[None, :] >= p.min_push
+    within = np.cumprod(inside, axis=1).astype(bool)  # up to the first step that leaves the tray
+    room = (within & long_enough).any(axis=1)
+    untouched = np.cumprod(
+        np.concatenate([np.ones((len(u_ax), 1), bool), clearance[:, 1:] >= 0.5 * hm.cell], axis=1), axis=1
+    ).astype(bool)
+    allowed = within & untouched & long_enough
+    clean = allowed.any(axis=1)
+    enough = allowed & (clearance >= p.separation)
+    best_free = np.argmax(np.where(allowed, clearance, -1.0), axis=1)
+    pick = np.where(enough.any(axis=1), np.argmax(enough, axis=1), best_free)
+    rows = np.arange(len(u_ax))
+    wall_room = np.where(room, steps[np.maximum(within.sum(axis=1) - 1, 0)], 0.0)
+    length = np.where(clean, steps[pick], np.minimum(p.shove_length, wall_room))
+    separation = np.where(clean, clearance[rows, pick], 0.0)
+    return (
+        np.asarray(np.where(room, length, 0.0), np.float64),
+        np.asarray(separation, np.float64),
+        np.asarray(room),
+        np.asarray(clean),
+    )
+
+
+def _outline_points(edge: F64, spacing: float) -> F64:
+    """Points along the convex hull of the object's border, `spacing` apart: the footprint a push slides
+    (a concavity counts as the object's: whatever lies in it goes along)."""
+    hull = np.asarray(cv2.convexHull(np.ascontiguousarray(edge, np.float32)).reshape(-1, 2), np.float64)
+    if len(hull) < 2:
+        return hull
+    nxt = np.roll(hull, -1, axis=0)
+    out = []
+    for a, b in zip(hull, nxt, strict=True):
+        k = max(1, int(np.ceil(np.linalg.norm(b - a) / spacing)))
+        out.append(a + np.linspace(0.0, 1.0, k, endpoint=False)[:, None] * (b - a))
+    return np.concatenate(out)
+
+
+def _wall_distance(hm: HeightMap, xy: F64) -> F64:
+    """Distance of plan points (..., 2) inside the workspace to its nearest side (negative outside)."""
+    ws = hm.workspace
+    x, y = xy[..., 0], xy[..., 1]
+    return np.minimum(np.minimum(x - ws.x_min, ws.x_max - x), np.minimum(y - ws.y_min, ws.y_max - y))
+
+
+def _lane_free(
+    scene: PlanningScene, target: Target, start: F64, u_ax: F64, n_ax: F64, travel: F64, tip_z: float
+) -> np.ndarray:
+    """Per candidate (D, O): whether the blade's swept lane meets nothing but the object (else it pushes
+    something else along)."""
+    hm, margin, half_width = target.window, scene.params.blade_margin, scene.hand.blade_half[1]
+    others = (hm.top > tip_z + scene.params.height_tolerance) & ~(target.body | target.shadow) & hm.inside
+    dist = distance_to(others, hm.cell)
+    along = np.linspace(0.0, 1.0, 12)
+    across = np.linspace(-half_width, half_width, max(2, int(np.ceil(2 * half_width / margin)) + 1))
+    a, n = np.meshgrid(along, across, indexing="ij")
+    pts = (
+        start[:, :, None, :]
+        + (travel[:, :, None] * a.ravel()[None, None, :])[..., None] * u_ax[:, None, None, :]
+        + n.ravel()[None, None, :, None] * n_ax[:, None, None, :]
+    )  # (D, O, P, 2)
+    return np.asarray(footprint_clearance(hm, dist, pts) >= margin)
+
+
+def _hand_free(scene: PlanningScene, hm: HeightMap, starts: F64, u_k: F64, tip_z: float) -> np.ndarray:
+    """Per descent point: whether the fingers closed on the tool's handle and the palm clear everything
+    under them (the hand's x along the push)."""
+    hand, p = scene.hand, scene.params
+    fh0, fh1 = hand.finger_half
+    out = np.ones(len(starts), bool)
+    n_k = np.stack([-u_k[:, 1], u_k[:, 0]], axis=1)
+    half_span = hand.handle_width / 2 + 2 * fh1
+    for half, bottom in (
+        ((fh0, half_span), tip_z + hand.finger_above_tool_tip),
+        (hand.palm_half, tip_z + hand.palm_above_tool_tip),
+    ):
+        tall = hm.top > bottom - p.height_tolerance
+        if not tall.any():
+            continue
+        spacing = min(p.palm_sample, half[0], half[1])
+        offsets = grid_offsets(-half[0], half[0], -half[1], half[1], spacing)
+        clear = footprint_clearance(hm, distance_to(tall, hm.cell), place(starts, u_k, n_k, offsets))
+        out &= clear >= spacing / math.sqrt(2.0)
+    return out
+
+
+def _rejection(
+    tall: bool, touches: bool, reach: bool, blade: bool, near_wall: bool, hand: bool, room: bool
+) -> Rejection:
+    """The first reason, most basic first, a push candidate fails."""
+    if not tall:
+        return Rejection.TOO_LOW
+    if not touches:
+        return Rejection.NO_CONTACT
+    if not room:
+        return Rejection.NO_ROOM
+    if not blade:
+        return Rejection.BLADE_ON_WALL if near_wall else Rejection.BLADE_ON_OBJECT
+    if not hand:
+        return Rejection.HAND_BLOCKED
+    if not reach:
+        return Rejection.OUT_OF_REACH
+    raise AssertionError("a feasible push has no rejection")

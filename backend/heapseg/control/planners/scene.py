@@ -1,0 +1,160 @@
+"""What the planners plan in: one Look's height map and regions, built once, and the target of one plan.
+
+Wiring: after each Look, `PlanningScene.from_look(image, look)`; then `plan_grasp(scene, region_id)`,
+`plan_suction(...)`, `plan_push(...)` as often as the request builder needs (each a few milliseconds).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+
+import cv2
+import numpy as np
+
+from heapseg.control.planners.hand import DEFAULT_HAND, HandGeometry
+from heapseg.control.planners.heightmap import (
+    F32,
+    F64,
+    NO_PIXEL,
+    HeightMap,
+    Mask,
+    build_height_map,
+    tray_points,
+)
+from heapseg.control.planners.params import DEFAULT_PARAMS, PlannerParams
+from heapseg.control.planners.plans import PlanningError
+from heapseg.perception.features import Region
+from heapseg.perception.image import RangeImage
+from heapseg.perception.look import LookResult
+from heapseg.perception.regions import Labels
+
+MAX_EDGE_POINTS = 500
+"""An object's border cells are thinned to about this many for the planners' per-candidate projections."""
+BODY_GROWTH = 0.008
+"""How far beyond its region an object's body may reach through unlabelled occupied cells: the band the
+Look leaves unlabelled along an object's edge (1-2 pixels, a few millimetres) and its steep sides."""
+SHADOW_REACH = 0.05
+"""How far an object's shadow may reach from its body (a 0.15 m parcel at the tray's corner casts 5 cm)."""
+_RING = np.ones((3, 3), np.uint8)
+_CROSS = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
+
+
+@dataclass(frozen=True, eq=False)
+class Target:
+    """The region a plan is for, as points and as height-map cells."""
+
+    region: Region
+    window: HeightMap
+    """The part of the height map around the region the plan may reach into."""
+    cells: Mask
+    """Cells of `window` that are the region's surface: those its pixels top, and pixel-less cells beside."""
+    body: Mask
+    """Cells of `window` the object occupies as far as the sensor tells: the region's cells and, up to
+    `BODY_GROWTH` from them, the occupied cells no region claims that lie nearer this region than any other
+    (the Look leaves the pixels along depth edges and steep sides unlabelled)."""
+    shadow: Mask
+    """Hidden cells of `window` (`HeightMap.hidden`) no region claims, beyond the body, nearer this region
+    than any other and within `SHADOW_REACH` of it: where the object hides the floor behind it."""
+    edge: F64
+    """(N, 2) plan positions of the body's border cells (thinned): every extreme of the object along a line
+    or within a band lies on its border."""
+    bottom_z: float
+    """Height of what the object stands on: its top less the Look's H, no lower than the tray."""
+
+    @property
+    def centroid_xy(self) -> F64:
+        return np.array(self.region.centroid[:2], np.float64)
+
+
+@dataclass(frozen=True, eq=False)
+class PlanningScene:
+    """One Look, ready for planning."""
+
+    heightmap: HeightMap
+    labels: Labels
+    x: F32
+    y: F32
+    z: F32
+    valid: Mask
+    """Per-pixel tray-frame points and the pixels with a return (the range image's)."""
+    regions: Mapping[int, Region]
+    hand: HandGeometry
+    params: PlannerParams
+
+    @staticmethod
+    def from_look(
+        image: RangeImage,
+        look: LookResult,
+        hand: HandGeometry = DEFAULT_HAND,
+        params: PlannerParams = DEFAULT_PARAMS,
+    ) -> PlanningScene:
+        """The planning scene of `look`, which perceived `image`."""
+        return PlanningScene.from_labels(image, look.labels, look.regions, hand, params)
+
+    @staticmethod
+    def from_labels(
+        image: RangeImage,
+        labels: Labels,
+        regions: tuple[Region, ...],
+        hand: HandGeometry = DEFAULT_HAND,
+        params: PlannerParams = DEFAULT_PARAMS,
+    ) -> PlanningScene:
+        if labels.shape != image.depth.shape:
+            raise PlanningError(
+                f"labels are {labels.shape[1]}x{labels.shape[0]} but the range image is "
+                f"{image.depth.shape[1]}x{image.depth.shape[0]}: not the Look of this image"
+            )
+        hm = build_height_map(image, labels)
+        x, y, z, valid = tray_points(image)
+        by_id = MappingProxyType({r.id: r for r in regions})
+        return PlanningScene(hm, labels, x, y, z, valid, by_id, hand, params)
+
+    def region(self, region_id: int) -> Region:
+        try:
+            return self.regions[region_id]
+        except KeyError:
+            known = ", ".join(str(k) for k in sorted(self.regions)) or "none"
+            raise PlanningError(f"region {region_id} is not in this Look (its regions: {known})") from None
+
+    def target(self, region_id: int, reach: float) -> Target:
+        """Region `region_id` as a plan's target, with the height map `reach` metres around it."""
+        region = self.region(region_id)
+        c, r, w, h = region.bbox
+        crop = (slice(r, r + h), slice(c, c + w))
+        mask = (self.labels[crop] == region_id) & self.valid[crop]
+        if not mask.any():
+            raise PlanningError(f"region {region_id} has no pixels with a return in this Look's labels")
+        rr, cc = np.nonzero(mask)
+        rr, cc = rr + r, cc + c
+        lo = np.array([self.x[rr, cc].min(), self.y[rr, cc].min()], np.float64)
+        hi = np.array([self.x[rr, cc].max(), self.y[rr, cc].max()], np.float64)
+        window = self.heightmap.window(lo, hi, reach + BODY_GROWTH)
+        labels = window.labels
+        own = labels == region_id
+        if not own.any():  # a sliver whose every cell something else tops: the cells its pixels fall in
+            own = np.zeros_like(own)
+            own[window.index(np.stack([self.x[rr, cc], self.y[rr, cc]], axis=-1).astype(np.float64))] = True
+        cells = own | (cv2.dilate(own.view(np.uint8), _RING).view(bool) & (labels == NO_PIXEL))
+        # Unclaimed occupied cells nearer this region than any other are its object's (edges, sides, shadow).
+        occupied = (labels <= 0) & (window.top > window.workspace.surface_z + self.params.height_tolerance)
+        mine = _distance_cells(own) * window.cell
+        theirs = _distance_cells((labels > 0) & ~own) * window.cell
+        nearer = occupied & (mine <= theirs)
+        body = cells | (nearer & (mine <= BODY_GROWTH))
+        shadow = nearer & window.hidden & (mine <= SHADOW_REACH) & ~body
+        inner = cv2.erode(body.view(np.uint8), _CROSS, borderType=cv2.BORDER_CONSTANT, borderValue=0)
+        br, bc = np.nonzero(body & ~inner.view(bool))
+        step = max(1, len(br) // MAX_EDGE_POINTS)
+        edge = window.centres(br[::step], bc[::step])
+        surface_z = self.heightmap.workspace.surface_z
+        bottom = max(surface_z, region.top_z - region.size[2])
+        return Target(region, window, cells, body, shadow, edge, float(bottom))
+
+
+def _distance_cells(mask: Mask) -> F32:
+    """Cells from each cell to the nearest cell of `mask` (large where `mask` is empty)."""
+    if not mask.any():
+        return np.full(mask.shape, np.float32(1e6))
+    return np.asarray(cv2.distanceTransform((~mask).view(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_5), np.float32)
