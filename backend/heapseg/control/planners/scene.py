@@ -51,12 +51,12 @@ class Target:
     cells: Mask
     """Cells of `window` that are the region's surface: those its pixels top, and pixel-less cells beside."""
     body: Mask
-    """Cells of `window` the object occupies as far as the sensor tells: the region's cells and, up to
-    `BODY_GROWTH` from them, the occupied cells no region claims that lie nearer this region than any other
-    (the Look leaves the pixels along depth edges and steep sides unlabelled)."""
+    """Cells of `window` the sensor saw the object occupy: the region's cells and, up to `BODY_GROWTH` from
+    them, the seen occupied cells no region claims that lie nearer this region than any other (the Look
+    leaves the pixels along depth edges and steep sides unlabelled)."""
     shadow: Mask
-    """Hidden cells of `window` (`HeightMap.hidden`) no region claims, beyond the body, nearer this region
-    than any other and within `SHADOW_REACH` of it: where the object hides the floor behind it."""
+    """Hidden cells of `window` (`HeightMap.hidden`) no region claims, nearer this region than any other and
+    within `SHADOW_REACH` of it: where the object hides the floor behind it (or more of itself)."""
     edge: F64
     """(N, 2) plan positions of the body's border cells (thinned): every extreme of the object along a line
     or within a band lies on its border."""
@@ -142,8 +142,8 @@ class PlanningScene:
         mine = _distance_cells(own) * window.cell
         theirs = _distance_cells((labels > 0) & ~own) * window.cell
         nearer = occupied & (mine <= theirs)
-        body = cells | (nearer & (mine <= BODY_GROWTH))
-        shadow = nearer & window.hidden & (mine <= SHADOW_REACH) & ~body
+        body = cells | (nearer & ~window.hidden & (mine <= BODY_GROWTH))
+        shadow = nearer & window.hidden & (mine <= SHADOW_REACH) & ~cells
         inner = cv2.erode(body.view(np.uint8), _CROSS, borderType=cv2.BORDER_CONSTANT, borderValue=0)
         br, bc = np.nonzero(body & ~inner.view(bool))
         step = max(1, len(br) // MAX_EDGE_POINTS)

@@ -1,0 +1,141 @@
+"""The push planner on staged range images: contact on the object's edge, a free descent, a clearing push."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from heapseg.control.model import RegionInfo
+from heapseg.control.planners import DEFAULT_HAND, DEFAULT_PARAMS, Rejection, plan_push
+from heapseg.control.resolve import edge_point
+from perception.synthetic import Box, Cylinder, plate
+
+from ._staging import region_at, stage
+
+WS_X, WS_Y = 0.295, 0.22
+"""The staged workspace's half sizes (`Workspace.centred(0.60, 0.45)`)."""
+
+
+def box_frame(x: float, y: float, yaw_deg: float, point: tuple[float, ...]) -> tuple[float, float]:
+    """`point` in the frame of a box at (x, y) turned by `yaw_deg`: (along its L, across it)."""
+    c, s = math.cos(math.radians(yaw_deg)), math.sin(math.radians(yaw_deg))
+    dx, dy = point[0] - x, point[1] - y
+    return dx * c + dy * s, -dx * s + dy * c
+
+
+def test_the_contact_on_a_tube_at_an_angle_is_on_its_silhouette_not_its_box() -> None:
+    """A 30 cm tube at 30 degrees pushed along +x: the blade meets it on its barrel, where the bounding box's
+    extent (the resolver's `edge_point`) lies centimetres short of it."""
+    scene, look = stage([Cylinder.lying(0.0, 0.0, 0.025, 0.30, yaw_deg=30.0)])
+    tube = max(look.regions, key=lambda r: r.pixels)
+    plan = plan_push(scene, tube.id, (1.0, 0.0))
+    ahead = next(c for c in plan.candidates if c.direction == (1.0, 0.0) and c.feasible)
+    along, across = box_frame(0.0, 0.0, 30.0, ahead.contact)
+    # On the barrel's outline: within its length, at its radius from the axis (or on an end cap).
+    on_barrel = abs(along) <= 0.15 + 0.004 and abs(abs(across) - 0.025) <= 0.004
+    on_cap = abs(abs(along) - 0.15) <= 0.004 and abs(across) <= 0.025 + 0.004
+    assert on_barrel or on_cap
+    info = RegionInfo(tube.id, "tube", tube.centroid, tube.size, tube.yaw_deg)
+    old_along, old_across = box_frame(0.0, 0.0, 30.0, edge_point(info, (1.0, 0.0)))
+    assert abs(abs(old_across) - 0.025) > 0.01 and abs(old_along) < 0.15  # off the barrel, inside its length
+
+
+def test_a_block_in_a_row_is_pushed_out_of_the_row() -> None:
+    """The middle of three blocks 4 mm apart along x, pushed along +y: clear of its neighbours after about
+    its own 8 cm plus the separation; the lane beside the 8 cm blade holds the neighbours."""
+    gap = 0.004
+    scene, look = stage([Box.resting(x, 0.0, (0.06, 0.08, 0.05)) for x in (-0.06 - gap, 0.0, 0.06 + gap)])
+    middle = region_at(look, 0.0, 0.0)
+    best = plan_push(scene, middle.id, (0.0, 1.0)).best
+    assert best is not None
+    assert best.clean
+    assert abs(math.degrees(math.atan2(best.direction[1], best.direction[0])) - 90.0) < 21.0
+    assert best.separation >= DEFAULT_PARAMS.separation
+    assert 0.08 <= best.length <= 0.08 + DEFAULT_PARAMS.separation + 0.015
+    assert best.contact[1] < -0.035  # on its back face
+
+
+def test_the_blade_never_comes_down_between_a_box_and_the_wall_it_lies_against() -> None:
+    scene, look = stage([Box.resting(WS_X - 0.04 - 0.003, 0.0, (0.08, 0.06, 0.05))])
+    plan = plan_push(scene, look.regions[0].id, (-1.0, 0.0))
+    away = [c for c in plan.candidates if c.direction[0] < -0.99]
+    assert away and all(c.rejection is Rejection.BLADE_ON_WALL for c in away)
+    best = plan.best
+    assert best is not None
+    assert best.direction[0] > -0.5  # slid along the wall or pushed back from the side, not from behind
+
+
+def test_the_blade_comes_down_past_a_low_neighbour_behind_or_over_a_lower_one() -> None:
+    """A low bar 1 cm behind a 6 cm box (along the push): 2.5 cm tall, the blade's edge (1.8 cm up, 1.2 cm
+    under the box's mid-height) would land on it at the nearest setbacks, so it comes down beyond it; 1.2
+    cm tall, the blade passes over it and comes down at the nearest setback."""
+    box = Box.resting(0.0, 0.0, (0.06, 0.06, 0.06))
+    for height, past in ((0.025, True), (0.012, False)):
+        bar = Box.resting(-0.03 - 0.01 - 0.006, 0.0, (0.012, 0.10, height))
+        scene, look = stage([box, bar])
+        plan = plan_push(scene, region_at(look, 0.0, 0.0).id, (1.0, 0.0))
+        ahead = next(c for c in plan.candidates if c.direction == (1.0, 0.0) and c.feasible)
+        assert ahead.descent[2] > 0.012 + DEFAULT_PARAMS.height_tolerance
+        beyond = ahead.descent[0] < -0.03 - 0.01 - 0.012 - DEFAULT_HAND.blade_half[0]
+        assert beyond is past
+        if not past:
+            assert ahead.descent[0] > -0.03 - DEFAULT_PARAMS.setbacks[0] - DEFAULT_HAND.blade_half[0] - 0.004
+
+
+def test_a_flat_is_too_low_for_the_blade() -> None:
+    scene, look = stage([plate(0.0, 0.0, (0.15, 0.10, 0.004))])
+    plan = plan_push(scene, look.regions[0].id, (1.0, 0.0))
+    assert plan.best is None
+    assert plan.why_not == Rejection.TOO_LOW.value
+
+
+def test_without_a_direction_every_way_is_weighed() -> None:
+    scene, look = stage([Box.resting(0.05, 0.0, (0.06, 0.06, 0.05))])
+    plan = plan_push(scene, look.regions[0].id)
+    directions = {(round(c.direction[0], 6), round(c.direction[1], 6)) for c in plan.candidates}
+    assert len(directions) == DEFAULT_PARAMS.push_directions
+    assert plan.best is not None and plan.best.clean
+
+
+@settings(max_examples=20, deadline=None)
+@given(
+    x=st.floats(-0.24, 0.24),
+    y=st.floats(-0.17, 0.17),
+    yaw=st.floats(-90.0, 90.0),
+    heading=st.floats(-180.0, 180.0),
+)
+def test_a_push_touches_the_object_and_keeps_it_in_the_tray(
+    x: float, y: float, yaw: float, heading: float
+) -> None:
+    """Anywhere in the tray, any way asked: the contact is a point of the object's outline, the blade comes
+    down clear of it, and the pushed object stays inside the walls (no nearer them than the margin, or
+    than it was)."""
+    size = (0.08, 0.05, 0.05)
+    scene, look = stage([Box.resting(x, y, size, yaw_deg=yaw)])
+    region = max(look.regions, key=lambda r: r.pixels)
+    u = (math.cos(math.radians(heading)), math.sin(math.radians(heading)))
+    plan = plan_push(scene, region.id, u)
+    slack = 0.004  # a height-map cell and a half
+    for c in plan.candidates:
+        along, across = box_frame(x, y, yaw, c.contact)
+        assert abs(along) <= size[0] / 2 + slack and abs(across) <= size[1] / 2 + slack
+        assert abs(along) >= size[0] / 2 - slack or abs(across) >= size[1] / 2 - slack
+    already = wall_margin(scene.target(region.id, 0.01).edge)
+    for c in plan.candidates:
+        if not c.feasible:
+            continue
+        blade_along, blade_across = box_frame(x, y, yaw, c.descent)
+        outside = max(abs(blade_along) - size[0] / 2, abs(blade_across) - size[1] / 2)
+        assert (
+            outside >= DEFAULT_HAND.blade_half[0]
+        )  # the blade's centre clears the box by its half thickness
+        after = wall_margin(np.array(c.moved))
+        assert after >= min(DEFAULT_PARAMS.wall_margin, already) - slack
+
+
+def wall_margin(points: np.ndarray) -> float:
+    """The least distance of plan points (N, 2) to the workspace's sides."""
+    return float(np.minimum(WS_X - np.abs(points[:, 0]), WS_Y - np.abs(points[:, 1])).min())
