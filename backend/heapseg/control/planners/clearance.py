@@ -8,6 +8,8 @@ footprint is the least distance at its samples.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import cv2
 import numpy as np
 from numpy.typing import NDArray
@@ -26,12 +28,16 @@ def unit_axes(yaw_deg: F64 | float) -> tuple[F64, F64]:
     return np.stack([c, s], axis=-1), np.stack([-s, c], axis=-1)
 
 
+@lru_cache(maxsize=128)
 def grid_offsets(lo_a: float, hi_a: float, lo_n: float, hi_n: float, spacing: float) -> F64:
-    """Sample offsets (P, 2) covering the rectangle [lo_a, hi_a] x [lo_n, hi_n], edges included."""
+    """Sample offsets (P, 2) covering the rectangle [lo_a, hi_a] x [lo_n, hi_n], edges included (read-only:
+    one array per rectangle, shared)."""
     na = max(2, int(np.ceil((hi_a - lo_a) / spacing)) + 1)
     nn = max(2, int(np.ceil((hi_n - lo_n) / spacing)) + 1)
     a, n = np.meshgrid(np.linspace(lo_a, hi_a, na), np.linspace(lo_n, hi_n, nn))
-    return np.stack([a.ravel(), n.ravel()], axis=-1)
+    out = np.stack([a.ravel(), n.ravel()], axis=-1)
+    out.setflags(write=False)
+    return out
 
 
 def disc_offsets(radius: float, spacing: float) -> F64:
@@ -94,6 +100,17 @@ def footprint_clearance(hm: HeightMap, distance: F32, points: F64) -> F64:
 def highest(hm: HeightMap, points: F64) -> F64:
     """Highest cell under each footprint's samples: (K, P, 2) -> (K,)."""
     return np.asarray(hm.heights_at(points), np.float64).max(axis=-1)
+
+
+def coarse_free(
+    hm: HeightMap, centres: F64, a_axes: F64, n_axes: F64, half: tuple[float, float], below: float
+) -> Mask:
+    """Per footprint (K,): whether nothing under the rectangle of half sizes `half` (along a, n) at each
+    centre stands higher than `below`, on the coarse map (sampled a block apart, grown by half a block)."""
+    b = hm.coarse.cell
+    offsets = grid_offsets(-half[0] - b / 2, half[0] + b / 2, -half[1] - b / 2, half[1] + b / 2, b)
+    heights = hm.coarse.heights_at(place(centres, a_axes, n_axes, offsets))
+    return np.asarray(heights.max(axis=-1) <= below)
 
 
 def convex_outline(points: F64) -> Polygon:

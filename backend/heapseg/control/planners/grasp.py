@@ -20,10 +20,8 @@ from __future__ import annotations
 import numpy as np
 
 from heapseg.control.planners.clearance import (
+    coarse_free,
     distance_to,
-    footprint_clearance,
-    grid_offsets,
-    place,
     unit_axes,
 )
 from heapseg.control.planners.heightmap import F32, F64, HeightMap
@@ -111,9 +109,7 @@ def plan_grasp(scene: PlanningScene, region_id: int) -> GraspPlan:
     maybe = np.flatnonzero(feasible.any(axis=1))
     if len(maybe):
         palm_z = tip_z + hand.finger_length - p.height_tolerance
-        palm_free[maybe] = _palm_free(
-            hm, centres[maybe], a_k[maybe], n_k[maybe], palm_z, hand.palm_half, p.palm_sample
-        )
+        palm_free[maybe] = coarse_free(hm, centres[maybe], a_k[maybe], n_k[maybe], hand.palm_half, palm_z)
     feasible &= palm_free[:, None]
 
     f_clear = 0.5 + 0.5 * np.clip((clear_g - p.finger_margin) / p.clearance_scale, 0.0, 1.0)
@@ -213,25 +209,6 @@ def _finger_clearance(
         w = hm.wall_distance[r, c].reshape(len(centres), len(gaps), -1).min(axis=-1)
         clear, walls = np.minimum(clear, d), np.minimum(walls, w)
     return clear, walls
-
-
-def _palm_free(
-    hm: HeightMap,
-    centres: F64,
-    a_k: F64,
-    n_k: F64,
-    palm_z: float,
-    palm_half: tuple[float, float],
-    spacing: float,
-) -> np.ndarray:
-    """Per candidate: whether nothing under the palm's footprint stands above `palm_z`. Samples `spacing`
-    apart must each be `spacing` / sqrt(2) from such cells (the distance field), so none slips between."""
-    tall = hm.top > palm_z
-    if not tall.any():
-        return np.ones(len(centres), bool)
-    offsets = grid_offsets(-palm_half[0], palm_half[0], -palm_half[1], palm_half[1], spacing)
-    clear = footprint_clearance(hm, distance_to(tall, hm.cell), place(centres, a_k, n_k, offsets))
-    return np.asarray(clear >= spacing / np.sqrt(2.0))
 
 
 def finger_corners(centres: F64, a_k: F64, n_k: F64, half_len: float, inner: F64, outer: F64) -> F64:

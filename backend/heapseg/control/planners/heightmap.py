@@ -34,9 +34,31 @@ MAX_SEGMENT_SAMPLES = 32
 """At most this many samples along one segment between neighbouring pixels (a shadow of up to about 8 cm)."""
 HIDDEN_TOLERANCE = 0.002
 """A cell is hidden when its bound stands this much above what its pixels saw (noise is 0.3 mm)."""
+POOL = 4
+"""Cells per side of a `CoarseMap` block."""
 FILL_ITERATIONS = 3
 """Cells still empty after the segments (dropouts) take the highest of their neighbours, this many rings deep;
 beyond that they count as unseen and occupied."""
+
+
+@dataclass(frozen=True, eq=False)
+class CoarseMap:
+    """The height map's maxima over blocks of `POOL` x `POOL` cells (about a centimetre): a footprint tested
+    on it at a block's spacing, grown by half a block, misses nothing. For the hand's parts high above the
+    tool's tip, where a centimetre of caution costs nothing."""
+
+    top: F32
+    x0: float
+    y0: float
+    """Lower corner of block (0, 0)."""
+    cell: float
+
+    def heights_at(self, xy: F64) -> F32:
+        rows, cols = self.top.shape
+        inv = 1.0 / self.cell
+        c = np.clip(((xy[..., 0] - self.x0) * inv).astype(np.intp), 0, cols - 1)
+        r = np.clip(((xy[..., 1] - self.y0) * inv).astype(np.intp), 0, rows - 1)
+        return self.top[r, c]
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,6 +84,8 @@ class HeightMap:
     hidden: Mask
     """(rows, cols) the cell's top is a bound, not a surface seen: higher than every pixel in it (a ray over a
     shadow, a filled dropout)."""
+    coarse: CoarseMap
+    """The whole map's block maxima (a window shares its map's)."""
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -72,8 +96,10 @@ class HeightMap:
         """(rows, cols) of the cells holding tray-frame points `xy` (..., 2), clipped to the grid (whose
         border lies outside the workspace, so a point off the grid reads as outside)."""
         rows, cols = self.shape
-        c = np.rint((xy[..., 0] - self.x0) / self.cell).astype(np.intp)
-        r = np.rint((xy[..., 1] - self.y0) / self.cell).astype(np.intp)
+        inv, half = 1.0 / self.cell, 0.5 * self.cell
+        # Truncation is the floor for the points on the grid; those below it clip to 0 either way.
+        c = ((xy[..., 0] - (self.x0 - half)) * inv).astype(np.intp)
+        r = ((xy[..., 1] - (self.y0 - half)) * inv).astype(np.intp)
         return np.clip(r, 0, rows - 1), np.clip(c, 0, cols - 1)
 
     def heights_at(self, xy: F64) -> F32:
@@ -86,16 +112,18 @@ class HeightMap:
         x, y = xy[..., 0], xy[..., 1]
         return np.asarray((x >= ws.x_min) & (x <= ws.x_max) & (y >= ws.y_min) & (y <= ws.y_max))
 
+    def cell_of(self, x: float, y: float) -> tuple[int, int]:
+        """(row, col) of the cell holding the plan point (x, y), clipped to the grid (no arrays)."""
+        rows, cols = self.shape
+        r = min(max(round((y - self.y0) / self.cell), 0), rows - 1)
+        return r, min(max(round((x - self.x0) / self.cell), 0), cols - 1)
+
     def window(self, lo: F64, hi: F64, pad: float) -> HeightMap:
         """The part of the map covering the plan box [lo, hi] (x, y) plus `pad` (views, not copies). Points
         beyond it read its border cells: `pad` must exceed how far a footprint reaches out of the box."""
-        rows, cols = self.shape
-
-        def cell(v: float, origin: float, n: int) -> int:
-            return min(max(round((v - origin) / self.cell), 0), n - 1)
-
-        r0, r1 = cell(float(lo[1]) - pad, self.y0, rows), cell(float(hi[1]) + pad, self.y0, rows) + 1
-        c0, c1 = cell(float(lo[0]) - pad, self.x0, cols), cell(float(hi[0]) + pad, self.x0, cols) + 1
+        r0, c0 = self.cell_of(float(lo[0]) - pad, float(lo[1]) - pad)
+        r1, c1 = self.cell_of(float(hi[0]) + pad, float(hi[1]) + pad)
+        r1, c1 = r1 + 1, c1 + 1
         return HeightMap(
             self.top[r0:r1, c0:c1],
             self.labels[r0:r1, c0:c1],
@@ -107,6 +135,7 @@ class HeightMap:
             self.inside[r0:r1, c0:c1],
             self.wall_distance[r0:r1, c0:c1],
             self.hidden[r0:r1, c0:c1],
+            self.coarse,
         )
 
     def centres(self, rows: NDArray[np.intp], cols: NDArray[np.intp]) -> F64:
@@ -210,9 +239,28 @@ def build_height_map(
     cy = y0 + np.arange(rows) * size
     inside = ((cx >= ws.x_min) & (cx <= ws.x_max))[None, :] & ((cy >= ws.y_min) & (cy <= ws.y_max))[:, None]
     walls = cv2.distanceTransform(inside.view(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_5) * np.float32(size)
+    coarse = _pool(top2, float(x0), float(y0), size)
     return HeightMap(
-        top2, grid_labels.reshape(rows, cols), float(x0), float(y0), size, gsd, ws, inside, walls, hidden
+        top2,
+        grid_labels.reshape(rows, cols),
+        float(x0),
+        float(y0),
+        size,
+        gsd,
+        ws,
+        inside,
+        walls,
+        hidden,
+        coarse,
     )
+
+
+def _pool(top: F32, x0: float, y0: float, cell: float) -> CoarseMap:
+    rows, cols = top.shape
+    padded = np.full((-(-rows // POOL) * POOL, -(-cols // POOL) * POOL), -np.inf, np.float32)
+    padded[:rows, :cols] = top
+    blocks = padded.reshape(padded.shape[0] // POOL, POOL, padded.shape[1] // POOL, POOL).max(axis=(1, 3))
+    return CoarseMap(blocks, x0 - cell / 2, y0 - cell / 2, POOL * cell)
 
 
 def _fill_holes(top: F32) -> None:

@@ -24,9 +24,6 @@ class PlannerParams:
     """Grasp centres tried along the fingers' length, spread over the object's extent there."""
     min_bite: float = 0.004
     """The fingertips must reach at least this far below the object's top (a flat on the tray is too thin)."""
-    palm_sample: float = 0.01
-    """Sample spacing of the palm's footprint (only objects a finger's length taller than the fingertips reach
-    it; its samples keep spacing / sqrt(2) from them, so none slips between samples)."""
     clearance_scale: float = 0.01
     """Clearance beyond the margin at which a footprint's score stops growing."""
     centre_scale: float = 0.05
@@ -44,20 +41,7 @@ class PlannerParams:
     cup_border_scale: float = 0.01
     """Distance from the region's border beyond the cup's rim at which the seal's score stops growing."""
 
-    push_turns_deg: tuple[float, ...] = (
-        0.0,
-        -20.0,
-        20.0,
-        -40.0,
-        40.0,
-        -65.0,
-        65.0,
-        -90.0,
-        90.0,
-        -135.0,
-        135.0,
-        180.0,
-    )
+    push_turns_deg: tuple[float, ...] = (0.0, -30.0, 30.0, -60.0, 60.0, -90.0, 90.0, -135.0, 135.0, 180.0)
     """Directions tried around the asked one (all round: against a wall the way out may be sideways or back;
     the score falls with the turn); with no asked direction, `push_directions` evenly."""
     push_directions: int = 12

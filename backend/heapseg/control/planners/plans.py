@@ -83,9 +83,10 @@ class Seal:
     normal: Vec3
     border_distance: float
     """From the seal point to the region's nearest border or hole, metres."""
-    flatness: float
-    """RMS distance of the surface under the cup from its plane, metres."""
-    tilt_deg: float
+    flatness: float | None
+    """RMS distance of the surface under the cup from its plane, metres (None: not measured, the cup would
+    overhang the region there)."""
+    tilt_deg: float | None
     seal: float
     """Expected seal in [0, 1]: from the border distance, the flatness and the tilt alone."""
     score: float

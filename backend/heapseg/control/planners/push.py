@@ -24,6 +24,7 @@ import cv2
 import numpy as np
 
 from heapseg.control.planners.clearance import (
+    coarse_free,
     distance_to,
     footprint_clearance,
     grid_offsets,
@@ -31,12 +32,16 @@ from heapseg.control.planners.clearance import (
     place,
     unit_axes,
 )
-from heapseg.control.planners.heightmap import F64, HeightMap
+from heapseg.control.planners.heightmap import F32, F64, HeightMap
 from heapseg.control.planners.plans import Push, PushPlan, Rejection, Vec2
 from heapseg.control.planners.scene import PlanningScene, Target
 
 BLADE_BELOW_CONTACT = 0.012
 """`actions.push`: the blade's edge goes this far below the contact point (at the object's mid-height)."""
+PATH_STEP = 0.008
+"""The object is followed along a push in steps of this (less than any object it could run into is wide)."""
+LANE_SAMPLES = 8
+"""Samples along a blade's lane (a soft test: it only lowers the score)."""
 SHOVE_FACTOR = 0.5
 """Score factor of a push that runs the object into something (it moves that too, or stops short)."""
 JITTER_FRACTION = 40
@@ -74,29 +79,16 @@ def plan_push(scene: PlanningScene, region_id: int, direction: Vec2 | None = Non
         + (s_min[:, :, None, None] - setbacks[None, None, :, None] - bt) * u_ax[:, None, None, :]
         + offsets[None, :, None, None] * n_ax[:, None, None, :]
     )  # (D, O, S, 2)
-    d_count, o_count, s_count = descent.shape[:3]
-    flat_descent = descent.reshape(-1, 2)
-    u_rep = np.repeat(u_ax, o_count * s_count, axis=0)
-    n_rep = np.repeat(n_ax, o_count * s_count, axis=0)
-    blade_dist = distance_to((hm.top > tip_z + p.height_tolerance) | ~hm.inside, hm.cell)
-    blade = grid_offsets(-bt, bt, -bw, bw, p.blade_margin)
-    blade_clear = footprint_clearance(hm, blade_dist, place(flat_descent, u_rep, n_rep, blade))
-    blade_free = (blade_clear >= p.blade_margin).reshape(d_count, o_count, s_count)
-    usable = blade_free.copy()
-    check = np.flatnonzero(blade_free.ravel())  # the hand is tested only above a free blade
-    if len(check):
-        usable.ravel()[check] = _hand_free(scene, hm, flat_descent[check], u_rep[check], tip_z)
-    chosen_s = np.argmax(usable, axis=2)  # the nearest usable setback (0 when none is)
-    has_free = np.asarray(usable.any(axis=2))
-    blade_ok = np.asarray(blade_free.any(axis=2))
+    d_count, o_count = descent.shape[:2]
+    chosen_s, blade_ok, has_free = _setbacks(scene, hm, descent, u_ax, touches, tip_z)
     dd, oo = np.meshgrid(np.arange(d_count), np.arange(o_count), indexing="ij")
     start = descent[dd, oo, chosen_s]  # (D, O, 2)
     setback = setbacks[chosen_s]
     near_wall = np.asarray(hm.wall_distance[hm.index(start)] < bw + p.blade_margin)
 
     # The object's path: per direction, how far it can go and how free it is when it gets there.
-    length, separation, room, clean = _path(scene, target, u_ax)
-    lane_free = _lane_free(scene, target, start, u_ax, n_ax, setback + length[:, None], tip_z)
+    length, separation, room, clean, free = _path(scene, target, u_ax)
+    lane_free = _lane_free(scene, target, free, start, u_ax, n_ax, setback + length[:, None])
 
     reach = hand.reachable_all(start.reshape(-1, 2), tip_z).reshape(d_count, o_count)
     end = start + (setback + length[:, None])[..., None] * u_ax[:, None, :]
@@ -169,6 +161,41 @@ def plan_push(scene: PlanningScene, region_id: int, direction: Vec2 | None = Non
     return PushPlan(region_id, best, tuple(candidates))
 
 
+def _setbacks(
+    scene: PlanningScene, hm: HeightMap, descent: F64, u_ax: F64, touches: np.ndarray, tip_z: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per candidate (D, O): the nearest setback where the blade comes down free and the hand above it
+    clears what is taller (0 when none does), whether the blade was free at any, and whether both were.
+    The blade is tested at every setback at once; the hand at the nearest free one, then (where it fails
+    there) at the others."""
+    p = scene.params
+    bt, bw, _ = scene.hand.blade_half
+    d_count, o_count, s_count = descent.shape[:3]
+    blade_dist = distance_to((hm.top > tip_z + p.height_tolerance) | ~hm.inside, hm.cell)
+    flat = descent.reshape(-1, 2)
+    u_k = np.repeat(u_ax, o_count * s_count, axis=0)
+    n_k = np.stack([-u_k[:, 1], u_k[:, 0]], axis=1)
+    # Samples along the blade's midline, `blade_margin` apart: anything within the margin of the blade's
+    # footprint lies within `need` of one of them.
+    blade = grid_offsets(0.0, 0.0, -bw, bw, p.blade_margin)
+    need = math.hypot(bt + p.blade_margin, p.blade_margin / 2)
+    free = footprint_clearance(hm, blade_dist, place(flat, u_k, n_k, blade)) >= need
+    free = free.reshape(d_count * o_count, s_count) & touches.reshape(-1, 1)
+    usable = free.copy()
+    first = np.argmax(free, axis=1)
+    rows = np.flatnonzero(free.any(axis=1))
+    at = rows * s_count + first[rows]
+    retry = rows[~_hand_free(scene, hm, flat[at], u_k[at], tip_z)]
+    usable[retry, first[retry]] = False
+    rest = np.argwhere(usable[retry])  # the other free setbacks of those, all at once
+    if len(rest):
+        cand = retry[rest[:, 0]] * s_count + rest[:, 1]
+        usable[retry[rest[:, 0]], rest[:, 1]] = _hand_free(scene, hm, flat[cand], u_k[cand], tip_z)
+    chosen = np.argmax(usable, axis=1)
+    shape = (d_count, o_count)
+    return chosen.reshape(shape), free.any(axis=1).reshape(shape), usable.any(axis=1).reshape(shape)
+
+
 def _directions(direction: Vec2 | None, turns_deg: tuple[float, ...], count: int) -> tuple[F64, F64]:
     """Push angles (degrees from +x) and their turns from the asked direction (0 when none was asked)."""
     if direction is None:
@@ -181,9 +208,10 @@ def _directions(direction: Vec2 | None, turns_deg: tuple[float, ...], count: int
     return base + turns, turns
 
 
-def _path(scene: PlanningScene, target: Target, u_ax: F64) -> tuple[F64, F64, np.ndarray, np.ndarray]:
+def _path(scene: PlanningScene, target: Target, u_ax: F64) -> tuple[F64, F64, np.ndarray, np.ndarray, F32]:
     """Per direction: the push length, the free distance around the object at its end, whether the walls
-    leave room for at least `min_push`, and whether the object gets there without running into anything.
+    leave room for at least `min_push`, and whether the object gets there without running into anything;
+    and the distance map to what it could run into.
 
     The object's border slides along; obstacles are cells higher than its underside that are not its own
     (nor its shadow); walls bound it analytically, `wall_margin` inside. A clean push goes as far as it
@@ -194,18 +222,15 @@ def _path(scene: PlanningScene, target: Target, u_ax: F64) -> tuple[F64, F64, np
     obstacles = (hm.top > target.bottom_z + p.object_tolerance) & ~(target.body | target.shadow)
     free = distance_to(obstacles, hm.cell)
     pts = _outline_points(target.edge, 2 * hm.cell)
-    steps = np.arange(0.0, p.max_push + 1e-9, 2 * hm.cell)  # (L,)
+    steps = np.arange(0.0, p.max_push + 1e-9, PATH_STEP)  # (L,)
     moved = pts[None, None, :, :] + steps[None, :, None, None] * u_ax[:, None, None, :]  # (D, L, P, 2)
+    room_walls = _wall_room(hm, pts, u_ax, p.wall_margin)  # (D,)
     # The k-th least distance, not the least: a border cell's rounding can land it on an obstacle cell
     # diagonal to it without any overlap; a real collision covers more of the border at once.
     k = max(1, len(pts) // JITTER_FRACTION)
     clearance = np.partition(np.asarray(lookup(hm, free, moved), np.float64), k, axis=-1)[..., k]  # (D, L)
-    # Walls: no border point comes nearer a wall than `wall_margin`, or than it already is.
-    wall = _wall_distance(hm, moved)  # (D, L, P)
-    limit = np.minimum(p.wall_margin, wall[:, :1, :]) - 1e-9
-    inside = (wall >= limit).all(axis=-1)  # (D, L)
     long_enough = steps[None, :] >= p.min_push
-    within = np.cumprod(inside, axis=1).astype(bool)  # up to the first step that leaves the tray
+    within = steps[None, :] <= room_walls[:, None] + 1e-9
     room = (within & long_enough).any(axis=1)
     untouched = np.cumprod(
         np.concatenate([np.ones((len(u_ax), 1), bool), clearance[:, 1:] >= 0.5 * hm.cell], axis=1), axis=1
@@ -224,6 +249,7 @@ def _path(scene: PlanningScene, target: Target, u_ax: F64) -> tuple[F64, F64, np
         np.asarray(separation, np.float64),
         np.asarray(room),
         np.asarray(clean),
+        free,
     )
 
 
@@ -233,31 +259,39 @@ def _outline_points(edge: F64, spacing: float) -> F64:
     hull = np.asarray(cv2.convexHull(np.ascontiguousarray(edge, np.float32)).reshape(-1, 2), np.float64)
     if len(hull) < 2:
         return hull
-    nxt = np.roll(hull, -1, axis=0)
-    out = []
-    for a, b in zip(hull, nxt, strict=True):
-        k = max(1, int(np.ceil(np.linalg.norm(b - a) / spacing)))
-        out.append(a + np.linspace(0.0, 1.0, k, endpoint=False)[:, None] * (b - a))
-    return np.concatenate(out)
+    side = np.roll(hull, -1, axis=0) - hull
+    count = np.maximum(1, np.ceil(np.linalg.norm(side, axis=1) / spacing).astype(np.intp))
+    owner = np.repeat(np.arange(len(hull)), count)
+    starts = np.cumsum(count) - count
+    t = (np.arange(len(owner)) - starts[owner]) / count[owner]
+    return np.asarray(hull[owner] + t[:, None] * side[owner], np.float64)
 
 
-def _wall_distance(hm: HeightMap, xy: F64) -> F64:
-    """Distance of plan points (..., 2) inside the workspace to its nearest side (negative outside)."""
+def _wall_room(hm: HeightMap, pts: F64, u_ax: F64, margin: float) -> F64:
+    """Per direction (D,): how far the outline `pts` (P, 2) can travel before a point comes nearer a wall
+    than `margin`, or than it already is when nearer (0 when it would at once)."""
     ws = hm.workspace
-    x, y = xy[..., 0], xy[..., 1]
-    return np.minimum(np.minimum(x - ws.x_min, ws.x_max - x), np.minimum(y - ws.y_min, ws.y_max - y))
+    x, y = pts[:, 0], pts[:, 1]
+    near = np.minimum(np.minimum(x - ws.x_min, ws.x_max - x), np.minimum(y - ws.y_min, ws.y_max - y))
+    keep = np.minimum(margin, near)  # (P,)
+    room = np.full(len(u_ax), np.inf)
+    for axis, lo, hi in ((0, ws.x_min, ws.x_max), (1, ws.y_min, ws.y_max)):
+        c, v = pts[:, axis][None, :], u_ax[:, axis][:, None]  # (1, P), (D, 1)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            ahead = np.where(v > 1e-9, (hi - keep - c) / v, np.where(v < -1e-9, (lo + keep - c) / v, np.inf))
+        room = np.minimum(room, ahead.min(axis=1))
+    return np.maximum(room, 0.0)
 
 
 def _lane_free(
-    scene: PlanningScene, target: Target, start: F64, u_ax: F64, n_ax: F64, travel: F64, tip_z: float
+    scene: PlanningScene, target: Target, dist: F32, start: F64, u_ax: F64, n_ax: F64, travel: F64
 ) -> np.ndarray:
     """Per candidate (D, O): whether the blade's swept lane meets nothing but the object (else it pushes
-    something else along)."""
+    something else along). `dist`: the distance to what the object could run into (what is higher than
+    its underside: a little more than the blade meets, which is higher than its edge)."""
     hm, margin, half_width = target.window, scene.params.blade_margin, scene.hand.blade_half[1]
-    others = (hm.top > tip_z + scene.params.height_tolerance) & ~(target.body | target.shadow) & hm.inside
-    dist = distance_to(others, hm.cell)
-    along = np.linspace(0.0, 1.0, 12)
-    across = np.linspace(-half_width, half_width, max(2, int(np.ceil(2 * half_width / margin)) + 1))
+    along = np.linspace(0.0, 1.0, LANE_SAMPLES)
+    across = np.linspace(-half_width, half_width, max(2, int(np.ceil(2 * half_width / (2 * margin))) + 1))
     a, n = np.meshgrid(along, across, indexing="ij")
     pts = (
         start[:, :, None, :]
@@ -269,23 +303,18 @@ def _lane_free(
 
 def _hand_free(scene: PlanningScene, hm: HeightMap, starts: F64, u_k: F64, tip_z: float) -> np.ndarray:
     """Per descent point: whether the fingers closed on the tool's handle and the palm clear everything
-    under them (the hand's x along the push)."""
+    under them (the hand's x along the push), on the coarse map (they are 5 and 14 cm above the tip)."""
     hand, p = scene.hand, scene.params
     fh0, fh1 = hand.finger_half
-    out = np.ones(len(starts), bool)
     n_k = np.stack([-u_k[:, 1], u_k[:, 0]], axis=1)
-    half_span = hand.handle_width / 2 + 2 * fh1
+    out = np.ones(len(starts), bool)
+    highest = float(hm.top.max()) if len(starts) else -np.inf
     for half, bottom in (
-        ((fh0, half_span), tip_z + hand.finger_above_tool_tip),
+        ((fh0, hand.handle_width / 2 + 2 * fh1), tip_z + hand.finger_above_tool_tip),
         (hand.palm_half, tip_z + hand.palm_above_tool_tip),
     ):
-        tall = hm.top > bottom - p.height_tolerance
-        if not tall.any():
-            continue
-        spacing = min(p.palm_sample, half[0], half[1])
-        offsets = grid_offsets(-half[0], half[0], -half[1], half[1], spacing)
-        clear = footprint_clearance(hm, distance_to(tall, hm.cell), place(starts, u_k, n_k, offsets))
-        out &= clear >= spacing / math.sqrt(2.0)
+        if highest > bottom - p.height_tolerance:  # else nothing in reach stands that high
+            out &= coarse_free(hm, starts, u_k, n_k, half, bottom - p.height_tolerance)
     return out
 
 

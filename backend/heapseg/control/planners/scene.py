@@ -126,31 +126,39 @@ class PlanningScene:
         mask = (self.labels[crop] == region_id) & self.valid[crop]
         if not mask.any():
             raise PlanningError(f"region {region_id} has no pixels with a return in this Look's labels")
-        rr, cc = np.nonzero(mask)
-        rr, cc = rr + r, cc + c
-        lo = np.array([self.x[rr, cc].min(), self.y[rr, cc].min()], np.float64)
-        hi = np.array([self.x[rr, cc].max(), self.y[rr, cc].max()], np.float64)
+        xs, ys = self.x[crop][mask], self.y[crop][mask]
+        lo = np.array([xs.min(), ys.min()], np.float64)
+        hi = np.array([xs.max(), ys.max()], np.float64)
         window = self.heightmap.window(lo, hi, reach + BODY_GROWTH)
-        labels = window.labels
+        # Everything of the object lies within SHADOW_REACH of its pixels: work on that part of the window.
+        r0, c0 = window.cell_of(float(lo[0]) - SHADOW_REACH, float(lo[1]) - SHADOW_REACH)
+        r1, c1 = window.cell_of(float(hi[0]) + SHADOW_REACH, float(hi[1]) + SHADOW_REACH)
+        near = (slice(r0, r1 + 1), slice(c0, c1 + 1))
+        labels = window.labels[near]
         own = labels == region_id
         if not own.any():  # a sliver whose every cell something else tops: the cells its pixels fall in
-            own = np.zeros_like(own)
-            own[window.index(np.stack([self.x[rr, cc], self.y[rr, cc]], axis=-1).astype(np.float64))] = True
+            pts = np.stack([xs, ys], axis=-1).astype(np.float64)
+            pr, pc = window.index(pts)
+            own[pr - near[0].start, pc - near[1].start] = True
         cells = own | (cv2.dilate(own.view(np.uint8), _RING).view(bool) & (labels == NO_PIXEL))
         # Unclaimed occupied cells nearer this region than any other are its object's (edges, sides, shadow).
-        occupied = (labels <= 0) & (window.top > window.workspace.surface_z + self.params.height_tolerance)
+        surface = window.workspace.surface_z + self.params.height_tolerance
+        occupied = (labels <= 0) & (window.top[near] > surface)
         mine = _distance_cells(own) * window.cell
-        theirs = _distance_cells((labels > 0) & ~own) * window.cell
-        nearer = occupied & (mine <= theirs)
-        body = cells | (nearer & ~window.hidden & (mine <= BODY_GROWTH))
-        shadow = nearer & window.hidden & (mine <= SHADOW_REACH) & ~cells
+        nearer = occupied & (mine <= _distance_cells((labels > 0) & ~own) * window.cell)
+        hidden = window.hidden[near]
+        body = cells | (nearer & ~hidden & (mine <= BODY_GROWTH))
+        shadow = nearer & hidden & (mine <= SHADOW_REACH) & ~cells
         inner = cv2.erode(body.view(np.uint8), _CROSS, borderType=cv2.BORDER_CONSTANT, borderValue=0)
         br, bc = np.nonzero(body & ~inner.view(bool))
         step = max(1, len(br) // MAX_EDGE_POINTS)
-        edge = window.centres(br[::step], bc[::step])
+        edge = window.centres(br[::step] + near[0].start, bc[::step] + near[1].start)
         surface_z = self.heightmap.workspace.surface_z
         bottom = max(surface_z, region.top_z - region.size[2])
-        return Target(region, window, cells, body, shadow, edge, float(bottom))
+        full = [np.zeros(window.shape, bool) for _ in range(3)]
+        for out, part in zip(full, (cells, body, shadow), strict=True):
+            out[near] = part
+        return Target(region, window, full[0], full[1], full[2], edge, float(bottom))
 
 
 def _distance_cells(mask: Mask) -> F32:

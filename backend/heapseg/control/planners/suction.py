@@ -22,6 +22,8 @@ from heapseg.control.planners.scene import PlanningScene
 
 REACH_BELOW = 0.01
 """`actions.pick` checks the reach this far below the point (but not below the tray)."""
+MAX_SEALS = 400
+"""About this many seal points are weighed on a large region (the lattice coarsens to keep to it)."""
 RUNNERS_UP = 5
 """Feasible seals kept beside the best (the page shows them)."""
 
@@ -35,25 +37,34 @@ def plan_suction(scene: PlanningScene, region_id: int) -> SuctionPlan:
     cells = target.cells
     all_r, all_c = np.nonzero(cells)
     border = _distance_inside(cells) * hm.cell
-    on_lattice = (all_r % p.cup_sample == 0) & (all_c % p.cup_sample == 0)
+    # A lattice over the region, coarser on large regions (at most about MAX_SEALS seal points where the
+    # whole cup fits); the cell nearest the centroid is a candidate too, the last one.
+    room = border[all_r, all_c] >= r_cup
+    stride = max(p.cup_sample, int(np.ceil(np.sqrt(room.sum() / MAX_SEALS))))
+    on_lattice = (all_r % stride == 0) & (all_c % stride == 0)
     near = int(np.argmin(np.hypot(hm.x0 + all_c * hm.cell - c0[0], hm.y0 + all_r * hm.cell - c0[1])))
-    rr = np.append(all_r[on_lattice], all_r[near])  # the centroid's own candidate last
+    rr = np.append(all_r[on_lattice], all_r[near])
     cc = np.append(all_c[on_lattice], all_c[near])
     xy = hm.centres(rr, cc)
-    half = _window_half(r_cup, hm.cell)
-    seal_z, grad, rms = _plane_fits(
-        hm, cells, rr, cc, half, (all_r.min(), all_r.max(), all_c.min(), all_c.max())
-    )
-    slope = np.hypot(grad[:, 0], grad[:, 1])
-    tilt = np.degrees(np.arctan(slope))
     dist = border[rr, cc]
     on_region = dist >= r_cup
+    fitted = np.flatnonzero(on_region | (np.arange(len(rr)) == len(rr) - 1))  # the rest overhang anyway
+    seal_z, grad, rms = (np.full(len(rr), np.nan), np.zeros((len(rr), 2)), np.full(len(rr), np.nan))
+    bounds = (int(all_r.min()), int(all_r.max()), int(all_c.min()), int(all_c.max()))
+    fits = _plane_fits(hm, cells, rr[fitted], cc[fitted], _window_half(r_cup, hm.cell), bounds)
+    seal_z[fitted], grad[fitted], rms[fitted] = fits
+    seal_z = np.where(np.isnan(seal_z), hm.top[rr, cc], seal_z)
+    slope = np.hypot(grad[:, 0], grad[:, 1])
+    tilt = np.degrees(np.arctan(slope))
+    # The cup's rim and the margin around it reach past the region only near its border: only there can
+    # something beside the region stand higher than the seal.
     cup_free = np.ones(len(rr), bool)
-    ring = _ring_offsets(r_cup, r_cup + p.finger_margin, hm.cell)
-    check = np.flatnonzero(on_region)
+    reach_r = r_cup + p.finger_margin
+    check = np.flatnonzero(on_region & (dist < reach_r + hm.cell))
     if len(check):
+        ring = _ring_offsets(r_cup, reach_r, hm.cell)
         ring_top = hm.heights_at(xy[check, None, :] + ring[None]).max(axis=1)
-        allowed = seal_z[check] + (r_cup + p.finger_margin) * slope[check] + p.height_tolerance
+        allowed = seal_z[check] + reach_r * slope[check] + p.height_tolerance
         cup_free[check] = ring_top <= allowed
     palm_z = seal_z + hand.palm_above_tool_tip - p.height_tolerance
     palm_top = np.full(len(rr), -np.inf)
@@ -66,14 +77,14 @@ def plan_suction(scene: PlanningScene, region_id: int) -> SuctionPlan:
         (palm_top > palm_z, Rejection.PALM_BLOCKED),
         (~cup_free, Rejection.CUP_BLOCKED),
         (tilt > p.max_tilt_deg, Rejection.TOO_STEEP),
-        (rms >= p.flat_rms_bad, Rejection.NOT_PLANAR),
+        (~(rms < p.flat_rms_bad), Rejection.NOT_PLANAR),
         (~on_region, Rejection.CUP_OVERHANGS),
     ):
         rejection[bad] = why  # the last assignment wins: the most basic reason
     f_border = 0.6 + 0.4 * np.clip((dist - r_cup) / p.cup_border_scale, 0.0, 1.0)
     f_flat = 1.0 - np.clip((rms - p.flat_rms_good) / (p.flat_rms_bad - p.flat_rms_good), 0.0, 1.0)
     f_tilt = np.clip(1.0 - (tilt / p.max_tilt_deg) ** 2, 0.0, 1.0)
-    seal = f_border * f_flat * f_tilt
+    seal = np.nan_to_num(f_border * f_flat * f_tilt)
     f_centre = np.exp(-0.5 * (np.linalg.norm(xy - c0, axis=1) / p.centre_scale) ** 2)
     feasible = rejection == ""
     score = np.where(feasible, seal * f_centre, 0.0)
@@ -86,8 +97,8 @@ def plan_suction(scene: PlanningScene, region_id: int) -> SuctionPlan:
             point=(float(xy[k, 0]), float(xy[k, 1]), float(seal_z[k])),
             normal=(float(normal[k, 0]), float(normal[k, 1]), float(normal[k, 2])),
             border_distance=float(dist[k]),
-            flatness=float(rms[k]),
-            tilt_deg=float(tilt[k]),
+            flatness=None if np.isnan(rms[k]) else float(rms[k]),
+            tilt_deg=None if np.isnan(rms[k]) else float(tilt[k]),
             seal=float(seal[k]) if feasible[k] else 0.0,
             score=float(score[k]),
             cup_radius=r_cup,
