@@ -33,7 +33,7 @@ from heapseg.control.planners.clearance import (
     unit_axes,
 )
 from heapseg.control.planners.heightmap import F32, F64, HeightMap
-from heapseg.control.planners.plans import Push, PushPlan, Rejection, Vec2
+from heapseg.control.planners.plans import PlanningError, Push, PushPlan, Rejection, Vec2
 from heapseg.control.planners.scene import PlanningScene, Target
 
 BLADE_BELOW_CONTACT = 0.012
@@ -202,7 +202,7 @@ def _directions(direction: Vec2 | None, turns_deg: tuple[float, ...], count: int
         return np.arange(count, dtype=np.float64) * (360.0 / count), np.zeros(count)
     norm = math.hypot(direction[0], direction[1])
     if norm < 1e-9:
-        raise ValueError(f"push direction {direction} has no length")
+        raise PlanningError(f"push direction {direction} has no length")
     base = math.degrees(math.atan2(direction[1], direction[0]))
     turns = np.asarray(turns_deg, np.float64)
     return base + turns, turns
