@@ -144,3 +144,18 @@ def test_the_palm_keeps_clear_of_a_taller_neighbour() -> None:
     assert along_y and all(c.rejection is Rejection.PALM_BLOCKED for c in along_y)
     assert plan.best is not None
     assert axis_difference(closing_axis_deg(plan.best.yaw_deg), 0.0) < 1.0
+
+
+def test_a_neighbour_level_with_the_fingertips_is_in_their_way() -> None:
+    """The fingertips stop 3.75 cm below a 5 cm box's top (1.25 cm up). A slab beside it, where a finger
+    comes down, blocks that finger when its top is level with the fingertips (1.2 cm), not when it lies
+    well below them (6 mm): the finger lands on the first, and clears the second. In the cell a finger once
+    came down onto a neighbour 0.7 mm under the tip and the jaws reported themselves blocked."""
+    box = Box.resting(0.0, 0.0, (0.08, 0.05, 0.05))
+    for height, blocked in ((0.012, True), (0.006, False)):
+        slab = Box.resting(0.0, 0.025 + 0.008 + 0.015, (0.08, 0.03, height))
+        scene, look = stage([box, slab])
+        plan = plan_grasp(scene, region_at(look, 0.0, 0.0).id)
+        across = [c for c in plan.candidates if axis_difference(closing_axis_deg(c.yaw_deg), 90.0) < 1.0]
+        assert across
+        assert all(c.rejection is Rejection.FINGER_ON_OBJECT for c in across) is blocked

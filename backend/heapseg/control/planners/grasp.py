@@ -32,8 +32,11 @@ from heapseg.vocabulary import Shape
 CONTACT_DEPTH = 0.003
 """The object's border within this of a jaw's contact line is where that jaw touches it."""
 MIN_CONTACT = 0.25
-"""A jaw must touch the object along at least this fraction of the finger's length: on a corner (a point) the
-object squeezes out or turns in the jaws."""
+"""A jaw must touch the object along at least this fraction of the finger's length (a pad on a corner
+point does not hold; one at 22.5 degrees to a face turns the box into line as it closes)."""
+MAX_BOX_TURN = 35.0
+"""Degrees off a box's nearest principal axis beyond which the jaws close across its corners: a square box
+gripped on its diagonal turns either way and slips out (the cell's jaws report nothing gripped)."""
 BITE_SCALE = 0.02
 """A bite this deep below the top (or deeper) scores fully; shallower grasps hold less."""
 
@@ -46,14 +49,18 @@ def grasp_depth(height: float, width: float, tube: bool) -> float:
     return float(np.clip(0.75 * height, 0.008, 0.045))
 
 
+def _turn_off_axes(turn_deg: F64) -> F64:
+    """Degrees from `turn_deg` to the nearest multiple of 90 (a box's principal axes)."""
+    return np.asarray(np.abs((turn_deg + 45.0) % 90.0 - 45.0), np.float64)
+
+
 def alignment(turn_deg: F64, tube: bool) -> F64:
     """Score of a closing axis `turn_deg` from the region's W axis: 1 on a principal axis, falling to 0.5 at
     45 degrees; for a tube 1 across its axis, falling as cos^2 to 0 along it."""
     if tube:
         off = np.abs((turn_deg + 90.0) % 180.0 - 90.0)
         return np.asarray(np.cos(np.radians(off)) ** 2, np.float64)
-    off = np.abs((turn_deg + 45.0) % 90.0 - 45.0)
-    return np.asarray(1.0 - 0.5 * off / 45.0, np.float64)
+    return np.asarray(1.0 - 0.5 * _turn_off_axes(turn_deg) / 45.0, np.float64)
 
 
 def plan_grasp(scene: PlanningScene, region_id: int) -> GraspPlan:
@@ -94,7 +101,8 @@ def plan_grasp(scene: PlanningScene, region_id: int) -> GraspPlan:
     centres = c0 + offs.ravel()[:, None] * a_k + (0.5 * (n_lo + n_hi))[:, None] * n_k
     half = 0.5 * width
 
-    blocked = ((hm.top > tip_z + p.height_tolerance) & ~target.body) | ~hm.inside
+    # A finger comes down to tip_z: anything not lower than that by the tolerance is in its way.
+    blocked = ((hm.top > tip_z - p.height_tolerance) & ~target.body) | ~hm.inside
     clear_g, wall_g = _finger_clearance(
         hm, distance_to(blocked, hm.cell), centres, a_k, n_k, half, gaps, fh0, fh1, p.finger_margin
     )
@@ -103,7 +111,8 @@ def plan_grasp(scene: PlanningScene, region_id: int) -> GraspPlan:
     reach = hand.reachable_all(centres, tip_z)
     fits = opening <= hand.max_opening + 1e-9
     fingers_free = clear_g >= p.finger_margin
-    faces = contact >= MIN_CONTACT
+    diagonal = np.repeat(_turn_off_axes(turns) > MAX_BOX_TURN, t_count) & (not tube)
+    faces = (contact >= MIN_CONTACT) & ~diagonal
     feasible = bite_ok & (reach & ~missed & faces)[:, None] & fits & fingers_free
     palm_free = np.ones(len(centres), bool)  # tested only where the fingers fit: the palm's test is dearer
     maybe = np.flatnonzero(feasible.any(axis=1))

@@ -10,8 +10,8 @@ class PlannerParams:
     """Margins in metres, angles in degrees."""
 
     height_tolerance: float = 0.003
-    """A cell counts as free down to z when nothing in it stands higher than z plus this (range noise is
-    0.3 mm; the rasterised edge of a surface blurs it by a cell)."""
+    """A finger or blade coming down to z needs the cells under it lower than z by this (range noise is
+    0.3 mm; a neighbour's top level with the fingertips is one they land on)."""
     finger_margin: float = 0.004
     """Room a finger keeps from every obstacle: the Look's edges are good to about a pixel (2 mm), the
     hand's position to a millimetre."""

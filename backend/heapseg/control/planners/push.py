@@ -56,7 +56,8 @@ def plan_push(scene: PlanningScene, region_id: int, direction: Vec2 | None = Non
     target = scene.target(region_id, max(p.max_push + p.separation, behind) + p.blade_margin + 0.01)
     hm, region, c0 = target.window, target.region, target.centroid_xy
     mid_z = 0.5 * (target.bottom_z + region.top_z)
-    tip_z = max(hand.floor_clearance, target.bottom_z + p.height_tolerance, mid_z - BLADE_BELOW_CONTACT)
+    lowest = target.bottom_z + 2 * p.height_tolerance  # clear of what the object stands on
+    tip_z = max(hand.floor_clearance, lowest, mid_z - BLADE_BELOW_CONTACT)
     contact_z = tip_z + BLADE_BELOW_CONTACT
 
     angles, turns = _directions(direction, p.push_turns_deg, p.push_directions)
@@ -171,7 +172,7 @@ def _setbacks(
     p = scene.params
     bt, bw, _ = scene.hand.blade_half
     d_count, o_count, s_count = descent.shape[:3]
-    blade_dist = distance_to((hm.top > tip_z + p.height_tolerance) | ~hm.inside, hm.cell)
+    blade_dist = distance_to((hm.top > tip_z - p.height_tolerance) | ~hm.inside, hm.cell)
     flat = descent.reshape(-1, 2)
     u_k = np.repeat(u_ax, o_count * s_count, axis=0)
     n_k = np.stack([-u_k[:, 1], u_k[:, 0]], axis=1)
