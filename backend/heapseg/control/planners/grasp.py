@@ -17,6 +17,8 @@ an opening well inside the jaws' range, and the bite below the top.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from heapseg.control.planners.clearance import (
@@ -24,9 +26,9 @@ from heapseg.control.planners.clearance import (
     distance_to,
     unit_axes,
 )
-from heapseg.control.planners.heightmap import F32, F64, HeightMap
+from heapseg.control.planners.heightmap import F32, F64, HeightMap, Mask
 from heapseg.control.planners.plans import Grasp, GraspPlan, Rejection
-from heapseg.control.planners.scene import PlanningScene
+from heapseg.control.planners.scene import PlanningScene, Target
 from heapseg.vocabulary import Shape
 
 CONTACT_DEPTH = 0.003
@@ -63,6 +65,68 @@ def alignment(turn_deg: F64, tube: bool) -> F64:
     return np.asarray(1.0 - 0.5 * _turn_off_axes(turn_deg) / 45.0, np.float64)
 
 
+class _Frames(NamedTuple):
+    """Candidate grasps' geometry, one row per (yaw, centre along the fingers): K = angles x offsets."""
+
+    turn: F64
+    """(K,) degrees of the closing axis from the region's W axis (0: across W)."""
+    yaw: F64
+    """(K,) the fingers' direction (the hand's yaw), degrees in [-90, 90)."""
+    offset: F64
+    """(K,) the centre's offset along the fingers from the visible centroid, metres."""
+    a: F64
+    n: F64
+    """(K, 2) unit vectors along the fingers and along the closing axis."""
+    centre: F64
+    """(K, 2) between the jaws, centred on the object's seen width there."""
+    width: F64
+    """(K,) the object's width between the jaws: its outermost cells within the fingers' span."""
+    contact: F64
+    """(K,) fraction of the fingers' length along which the object's border meets the nearer jaw."""
+    missed: Mask
+    """(K,) the fingers' span holds none of the object's border."""
+
+
+def _frames(
+    target: Target, angles: int, offsets: int, finger_half: tuple[float, float], margin: float
+) -> _Frames:
+    """Yaws evenly over 180 degrees from the region's, and per yaw centres spread along the fingers over
+    the object's extent (the centroid's own first)."""
+    region, hm, c0 = target.region, target.window, target.centroid_xy
+    fh0 = finger_half[0]
+    turns = np.arange(angles, dtype=np.float64) * (180.0 / angles)
+    yaws = np.asarray(region.yaw_deg + turns, np.float64)
+    a_ax, n_ax = unit_axes(yaws)  # (A, 2)
+    rel = target.edge - c0
+    s_a, s_n = rel @ a_ax.T, rel @ n_ax.T  # (N, A)
+    lo, hi = s_a.min(axis=0) + fh0, s_a.max(axis=0) - fh0
+    frac = np.linspace(0.0, 1.0, offsets)
+    long_enough = (hi > lo)[:, None]
+    spread = np.where(long_enough, lo[:, None] + frac[None, :] * (hi - lo)[:, None], (lo + hi)[:, None] / 2)
+    at_centroid = np.where(long_enough[:, 0], np.clip(0.0, lo, hi), (lo + hi) / 2)[:, None]
+    offs = np.concatenate([at_centroid, spread], axis=1)  # (A, T)
+    band = np.abs(s_a[:, :, None] - offs[None]) <= fh0 + margin  # (N, A, T)
+    n_lo = np.where(band, s_n[:, :, None], np.inf).min(axis=0).ravel()
+    n_hi = np.where(band, s_n[:, :, None], -np.inf).max(axis=0).ravel()
+    missed = ~np.isfinite(n_lo)
+    n_lo, n_hi = np.where(missed, 0.0, n_lo), np.where(missed, 0.0, n_hi)
+    contact = _contact_span(s_a, s_n, band, n_lo, n_hi, max(CONTACT_DEPTH, 1.5 * hm.cell)) / (2 * fh0)
+    t_count = offs.shape[1]
+    a_k, n_k = np.repeat(a_ax, t_count, axis=0), np.repeat(n_ax, t_count, axis=0)
+    centres = c0 + offs.ravel()[:, None] * a_k + (0.5 * (n_lo + n_hi))[:, None] * n_k
+    return _Frames(
+        turn=np.repeat(turns, t_count),
+        yaw=(np.repeat(yaws, t_count) + 90.0) % 180.0 - 90.0,
+        offset=offs.ravel(),
+        a=a_k,
+        n=n_k,
+        centre=centres,
+        width=n_hi - n_lo + hm.cell,
+        contact=contact,
+        missed=np.asarray(missed),
+    )
+
+
 def plan_grasp(scene: PlanningScene, region_id: int) -> GraspPlan:
     """The best gripper grasp of region `region_id`, and every candidate weighed."""
     p, hand = scene.params, scene.hand
@@ -75,75 +139,50 @@ def plan_grasp(scene: PlanningScene, region_id: int) -> GraspPlan:
     z_ref = float(region.centroid[2])
     tip_z = max(z_ref - depth, hand.floor_clearance)
     gaps = np.array(sorted(p.finger_gaps), np.float64)  # narrowest first
+    f = _frames(target, p.grasp_angles, p.grasp_offsets, hand.finger_half, p.finger_margin)
+    half = 0.5 * f.width
 
-    # Candidate frames: the fingers' length along a (the yaw), the jaws closing along n; centres along a.
-    turns = np.arange(p.grasp_angles, dtype=np.float64) * (180.0 / p.grasp_angles)
-    yaws = np.asarray(region.yaw_deg + turns, np.float64)
-    a_ax, n_ax = unit_axes(yaws)  # (A, 2)
-    rel = target.edge - c0
-    s_a, s_n = rel @ a_ax.T, rel @ n_ax.T  # (N, A)
-    a_min, a_max = s_a.min(axis=0), s_a.max(axis=0)
-    lo, hi = a_min + fh0, a_max - fh0
-    frac = np.linspace(0.0, 1.0, p.grasp_offsets)
-    long_enough = (hi > lo)[:, None]
-    spread = np.where(long_enough, lo[:, None] + frac[None, :] * (hi - lo)[:, None], (lo + hi)[:, None] / 2)
-    at_centroid = np.where(long_enough[:, 0], np.clip(0.0, lo, hi), (lo + hi) / 2)[:, None]
-    offs = np.concatenate([at_centroid, spread], axis=1)  # (A, T), the centroid's first
-    band = np.abs(s_a[:, :, None] - offs[None]) <= fh0 + p.finger_margin  # (N, A, T)
-    n_lo = np.where(band, s_n[:, :, None], np.inf).min(axis=0).ravel()
-    n_hi = np.where(band, s_n[:, :, None], -np.inf).max(axis=0).ravel()
-    missed = ~np.isfinite(n_lo)
-    n_lo, n_hi = np.where(missed, 0.0, n_lo), np.where(missed, 0.0, n_hi)
-    contact = _contact_span(s_a, s_n, band, n_lo, n_hi, max(CONTACT_DEPTH, 1.5 * hm.cell)) / (2 * fh0)
-    width = n_hi - n_lo + hm.cell  # (K,), K = A * T; the outermost cells' own extent
-    t_count = offs.shape[1]
-    a_k, n_k = np.repeat(a_ax, t_count, axis=0), np.repeat(n_ax, t_count, axis=0)
-    centres = c0 + offs.ravel()[:, None] * a_k + (0.5 * (n_lo + n_hi))[:, None] * n_k
-    half = 0.5 * width
-
+    # Feasibility, per candidate and gap (K, G).
     # A finger comes down to tip_z: anything not lower than that by the tolerance is in its way.
     blocked = ((hm.top > tip_z - p.height_tolerance) & ~target.body) | ~hm.inside
     clear_g, wall_g = _finger_clearance(
-        hm, distance_to(blocked, hm.cell), centres, a_k, n_k, half, gaps, fh0, fh1, p.finger_margin
+        hm, distance_to(blocked, hm.cell), f.centre, f.a, f.n, half, gaps, fh0, fh1, p.finger_margin
     )
-    opening = width[:, None] + 2.0 * gaps[None, :]  # (K, G)
+    opening = f.width[:, None] + 2.0 * gaps[None, :]
     bite_ok = region.top_z - tip_z >= p.min_bite
-    reach = hand.reachable_all(centres, tip_z)
+    reach = hand.reachable_all(f.centre, tip_z)
     fits = opening <= hand.max_opening + 1e-9
     fingers_free = clear_g >= p.finger_margin
-    diagonal = np.repeat(_turn_off_axes(turns) > MAX_BOX_TURN, t_count) & (not tube)
-    faces = (contact >= MIN_CONTACT) & ~diagonal
-    feasible = bite_ok & (reach & ~missed & faces)[:, None] & fits & fingers_free
-    palm_free = np.ones(len(centres), bool)  # tested only where the fingers fit: the palm's test is dearer
+    faces = (f.contact >= MIN_CONTACT) & ~((_turn_off_axes(f.turn) > MAX_BOX_TURN) & (not tube))
+    feasible = bite_ok & (reach & ~f.missed & faces)[:, None] & fits & fingers_free
+    palm_free = np.ones(len(f.centre), bool)  # tested only where the fingers fit: the palm's test is dearer
     maybe = np.flatnonzero(feasible.any(axis=1))
     if len(maybe):
         palm_z = tip_z + hand.finger_length - p.height_tolerance
-        palm_free[maybe] = coarse_free(hm, centres[maybe], a_k[maybe], n_k[maybe], hand.palm_half, palm_z)
+        palm_free[maybe] = coarse_free(hm, f.centre[maybe], f.a[maybe], f.n[maybe], hand.palm_half, palm_z)
     feasible &= palm_free[:, None]
 
     f_clear = 0.5 + 0.5 * np.clip((clear_g - p.finger_margin) / p.clearance_scale, 0.0, 1.0)
     f_gap = 0.8 + 0.2 * (gaps - gaps[0]) / max(gaps[-1] - gaps[0], 1e-9)
-    f_centre = np.exp(-0.5 * (np.linalg.norm(centres - c0, axis=1) / p.centre_scale) ** 2)
-    f_align = np.repeat(alignment(turns, tube), t_count)
-    crowded = (width + 2 * gaps[0] - 0.75 * hand.max_opening) / (0.25 * hand.max_opening)
+    f_centre = np.exp(-0.5 * (np.linalg.norm(f.centre - c0, axis=1) / p.centre_scale) ** 2)
+    crowded = (f.width + 2 * gaps[0] - 0.75 * hand.max_opening) / (0.25 * hand.max_opening)
     f_width = 1.0 - 0.3 * np.clip(crowded, 0.0, 1.0)
     f_bite = float(np.clip((region.top_z - tip_z) / BITE_SCALE, 0.3, 1.0))
-    f_contact = 0.5 + 0.5 * np.clip(contact, 0.0, 1.0)
-    score = f_clear * f_gap[None] * (f_centre * f_align * f_width * f_bite * f_contact)[:, None]
-    score = np.where(feasible, score, -1.0)
+    f_contact = 0.5 + 0.5 * np.clip(f.contact, 0.0, 1.0)
+    per_frame = f_centre * alignment(f.turn, tube) * f_width * f_bite * f_contact
+    score = np.where(feasible, f_clear * f_gap[None] * per_frame[:, None], -1.0)
 
-    kk = np.arange(len(centres))
+    kk = np.arange(len(f.centre))
     chosen = np.where(feasible.any(axis=1), np.argmax(score, axis=1), 0)
     inner = half + gaps[chosen]
-    corners = finger_corners(centres, a_k, n_k, fh0, inner, inner + 2 * fh1).tolist()  # (K, 2, 4, 2)
-    k_yaw = (np.repeat(yaws, t_count) + 90.0) % 180.0 - 90.0
-    keys = np.stack([np.rint(k_yaw * 10), np.rint(offs.ravel() / hm.cell)], axis=1).astype(int).tolist()
+    corners = finger_corners(f.centre, f.a, f.n, fh0, inner, inner + 2 * fh1).tolist()  # (K, 2, 4, 2)
+    keys = np.stack([np.rint(f.yaw * 10), np.rint(f.offset / hm.cell)], axis=1).astype(int).tolist()
     ok = feasible[kk, chosen].tolist()
     values = zip(
-        centres.tolist(),
-        k_yaw.tolist(),
+        f.centre.tolist(),
+        f.yaw.tolist(),
         opening[kk, chosen].tolist(),
-        width.tolist(),
+        f.width.tolist(),
         clear_g[kk, chosen].tolist(),
         np.maximum(score[kk, chosen], 0.0).tolist(),
         strict=True,
@@ -152,7 +191,7 @@ def plan_grasp(scene: PlanningScene, region_id: int) -> GraspPlan:
     seen: set[tuple[int, int]] = set()
     for k, (centre, yaw, opened, wide, clear, value) in enumerate(values):
         key = (keys[k][0], keys[k][1])
-        if key in seen:
+        if key in seen:  # short objects: several offsets fall on one centre
             continue
         seen.add(key)
         why = None
@@ -161,7 +200,7 @@ def plan_grasp(scene: PlanningScene, region_id: int) -> GraspPlan:
                 bite_ok,
                 bool(reach[k]),
                 bool(fits[k, 0]),
-                bool(missed[k]),
+                bool(f.missed[k]),
                 bool(faces[k]),
                 bool(wall_g[k, 0] < p.finger_margin),
                 bool(fingers_free[k, 0]),
