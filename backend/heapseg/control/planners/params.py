@@ -45,7 +45,7 @@ class PlannerParams:
     """Directions tried around the asked one (all round: against a wall the way out may be sideways or back;
     the score falls with the turn); with no asked direction, `push_directions` evenly."""
     push_directions: int = 12
-    blade_offsets: tuple[float, ...] = (0.0, -0.015, 0.015, -0.03, 0.03)
+    blade_offsets: tuple[float, ...] = (0.0, -0.02, 0.02)
     """Blade centre's offsets across the push from the object's centroid line (it still covers the line)."""
     setbacks: tuple[float, ...] = (0.006, 0.012, 0.02, 0.03, 0.045)
     """Gap between the blade's face and the object where the blade comes down, nearest first."""

@@ -172,15 +172,18 @@ def _setbacks(
     p = scene.params
     bt, bw, _ = scene.hand.blade_half
     d_count, o_count, s_count = descent.shape[:3]
-    blade_dist = distance_to((hm.top > tip_z - p.height_tolerance) | ~hm.inside, hm.cell)
     flat = descent.reshape(-1, 2)
+    # The blade's distance field only where blades come down (the window also holds the pushes' paths).
+    reach = bw + bt + 2 * p.blade_margin + hm.cell
+    near = hm.window(flat.min(axis=0), flat.max(axis=0), reach)
+    blade_dist = distance_to((near.top > tip_z - p.height_tolerance) | ~near.inside, near.cell)
     u_k = np.repeat(u_ax, o_count * s_count, axis=0)
     n_k = np.stack([-u_k[:, 1], u_k[:, 0]], axis=1)
     # Samples along the blade's midline, `blade_margin` apart: anything within the margin of the blade's
     # footprint lies within `need` of one of them.
     blade = grid_offsets(0.0, 0.0, -bw, bw, p.blade_margin)
     need = math.hypot(bt + p.blade_margin, p.blade_margin / 2)
-    free = footprint_clearance(hm, blade_dist, place(flat, u_k, n_k, blade)) >= need
+    free = footprint_clearance(near, blade_dist, place(flat, u_k, n_k, blade)) >= need
     free = free.reshape(d_count * o_count, s_count) & touches.reshape(-1, 1)
     usable = free.copy()
     first = np.argmax(free, axis=1)
