@@ -106,7 +106,9 @@ class Push:
     direction: Vec2
     """Unit push direction in the tray plane."""
     contact: Vec3
-    """Where the blade first meets the object: a point of the region, at the blade's working height."""
+    """Where the blade first meets the object: a point of its seen outline (a border cell of the region and
+    the unlabelled edge the Look leaves around it), at the height `actions.push` aims the blade by (12 mm
+    above its edge)."""
     descent: Vec3
     """Where the blade's centre comes down (z: the blade's lower edge at the bottom of the descent)."""
     length: float
