@@ -221,6 +221,7 @@ def plan_grasp(scene: PlanningScene, region_id: int) -> GraspPlan:
                 rejection=why,
             )
         )
+    # Feasible first, best first; the rejected keep their order (the natural candidate first).
     candidates.sort(key=lambda c: (c.rejection is not None, -c.score))
     best = candidates[0] if candidates and candidates[0].feasible else None
     return GraspPlan(region_id, best, tuple(candidates))

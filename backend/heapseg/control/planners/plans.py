@@ -198,14 +198,11 @@ def why_not(
     candidates: Sequence[Grasp | Seal | Push],
     counts: dict[Rejection, int] | None = None,
 ) -> str:
-    """'' when there is a plan; else the most frequent rejection among the candidates."""
+    """'' when there is a plan; else the most frequent of `counts`, or the reason of the first candidate:
+    the planners list the natural one first (the grasp across W at the centroid, the push as asked)."""
     if best is not None:
         return ""
-    tally: dict[Rejection, int] = dict(counts or {})
-    if not tally:
-        for c in candidates:
-            if c.rejection is not None:
-                tally[c.rejection] = tally.get(c.rejection, 0) + 1
-    if not tally:
-        return "no candidate"
-    return str(max(tally.items(), key=lambda kv: kv[1])[0])
+    if counts:
+        return str(max(counts.items(), key=lambda kv: kv[1])[0])
+    first = next((c.rejection for c in candidates if c.rejection is not None), None)
+    return str(first) if first is not None else "no candidate"

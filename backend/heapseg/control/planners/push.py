@@ -157,6 +157,7 @@ def plan_push(scene: PlanningScene, region_id: int, direction: Vec2 | None = Non
                     rejection=why,
                 )
             )
+    # Feasible first, best first; the rejected keep their order (the natural candidate first).
     candidates.sort(key=lambda c: (c.rejection is not None, -c.score))
     best = candidates[0] if candidates and candidates[0].feasible else None
     return PushPlan(region_id, best, tuple(candidates))
