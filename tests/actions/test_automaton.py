@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import pytest
-from heapseg.actions.executor import automata
 
 from heapseg.actions.automaton import ANY, ActionAutomaton, FinalState
+from heapseg.actions.executor import automata
 
 DAMAGEABLE = sorted(
     name

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import pytest
-from heapseg.actions.executor import automata, selector, tool_for
 from tests.control import _toy
 
 from heapseg.actions import ActionExecutor
+from heapseg.actions.executor import automata, selector, tool_for
 from heapseg.control.catalogue import ACTIONS, registered
 from heapseg.control.model import ActionRequest, RegionInfo
 

@@ -7,7 +7,7 @@ from dataclasses import replace
 
 import pytest
 
-from heapseg.actions import ActionRunner
+from heapseg.actions import ActionExecutor
 from heapseg.cell.cell import Cell
 from heapseg.cell.config import CellConfig, SensorConfig
 from heapseg.control.model import ActionRequest, RegionInfo
@@ -28,7 +28,7 @@ ROW = SceneSpec(
 
 def pick(request: ActionRequest, region: RegionInfo) -> str:
     with Cell(ROW, CONFIG, seed=0) as cell:
-        return ActionRunner(cell).execute(request, region).event
+        return ActionExecutor(cell).execute(request, region).event
 
 
 @pytest.mark.slow

@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 
 from heapseg.actions import pick
-from heapseg.cell import robot, tools
+from heapseg.cell.build import robot, tools
+from heapseg.cell.build.spec import build_spec
 from heapseg.cell.config import CellConfig, RobotConfig
-from heapseg.cell.model import build_spec
 from heapseg.control.planners import DEFAULT_HAND, HandGeometry
 from heapseg.control.planners.grasp import grasp_depth
 

@@ -8,9 +8,9 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from heapseg.control.geometry import edge_point
 from heapseg.control.model import RegionInfo
 from heapseg.control.planners import DEFAULT_HAND, DEFAULT_PARAMS, Rejection, plan_push
-from heapseg.control.resolve import edge_point
 from perception.synthetic import Box, Cylinder, plate
 
 from ._staging import region_at, stage

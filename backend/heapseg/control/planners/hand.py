@@ -55,7 +55,7 @@ class HandGeometry:
         return self.tool_length - (self.finger_tip - self.finger_length)
 
     def reachable(self, x: float, y: float, tip_z: float) -> bool:
-        """Whether a tip can be put at (x, y, tip_z), as `cell.manipulator.Robot.reachable` decides."""
+        """Whether a tip can be put at (x, y, tip_z), as `cell.robot.Robot.reachable` decides."""
         bx, by = self.reach_base
         lo, hi = self.reach_z
         return (x - bx) ** 2 + (y - by) ** 2 <= self.reach_radius**2 and lo <= tip_z <= hi
