@@ -10,7 +10,7 @@ import time
 import mujoco
 import pytest
 
-from heapseg.actions import ActionRunner
+from heapseg.actions import ActionExecutor
 from heapseg.actions.budget import INTERRUPTED, OVER_BUDGET, REFUSED, ActionBudget
 from heapseg.actions.params import ActionParams
 from heapseg.control.model import ActionRequest
@@ -50,7 +50,7 @@ def _stage(c: object) -> list[float]:
 def test_a_request_out_of_range_is_refused_before_anything_moves(request_: ActionRequest, why: str) -> None:
     c = cell(TUBE)
     qpos, t0 = c.d.qpos.copy(), c.d.time
-    out = ActionRunner(c, {}).execute(request_)
+    out = ActionExecutor(c, {}).execute(request_)
     assert (out.event, out.pathological, out.final_state) == (REFUSED, None, "REFUSED")
     assert why in out.steps[-1].result
     assert c.d.time == t0 and (c.d.qpos == qpos).all()
@@ -59,7 +59,7 @@ def test_a_request_out_of_range_is_refused_before_anything_moves(request_: Actio
 def test_a_shake_past_its_simulated_budget_ends_over_budget_with_the_stage_at_rest() -> None:
     """A duration beyond every range, as code (not a checked file) could set it: the budget ends it."""
     c = cell(TUBE)
-    runner = ActionRunner(c, ActionParams(shake_duration=1e12), budget=ActionBudget(sim_seconds=0.5))
+    runner = ActionExecutor(c, ActionParams(shake_duration=1e12), budget=ActionBudget(sim_seconds=0.5))
     start = time.perf_counter()
     out = runner.execute(ActionRequest("shake"))
     assert (out.event, out.final_state, out.pathological) == (OVER_BUDGET, "OVER_BUDGET", None)
@@ -71,7 +71,7 @@ def test_a_shake_past_its_simulated_budget_ends_over_budget_with_the_stage_at_re
 
 def test_a_move_past_its_wall_clock_budget_ends_over_budget() -> None:
     c = cell(TUBE)
-    runner = ActionRunner(c, {}, budget=ActionBudget(wall_seconds=0.0))
+    runner = ActionExecutor(c, {}, budget=ActionBudget(wall_seconds=0.0))
     out = runner.execute(ActionRequest("push", tool="gripper", point=(0.0, 0.0, 0.05), direction=(1.0, 0.0)))
     assert out.event == OVER_BUDGET and "wall-clock" in out.steps[-1].result
     assert out.sim_seconds < 0.01  # ended at its first step
@@ -79,7 +79,7 @@ def test_a_move_past_its_wall_clock_budget_ends_over_budget() -> None:
 
 def test_an_owner_cancels_a_running_action_from_another_thread() -> None:
     c = cell(TUBE)
-    runner = ActionRunner(c, ActionParams(shake_duration=1e12), budget=ActionBudget(sim_seconds=1e9))
+    runner = ActionExecutor(c, ActionParams(shake_duration=1e12), budget=ActionBudget(sim_seconds=1e9))
     outcome = []
     worker = threading.Thread(target=lambda: outcome.append(runner.execute(ActionRequest("shake"))))
     worker.start()
@@ -98,5 +98,5 @@ def test_an_owner_cancels_a_running_action_from_another_thread() -> None:
 
 def test_within_the_budget_an_action_runs_as_before() -> None:
     c = cell(TUBE)
-    out = ActionRunner(c, {}).execute(ActionRequest("shake", amplitude=0.015, frequency=4.0, duration=1.0))
+    out = ActionExecutor(c, {}).execute(ActionRequest("shake", amplitude=0.015, frequency=4.0, duration=1.0))
     assert out.event == "shaken" and out.sim_seconds > 1.0

@@ -4,7 +4,7 @@ A request is checked before anything moves (`request_problem`): its numbers with
 ranges (`heapseg.control.ranges`) and finite, since a request can come from the workbench by hand as well
 as from a checked strategy file. While it runs, every physics step of the action passes its `ActionClock`,
 which ends the action when it has run `ActionBudget.sim_seconds` simulated or `wall_seconds` on the wall
-clock, or when its owner sets the runner's `cancel` event (a session paused, reset or stopped). The action
+clock, or when its owner sets the executor's `cancel` event (a session paused, reset or stopped). The action
 then ends with the outcome event `over_budget` or `interrupted`, never a hang: a 1e12 s shake once kept a
 session's worker busy until it was killed.
 """
@@ -42,7 +42,7 @@ class ActionBudget:
 
 
 class ActionInterrupted(Exception):
-    """Raised inside an action to end it at once; the runner turns it into an outcome with `event`."""
+    """Raised inside an action to end it at once; the executor turns it into an outcome with `event`."""
 
     def __init__(self, event: str, why: str) -> None:
         self.event = event

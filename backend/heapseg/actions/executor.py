@@ -9,7 +9,7 @@ from collections.abc import Callable, Mapping
 from functools import cache
 from typing import Any
 
-from heapseg.actions.automaton import ActionAutomaton, Final, run
+from heapseg.actions.automaton import ActionAutomaton, FinalState, run
 from heapseg.actions.budget import REFUSED, ActionBudget, ActionClock, ActionInterrupted, request_problem
 from heapseg.actions.context import ActionContext, Selection
 from heapseg.actions.observer import ActionObserver
@@ -50,10 +50,10 @@ def tool_for(request: ActionRequest, region: RegionInfo | None) -> str:
     return by_shape(ACTIONS[request.kind].role, region.shape if region is not None else None)
 
 
-class ActionRunner:
+class ActionExecutor:
     """Runs actions in one cell with one strategy's thresholds.
 
-    >>> runner = ActionRunner(cell, strategy.params)
+    >>> runner = ActionExecutor(cell, strategy.params)
     >>> outcome = runner.execute(request, region)   # region: the target's RegionInfo, if any
     """
 
@@ -87,18 +87,18 @@ class ActionRunner:
         auto, handlers = selector(spec.automaton)(request, tool_for(request, region))
         problem = request_problem(request)
         if self.cell.robot.damaged and spec.role is not Role.END:
-            final_name, final = "DAMAGED", Final("damaged", Pathological.SENSOR_DAMAGED)
+            final_name, final = "DAMAGED", FinalState("damaged", Pathological.SENSOR_DAMAGED)
         elif problem is not None:  # nothing moves: a request from the workbench can hold anything
-            final_name, final = "REFUSED", Final(REFUSED)
+            final_name, final = "REFUSED", FinalState(REFUSED)
             ctx.measured["refused"] = 1.0
             ctx.record(REFUSED, problem)
         else:
             try:
-                clock.check(self.cell.d)  # a cancelled runner starts nothing, even an action without steps
+                clock.check(self.cell.d)  # a cancelled executor starts nothing, even an action without steps
                 final_name = run(auto, handlers, ctx)
                 final = auto.finals[final_name]
             except ActionInterrupted as stop:
-                final_name, final = stop.event.upper(), Final(stop.event)
+                final_name, final = stop.event.upper(), FinalState(stop.event)
                 ctx.record(stop.event, stop.why)
         self.holding = ctx.holding
         robot = self.cell.robot
