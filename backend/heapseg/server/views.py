@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from typing import Any
@@ -14,13 +13,15 @@ from heapseg.perception.graphops import cycles, top_most
 from heapseg.perception.image import RangeImage
 from heapseg.perception.look import LookResult
 from heapseg.server import messages as M
+from heapseg.server import strictjson
 
 DEPTH_UNIT = 1e-4
 """Range images travel in uint16 units of 0.1 mm."""
 
 
 def encode(msg: Any) -> str:
-    return json.dumps(M.to_dict(msg), allow_nan=False, default=str)
+    """A message as standard JSON text: a non-finite float (a diverged simulation's) travels as null."""
+    return strictjson.dumps(M.to_dict(msg))
 
 
 def encode_binary(msg: Any) -> bytes:
