@@ -17,7 +17,8 @@ INVALID: Responses = {
 
 
 def _source(name: str) -> str:
-    return f"strategies/{name}.yaml"
+    """Where the loader's messages say the text is from: strategies/NAME.yaml (the name checked)."""
+    return f"strategies/{files.checked_name(name, 'strategy name')}{files.SUFFIX}"
 
 
 @router.get("")
@@ -29,7 +30,7 @@ def list_strategies(settings: SettingsDep, shipped: ShippedDep) -> list[FileEntr
 def read_strategy(name: str, settings: SettingsDep) -> StrategyText:
     """The text of strategies/NAME.yaml (Revert reads it again)."""
     path = files.named(settings.strategies_dir, name, "strategy")
-    return StrategyText(name=path.stem, file=path.name, text=path.read_text(encoding="utf-8"))
+    return StrategyText(name=path.stem, file=path.name, text=files.read_text(path))
 
 
 @router.post("/validate")
@@ -46,7 +47,7 @@ def apply(body: TextBody, session: SessionDep, settings: SettingsDep, client: Cl
     strategy, report = reports.validate(body.text, _source(body.name))
     if strategy is None or not report.ok:
         raise InvalidStrategy(report)
-    path = settings.strategies_dir / f"{body.name}.yaml"
+    path = settings.strategies_dir / f"{files.checked_name(body.name)}{files.SUFFIX}"
     when = session.apply_strategy(strategy, path if path.is_file() else None)
     return Applied(**report.model_dump(), applied=when)
 
