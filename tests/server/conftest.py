@@ -5,6 +5,7 @@ from pathlib import Path
 
 import pytest
 from fastapi.testclient import TestClient
+from tests.server._client import LocalClient
 
 from heapseg.server.app import create_app
 from heapseg.server.settings import ROOT, Settings
@@ -34,5 +35,5 @@ def client(folders: tuple[Path, Path]) -> Iterator[TestClient]:
         strategies_dir=strategies,
         viser=False,
     )
-    with TestClient(create_app(settings)) as c:
+    with LocalClient(create_app(settings)) as c:
         yield c

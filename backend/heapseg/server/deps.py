@@ -1,44 +1,31 @@
 """Dependencies of the routes, as `Annotated` aliases: what the app wired (settings, session, hub, 3D view,
-shipped files, the link to viser), the caller's client id, the access token check."""
+shipped files, the link to viser) and the caller's client id. The access token, the Host and the Origin
+are checked before any route, by `gate.Gate`."""
 
 from __future__ import annotations
 
-import hmac
 from typing import Annotated
 
-from fastapi import Depends, Header, HTTPException
+from fastapi import Depends, Header
 from starlette.requests import HTTPConnection
 
 from heapseg.server.files import Shipped
+from heapseg.server.gate import Policy
 from heapseg.server.hub import Hub
 from heapseg.server.session import Session
 from heapseg.server.settings import Settings
 from heapseg.server.view3d import View3D
 from heapseg.server.viserhost import ViserLink
 
-COOKIE = "heapseg_token"
-
-
-def token_ok(settings: Settings, cookie: str | None, header: str | None, query: str | None) -> bool:
-    if settings.token is None:
-        return True
-    given = header.removeprefix("Bearer ").strip() if header else (cookie or query or "")
-    return hmac.compare_digest(given.encode(), settings.token.encode())
-
-
-def connection_token_ok(conn: HTTPConnection) -> bool:
-    """Whether a request or a websocket carries the token (header, cookie or `?token=`)."""
-    return token_ok(
-        get_settings(conn),
-        conn.cookies.get(COOKIE),
-        conn.headers.get("authorization"),
-        conn.query_params.get("token"),
-    )
-
 
 def get_settings(conn: HTTPConnection) -> Settings:
     settings: Settings = conn.app.state.settings
     return settings
+
+
+def get_policy(conn: HTTPConnection) -> Policy:
+    policy: Policy = conn.app.state.policy
+    return policy
 
 
 def get_session(conn: HTTPConnection) -> Session:
@@ -66,16 +53,13 @@ def get_viser(conn: HTTPConnection) -> ViserLink | None:
     return link
 
 
-def require_token(conn: HTTPConnection) -> None:
-    if not connection_token_ok(conn):
-        raise HTTPException(401, "an access token is required (POST /api/auth)")
-
-
 SessionDep = Annotated[Session, Depends(get_session)]
 SettingsDep = Annotated[Settings, Depends(get_settings)]
+PolicyDep = Annotated[Policy, Depends(get_policy)]
 HubDep = Annotated[Hub, Depends(get_hub)]
 ViewerDep = Annotated[View3D | None, Depends(get_viewer)]
 ShippedDep = Annotated[Shipped, Depends(get_shipped)]
 ViserDep = Annotated[ViserLink | None, Depends(get_viser)]
-ClientId = Annotated[str | None, Header(alias="X-Client-Id")]
-"""The tab's id, sent with every control (the control lease)."""
+ClientId = Annotated[str | None, Header(alias="X-Client-Id", max_length=64)]
+"""The tab's id (the one its websocket's hello gave), sent with every control (the control lease); none or
+empty: a program's control, which passes only while no client holds the lease."""

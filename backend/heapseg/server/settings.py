@@ -11,8 +11,14 @@ ROOT = Path(__file__).resolve().parents[3]
 """The repository (scenes/, strategies/, frontend/dist/)."""
 
 
+WILDCARDS = frozenset({"", "0.0.0.0", "::"})
+"""Bind addresses that mean every interface."""
+
+
 def is_loopback(host: str) -> bool:
-    if host == "localhost":
+    """Whether `host` (an address or a name) is loopback: localhost, *.localhost, 127/8, ::1."""
+    host = host.lower().rstrip(".").removeprefix("[").removesuffix("]")
+    if host == "localhost" or host.endswith(".localhost"):
         return True
     try:
         return ipaddress.ip_address(host).is_loopback
@@ -38,6 +44,18 @@ class Settings:
     live_hz: float = 15.0
     """Rate of pose updates and live range images while an action runs."""
     speed: float = 1.0
+    allowed_hosts: tuple[str, ...] = ()
+    """Host names served besides the bound address's (this machine's DNS name, a proxy's); see README."""
+    allowed_origins: tuple[str, ...] = ()
+    """Origins (scheme://host[:port]) whose pages may use the workbench besides the page it serves itself."""
+    ssl_certfile: Path | None = None
+    ssl_keyfile: Path | None = None
+    """Serve HTTPS (the token's cookie is then `Secure`)."""
+
+    @property
+    def loopback(self) -> bool:
+        """Bound to loopback only: no token needed, only loopback names served."""
+        return is_loopback(self.host)
 
     def secured(self) -> Settings:
         """These settings with a token generated when the host is not loopback and none was given."""

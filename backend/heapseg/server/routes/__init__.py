@@ -1,13 +1,23 @@
-"""The routes, one module per resource. `GUARDED` need the access token (when the server has one); `OPEN`
-check it themselves (the auth routes, the websockets, viser's page); `frontend` is included last."""
+"""The routes, one module per resource; `frontend` is included last. None checks the access token, the Host
+or the Origin itself: `gate.Gate` does, before any route, for every route but those `OPEN_PATHS` names and
+the page's own files."""
 
 from fastapi import APIRouter
 
 from heapseg.server.routes import auth, debug, frontend, live, scenes, session, strategies, viser
 
-GUARDED: tuple[APIRouter, ...] = (session.router, strategies.router, scenes.router, debug.router)
-OPEN: tuple[APIRouter, ...] = (auth.router, live.router, viser.router)
+ROUTERS: tuple[APIRouter, ...] = (
+    session.router,
+    strategies.router,
+    scenes.router,
+    debug.router,
+    auth.router,
+    live.router,
+    viser.router,
+)
 REST: tuple[APIRouter, ...] = (session.router, strategies.router, scenes.router, auth.router, debug.router)
 """The REST routers, whose replies the page's TypeScript types are generated from."""
+OPEN_PATHS = frozenset({"/api/config", "/api/auth"})
+"""Routes that need no token: whether one is needed, and giving it."""
 
-__all__ = ["GUARDED", "OPEN", "REST", "frontend"]
+__all__ = ["OPEN_PATHS", "REST", "ROUTERS", "frontend"]

@@ -3,6 +3,8 @@ itself). Included last: it answers whatever no other route does."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from fastapi import APIRouter, Response
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse
 
@@ -23,7 +25,17 @@ def frontend(path: str, settings: SettingsDep) -> Response:
         return HTMLResponse(
             "<h1>Heapseg</h1><p>The frontend is not built: run <code>make frontend</code>.</p>", 503
         )
-    full = (static / path).resolve() if path else index
-    if path and static.resolve() in full.parents and full.is_file():
-        return FileResponse(full)
-    return FileResponse(index)
+    full = page_file(static, path)
+    return FileResponse(full if full is not None else index)
+
+
+def page_file(static: Path, path: str) -> Path | None:
+    """The file of `static` that `path` names, if any (never outside it; a name too long for the file
+    system, or holding a NUL, names none)."""
+    if not path:
+        return None
+    try:
+        full = (static / path).resolve()
+        return full if static.resolve() in full.parents and full.is_file() else None
+    except (OSError, ValueError):
+        return None
