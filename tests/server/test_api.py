@@ -9,7 +9,8 @@ import msgpack
 import numpy as np
 from fastapi.testclient import TestClient
 
-H = {"X-Client-Id": "tester"}
+H: dict[str, str] = {}
+"""A program's controls: no client id, so they pass while no tab holds the control lease."""
 
 
 def test_status_and_docs(client: TestClient) -> None:
@@ -43,12 +44,33 @@ def test_run_to_empty_then_scrub_back_and_fork(client: TestClient) -> None:
 
 
 def test_control_lease(client: TestClient) -> None:
-    client.post("/api/session/lease", json={"client_id": "tester", "force": True})
-    r = client.post("/api/session/step", headers={"X-Client-Id": "other"})
-    assert r.status_code == 409
-    assert client.post("/api/session/lease", json={"client_id": "other"}).status_code == 409
-    assert client.post("/api/session/lease", json={"client_id": "other", "force": True}).status_code == 200
-    client.post("/api/session/lease", json={"client_id": "tester", "force": True})
+    with client.websocket_connect("/ws") as tab, client.websocket_connect("/ws") as other:
+        me, them = (json.loads(ws.receive_text())["client_id"] for ws in (tab, other))
+        assert client.post("/api/session/lease", json={"client_id": me}).status_code == 200
+        r = client.post("/api/session/step", headers={"X-Client-Id": them})
+        assert r.status_code == 409
+        assert (
+            client.post("/api/session/step").status_code == 409
+        )  # a program's control, while a tab holds it
+        assert client.post("/api/session/lease", json={"client_id": them}).status_code == 409
+        assert client.post("/api/session/lease", json={"client_id": them, "force": True}).status_code == 200
+    _wait_for_no_controller(client)  # the lease went with its connection
+
+
+def _wait_for_no_controller(client: TestClient) -> None:
+    deadline = time.monotonic() + 10
+    while client.get("/api/session").json()["controller"] is not None:
+        assert time.monotonic() < deadline, "the lease outlived its connection"
+        time.sleep(0.05)
+
+
+def test_only_a_connected_client_takes_the_lease(client: TestClient) -> None:
+    for made_up in ("", "tester", "c999999"):
+        r = client.post("/api/session/lease", json={"client_id": made_up})
+        assert r.status_code == 400 and "not connected" in r.json()["detail"], made_up
+        r = client.post("/api/session/step", headers={"X-Client-Id": made_up}) if made_up else None
+        assert r is None or (r.status_code == 400 and "not connected" in r.json()["detail"])
+    assert client.get("/api/session").json()["controller"] is None
 
 
 def test_malformed_requests_change_nothing(client: TestClient) -> None:
@@ -95,8 +117,9 @@ def test_websocket_hello_frame_image_and_errors(client: TestClient) -> None:
         assert abs(j["server_time"] - time.time()) < 5, "the pong carries the server's clock"
         ws.send_text(json.dumps({"type": "ack", "received": 3}))
         t0 = time.time()
-        client.post("/api/session/lease", json={"client_id": "tester", "force": True})
-        frame = client.post("/api/session/step", headers=H).json()
+        me = {"X-Client-Id": hello["client_id"]}
+        client.post("/api/session/lease", json={"client_id": hello["client_id"], "force": True})
+        frame = client.post("/api/session/step", headers=me).json()
         assert t0 <= frame["fired_at"] <= frame["server_time"] + 1e-3, (
             "the transition is stamped when it fired"
         )
@@ -116,7 +139,7 @@ def test_strategy_validate_apply_save(client: TestClient, folders) -> None:  # t
     assert saved["file"] == "mine.yaml" and (folders[1] / "mine.yaml").read_text() == text
     # A bad name is a 400, not a 409: the page offers to overwrite on a 409, which a bad name cannot fix.
     bad_name = client.post("/api/strategies/save", json={"name": "../x", "text": text})
-    assert bad_name.status_code == 400 and "a name is letters" in bad_name.json()["detail"]
+    assert bad_name.status_code == 400 and "a name, not a path" in bad_name.json()["detail"]
 
 
 def test_save_scene_replays(client: TestClient, folders) -> None:  # type: ignore[no-untyped-def]
@@ -165,7 +188,6 @@ def test_breakpoints_on_unknown_states_or_transitions_are_refused(client: TestCl
 
 
 def test_manual_actions_are_refused_before_a_look_and_on_unknown_regions(client: TestClient) -> None:
-    client.post("/api/session/lease", json={"client_id": "tester", "force": True})
     client.post("/api/session/reset", json={"seed": 0}, headers=H)
     r = client.post("/api/session/manual", json={"kind": "shake"}, headers=H)
     assert r.status_code == 400 and "no Look yet" in r.json()["detail"]
@@ -185,7 +207,7 @@ def test_summary_and_files_replies(client: TestClient) -> None:
     assert client.get("/api/strategies/nope").status_code == 404
     assert client.get("/api/strategies/a..b").status_code == 400
     r = client.post("/api/scenes/save", json={"name": "../up"})
-    assert r.status_code == 400 and "a name is letters" in r.json()["detail"]
+    assert r.status_code == 400 and "a name, not a path" in r.json()["detail"]
     r = client.post("/api/session/reset", json={"scene": "no-such-scene"}, headers=H)
     assert r.status_code == 400 and "no such file in scenes/" in r.json()["detail"]
 

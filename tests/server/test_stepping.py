@@ -7,7 +7,8 @@ from typing import Any
 
 from fastapi.testclient import TestClient
 
-H = {"X-Client-Id": "tester"}
+H: dict[str, str] = {}
+"""A program's controls: no client id (no tab holds the lease)."""
 
 
 def _post(client: TestClient, path: str, body: dict[str, Any] | None = None) -> dict[str, Any]:

@@ -78,6 +78,10 @@ class Hub:
             self.clients[client.id] = client
         return client
 
+    def connected(self, client_id: str) -> bool:
+        """Whether a client with this id is connected now."""
+        return client_id in self.clients
+
     def remove(self, client: Client) -> None:
         with self._lock:
             self.clients.pop(client.id, None)

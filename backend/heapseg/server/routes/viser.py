@@ -1,32 +1,38 @@
 """/viser: the 3D view. viser's page (adapted for the iframe) and its websocket, forwarded to viser on
-loopback, so the browser reaches everything on the workbench's own origin and token."""
+loopback with the link's secret, so the browser reaches everything on the workbench's own origin, through
+its gate (Host, Origin, token). A browser that goes away ends the forwarding quietly."""
 
 from __future__ import annotations
 
 import asyncio
 import contextlib
 
-from fastapi import APIRouter, Request, Response, WebSocket
+from fastapi import APIRouter, Response, WebSocket
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse
-from websockets.asyncio.client import connect
+from starlette.websockets import WebSocketDisconnect
+from websockets.asyncio.client import ClientConnection, connect
+from websockets.exceptions import ConnectionClosed
 
-from heapseg.server.deps import ViserDep, connection_token_ok
-from heapseg.server.viserhost import embedded_viser_index, viser_root
+from heapseg.server.deps import ViserDep
+from heapseg.server.routes.frontend import page_file
+from heapseg.server.viserhost import ViserLink, embedded_viser_index, viser_root
 
 router = APIRouter(include_in_schema=False)
 INDEX = "index.html"
+MAX_UP = 1024 * 1024
+"""Bytes of a message from the browser's 3D view, at most (viser's client sends camera poses and clicks)."""
+GONE = (WebSocketDisconnect, ConnectionClosed, OSError, RuntimeError)
+"""How a side that went away shows (uvicorn's ClientDisconnected is an OSError; Starlette raises
+RuntimeError when the socket is used after it closed)."""
 
 
 @router.get("/viser/{path:path}")
-def viser_files(path: str, request: Request) -> Response:
-    if not connection_token_ok(request):
-        return HTMLResponse("access token required", 401)
+def viser_files(path: str) -> Response:
     root = viser_root()
-    rel = path or INDEX
-    full = (root / rel).resolve()
-    if root.resolve() not in full.parents or not full.is_file():
+    full = page_file(root, path or INDEX)
+    if full is None:
         return JSONResponse({"detail": "not found"}, 404)
-    if rel == INDEX:
+    if full.name == INDEX and full.parent == root.resolve():
         return HTMLResponse(embedded_viser_index(full))
     return FileResponse(full)
 
@@ -34,9 +40,6 @@ def viser_files(path: str, request: Request) -> Response:
 @router.websocket("/viser")
 async def viser_proxy(ws: WebSocket, viser: ViserDep) -> None:
     """viser's client connects to the page's own origin; this forwards to viser on loopback."""
-    if not connection_token_ok(ws):
-        await ws.close(code=4401)
-        return
     if viser is None:
         await ws.close(code=4404)
         return
@@ -45,13 +48,26 @@ async def viser_proxy(ws: WebSocket, viser: ViserDep) -> None:
         upstream = await connect(
             f"ws://127.0.0.1:{viser.port}",
             subprotocols=protocols or None,  # type: ignore[arg-type]
+            additional_headers=viser.headers,
             max_size=None,
             compression=None,
         )
-    except OSError:
+    except (TimeoutError, OSError, ConnectionClosed):
         await ws.close(code=1011)
         return
-    await ws.accept(subprotocol=upstream.subprotocol)
+    try:
+        await ws.accept(subprotocol=upstream.subprotocol)
+        await _forward(ws, upstream, viser)
+    except GONE:
+        pass
+    finally:
+        await upstream.close()
+        with contextlib.suppress(*GONE):
+            await ws.close()
+
+
+async def _forward(ws: WebSocket, upstream: ClientConnection, viser: ViserLink) -> None:
+    """Both ways until either side goes; viser's protocol is binary: text from the browser is dropped."""
 
     async def down() -> None:
         async for message in upstream:
@@ -66,10 +82,9 @@ async def viser_proxy(ws: WebSocket, viser: ViserDep) -> None:
             m = await ws.receive()
             if m["type"] == "websocket.disconnect":
                 return
-            if m.get("bytes") is not None:
-                await upstream.send(m["bytes"])
-            elif m.get("text") is not None:
-                await upstream.send(m["text"])
+            data = m.get("bytes")
+            if data is not None and len(data) <= MAX_UP:
+                await upstream.send(data)
 
     tasks = [asyncio.create_task(down()), asyncio.create_task(up())]
     try:
@@ -77,6 +92,6 @@ async def viser_proxy(ws: WebSocket, viser: ViserDep) -> None:
     finally:
         for t in tasks:
             t.cancel()
-        await upstream.close()
-        with contextlib.suppress(RuntimeError):
-            await ws.close()
+        for t in tasks:  # retrieve each outcome: an exception left unread is logged at exit
+            with contextlib.suppress(asyncio.CancelledError, *GONE):
+                await t
