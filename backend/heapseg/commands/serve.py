@@ -1,11 +1,31 @@
-"""`heapseg serve`: the browser workbench (FastAPI + viser) on one port."""
+"""`heapseg serve`: the browser workbench (FastAPI + viser) on one port.
+
+SIGTERM and Ctrl-C stop it within 2 s, whatever the session does: the signal halts the session at once
+(the running action interrupted, waiting requests refused), so no request holds the shutdown, and
+uvicorn waits at most `SHUTDOWN_WAIT` s for connections to close."""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import os
+import sys
+import threading
+from collections.abc import Callable
 from pathlib import Path
+from types import FrameType
+from typing import TYPE_CHECKING
 
 from heapseg.server.settings import Settings, is_loopback
+
+if TYPE_CHECKING:
+    import uvicorn
+
+SHUTDOWN_WAIT = 1
+"""Seconds uvicorn lets open connections (websockets, requests) finish after a signal."""
+WS_MAX_SIZE = 4 * 1024 * 1024
+"""Bytes of a websocket message, at most, before the connection is closed (1009): /ws answers anything
+above its own 64 KiB with an error and lives; viser's client sends far less."""
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -17,6 +37,22 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--token", default=None, help="access token (generated when binding beyond loopback)")
     p.add_argument("--no-viser", action="store_true", help="no 3D view")
+    p.add_argument(
+        "--allow-host",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="a host name the workbench is also reached by (this machine's DNS name, a proxy's); repeatable",
+    )
+    p.add_argument(
+        "--allow-origin",
+        action="append",
+        default=[],
+        metavar="ORIGIN",
+        help="scheme://host[:port] of another page that may use the workbench; repeatable",
+    )
+    p.add_argument("--ssl-certfile", default=None, help="serve HTTPS with this certificate (PEM)")
+    p.add_argument("--ssl-keyfile", default=None, help="the certificate's private key (PEM)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -36,11 +72,45 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         token=args.token,
         viser=not args.no_viser,
+        allowed_hosts=tuple(args.allow_host),
+        allowed_origins=tuple(args.allow_origin),
+        ssl_certfile=Path(args.ssl_certfile) if args.ssl_certfile else None,
+        ssl_keyfile=Path(args.ssl_keyfile) if args.ssl_keyfile else None,
     ).secured()
     app = create_app(settings)
     shown = "127.0.0.1" if is_loopback(settings.host) or settings.host == "0.0.0.0" else settings.host
-    print(f"Heapseg workbench: http://{shown}:{settings.port}/  (API docs: /docs)", flush=True)
+    scheme = "https" if settings.ssl_certfile else "http"
+    print(f"Heapseg workbench: {scheme}://{shown}:{settings.port}/  (API docs: /docs)", flush=True)
     if settings.token:
         print(f"access token: {settings.token}", flush=True)
-    uvicorn.run(app, host=settings.host, port=settings.port, log_level="warning", ws_max_size=64 * 2**20)
-    return 0
+    config = uvicorn.Config(
+        app,
+        host=settings.host,
+        port=settings.port,
+        log_level="warning",
+        ws_max_size=WS_MAX_SIZE,
+        timeout_graceful_shutdown=SHUTDOWN_WAIT,
+        ssl_certfile=settings.ssl_certfile,
+        ssl_keyfile=settings.ssl_keyfile,
+    )
+    server = stopping_server(config, app.state.session.halt)
+    with contextlib.suppress(KeyboardInterrupt):  # uvicorn raises the Ctrl-C again once it has shut down
+        server.run()
+    # The session, viser and every connection are closed now; what is left is the interpreter tearing
+    # down native libraries (EGL contexts, MuJoCo's models), which took two seconds more after a Ctrl-C.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(0 if server.started else 1)
+
+
+def stopping_server(config: uvicorn.Config, halt: Callable[[], None]) -> uvicorn.Server:
+    """uvicorn's server, calling `halt` (on a thread of its own: it takes locks) at the first signal."""
+    import uvicorn
+
+    class Server(uvicorn.Server):
+        def handle_exit(self, sig: int, frame: FrameType | None) -> None:
+            if not self.should_exit:
+                threading.Thread(target=halt, name="heapseg-halt", daemon=True).start()
+            super().handle_exit(sig, frame)
+
+    return Server(config)

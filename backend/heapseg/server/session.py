@@ -39,10 +39,14 @@ from heapseg.server.settings import Settings
 from heapseg.server.stepping import Held, PrimitiveGate
 from heapseg.server.timeline import Point, Timeline
 from heapseg.server.view3d import View3D
-from heapseg.server.worker import Worker
+from heapseg.server.worker import Interruptible, Worker
 
 T = TypeVar("T")
 OVER = "the run is over: reset, or scrub back to an earlier step"
+PAUSE_WAIT = 5.0
+"""Seconds a pause lets the running step finish before it interrupts the step's action."""
+CLOSE_WAIT = 1.0
+"""Seconds closing waits for each thread (the server must stop within 2 s of a SIGTERM)."""
 
 
 class Session:
@@ -59,7 +63,9 @@ class Session:
         self.selection = M.Selection(0, 0, "server")
         self.timeline = Timeline()
         self.loop = RunLoop(settings.speed)
-        self.lease = ControlLease(lambda controller: self._publish("lease", M.Lease(controller)))
+        self.lease = ControlLease(
+            lambda controller: self._publish("lease", M.Lease(controller)), hub.connected
+        )
         self.gate = PrimitiveGate(self._on_hold)
         self._held_step: Future[M.Frame] | None = None
         """The command running the step whose action the gate holds."""
@@ -70,12 +76,21 @@ class Session:
         self.worker.call(lambda: self._new_episode(None))
         self.pump.start()
 
+    def halt(self) -> None:
+        """Stop at once, from any thread: no next step, the running action interrupted, the held one
+        abandoned, every waiting command refused (the server is stopping)."""
+        self.loop.running = False
+        self.gate.abort()
+        self.worker.halt()
+
     def close(self) -> None:
         self.loop.running = False
-        with contextlib.suppress(Exception):
-            self.call(self.ep.close, timeout=10)
-        self.worker.stop()
-        self.pump.stop()
+        self.gate.abort()
+        self.worker.interrupt()
+        with contextlib.suppress(Exception):  # on the worker (the renderer's thread); refused once halted
+            self.worker.call(self.ep.close, timeout=CLOSE_WAIT)
+        self.worker.stop(CLOSE_WAIT)
+        self.pump.stop(CLOSE_WAIT)
 
     # ------------------------------------------------------------ the worker
 
@@ -115,7 +130,7 @@ class Session:
             previous.close()
         ep = self.ep = Episode(self.scene, self.strategy, seed=self.seed)
         self._mirror = self.pump.attach(ep.cell.m, ep.cell.config)
-        ep.hands.observe(Watcher(self._mirror, self.gate))
+        ep.hands.observe(Interruptible(Watcher(self._mirror, self.gate), self.worker.checkpoint))
         self.timeline.clear()
         self._record(None)
         if self.viewer is not None:
@@ -236,7 +251,8 @@ class Session:
         if self.gate.held is not None:  # already stopped, inside the action
             stop()
             return
-        self.call(stop)
+        self.loop.running = False  # no next step, whatever the worker runs now
+        self.worker.call(stop, interrupt_after=PAUSE_WAIT)
 
     def _ready_to_step(self) -> None:
         self.loop.running = False
@@ -311,6 +327,8 @@ class Session:
         if scene is not None:
             new_path = files.resolve(scene, self.settings.scenes_dir)
             new_scene = load_scene(str(new_path))
+        self.loop.running = False
+        self.worker.interrupt()  # a reset abandons the action under way, however long it would run
 
         def go() -> M.Frame:
             self.scene, self.scene_path = new_scene, new_path
