@@ -11,11 +11,11 @@ from pathlib import Path
 
 import pytest
 from fastapi.testclient import TestClient
+from tests.server._client import LocalClient
 
 from heapseg.server.app import create_app
 from heapseg.server.session import PAUSE_WAIT
 from heapseg.server.settings import ROOT, Settings
-from tests.server._client import LocalClient
 
 ENDLESS = 1_000_000.0
 """Seconds of simulated shaking: hours of wall time."""
