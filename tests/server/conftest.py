@@ -6,6 +6,7 @@ from pathlib import Path
 import pytest
 from fastapi.testclient import TestClient
 from tests.server._client import LocalClient
+from tests.server._fuzzing import TALLY
 
 from heapseg.server.app import create_app
 from heapseg.server.settings import ROOT, Settings
@@ -37,3 +38,10 @@ def client(folders: tuple[Path, Path]) -> Iterator[TestClient]:
     )
     with LocalClient(create_app(settings)) as c:
         yield c
+
+
+def pytest_terminal_summary(terminalreporter: pytest.TerminalReporter) -> None:
+    """The server fuzz tests' counts (requests by status, messages, the slowest, memory growth)."""
+    line = TALLY.summary()
+    if line is not None:
+        terminalreporter.write_line(line)

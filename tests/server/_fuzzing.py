@@ -1,0 +1,55 @@
+"""What the server's fuzz tests sent and got, for the summary at the end of the run."""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+
+
+def rss_mb() -> float:
+    """This process's resident memory (the app under test runs in it), in MB."""
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024
+    return 0.0
+
+
+@dataclass
+class Tally:
+    requests: Counter[str] = field(default_factory=Counter)
+    """Requests by status class ("2xx", "4xx", "5xx")."""
+    statuses: Counter[int] = field(default_factory=Counter)
+    sent_messages: int = 0
+    connections: int = 0
+    slowest: float = 0.0
+    grown_mb: list[float] = field(default_factory=list)
+
+    def request(self, status: int, seconds: float) -> None:
+        self.requests[f"{status // 100}xx"] += 1
+        self.statuses[status] += 1
+        self.slowest = max(self.slowest, seconds)
+
+    def messages(self, count: int, seconds: float) -> None:
+        self.sent_messages += count
+        self.connections += 1
+        self.slowest = max(self.slowest, seconds)
+
+    def memory(self, grown: float) -> None:
+        self.grown_mb.append(grown)
+
+    def summary(self) -> str | None:
+        total = sum(self.requests.values())
+        if not total and not self.sent_messages:
+            return None
+        classes = ", ".join(f"{k}: {v}" for k, v in sorted(self.requests.items()))
+        common = ", ".join(f"{s}: {n}" for s, n in self.statuses.most_common(8))
+        grown = ", ".join(f"{g:+.0f} MB" for g in self.grown_mb)
+        return (
+            f"server fuzz: {total} requests ({classes}; most common {common}), "
+            f"{self.sent_messages} websocket messages on {self.connections} connections, "
+            f"slowest {self.slowest:.2f} s, memory after warm-up {grown or 'not measured'}"
+        )
+
+
+TALLY = Tally()
