@@ -79,7 +79,7 @@ def post(base: str, path: str, body: dict[str, object] | None = None) -> None:
         base + path,
         data=json.dumps(body or {}).encode(),
         method="POST",
-        headers={"Content-Type": "application/json", "X-Client-Id": "bench"},
+        headers={"Content-Type": "application/json"},  # no client id: a program's control
     )
     urllib.request.urlopen(req, timeout=120).read()
 
@@ -100,7 +100,6 @@ def wait_until_serving(base: str, server: subprocess.Popen[bytes], seconds: floa
 
 def run_phase(base: str, pid: int, clients: int, seconds: float) -> dict[str, Any]:
     """`clients` tabs: CPU while idle, then rates and CPU while running."""
-    post(base, "/api/session/lease", {"client_id": "bench", "force": True})
     post(base, "/api/session/reset", {})
     post(base, "/api/session/speed", {"speed": 1000})
     result: dict[str, Any] = {"clients": clients}
