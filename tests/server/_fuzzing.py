@@ -23,7 +23,8 @@ class Tally:
     sent_messages: int = 0
     connections: int = 0
     slowest: float = 0.0
-    grown_mb: list[float] = field(default_factory=list)
+    grown_mb: list[tuple[float, float]] = field(default_factory=list)
+    """Memory added by each fuzz test's first half of cases (after a warm-up), and by its second half."""
 
     def request(self, status: int, seconds: float) -> None:
         self.requests[f"{status // 100}xx"] += 1
@@ -35,8 +36,8 @@ class Tally:
         self.connections += 1
         self.slowest = max(self.slowest, seconds)
 
-    def memory(self, grown: float) -> None:
-        self.grown_mb.append(grown)
+    def memory(self, first_half: float, second_half: float) -> None:
+        self.grown_mb.append((first_half, second_half))
 
     def summary(self) -> str | None:
         total = sum(self.requests.values())
@@ -44,11 +45,11 @@ class Tally:
             return None
         classes = ", ".join(f"{k}: {v}" for k, v in sorted(self.requests.items()))
         common = ", ".join(f"{s}: {n}" for s, n in self.statuses.most_common(8))
-        grown = ", ".join(f"{g:+.0f} MB" for g in self.grown_mb)
+        grown = ", ".join(f"{a:+.0f} then {b:+.0f} MB" for a, b in self.grown_mb)
         return (
             f"server fuzz: {total} requests ({classes}; most common {common}), "
             f"{self.sent_messages} websocket messages on {self.connections} connections, "
-            f"slowest {self.slowest:.2f} s, memory after warm-up {grown or 'not measured'}"
+            f"slowest {self.slowest:.2f} s, memory by half after a warm-up: {grown or 'not measured'}"
         )
 
 

@@ -32,8 +32,8 @@ SETTINGS: dict[str, Any] = {
 }
 MAX_SECONDS = 60.0
 """A request or a message answered within this, at most (a whole episode on an empty tray takes ~1 s)."""
-MAX_GROWTH_MB = 150.0
-"""Resident memory the fuzzing may add after its warm-up, at most."""
+MAX_GROWTH_MB = 50.0
+"""Resident memory the second half of the cases may add, at most."""
 WARM_UP = 25
 
 BODY_FIELDS: dict[str, list[str]] = {
@@ -233,12 +233,17 @@ def _rest_cases(client: TestClient, n: int) -> None:
 
 
 def _bounded_memory(client: TestClient, run: Callable[[TestClient, int], None], n: int) -> None:
+    """`n` cases in two halves after a warm-up: the second half may not grow memory by more than
+    `MAX_GROWTH_MB` (the allocator's arenas and the caches fill in the warm-up and the first half; a leak
+    grows with every case)."""
     run(client, WARM_UP)
-    before = rss_mb()
-    run(client, n)
-    grown = rss_mb() - before
-    TALLY.memory(grown)
-    assert grown < MAX_GROWTH_MB, f"memory grew {grown:.0f} MB"
+    warm = rss_mb()
+    run(client, n // 2)
+    middle = rss_mb()
+    run(client, n - n // 2)
+    grown = rss_mb() - middle
+    TALLY.memory(middle - warm, grown)
+    assert grown < MAX_GROWTH_MB, f"memory grew {grown:.0f} MB in the second half"
 
 
 def test_generated_requests_get_a_2xx_or_a_4xx(fuzzed: TestClient) -> None:
