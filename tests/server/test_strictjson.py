@@ -62,8 +62,7 @@ JSONISH = st.recursive(
 @given(JSONISH)
 def test_a_reply_always_encodes_to_standard_json(value: Any) -> None:
     body = encode(value)
-    back = json.loads(body)  # standard JSON: Python's decoder takes NaN, so check there is none
-    assert b"NaN" not in body and b"Infinity" not in body
+    back = loads(body, max_bytes=len(body))  # standard JSON: no NaN, no Infinity (json.loads takes them)
     assert back == json.loads(dumps(value)) == finite(value)  # lone surrogates survive, as escapes
 
 
