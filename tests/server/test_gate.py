@@ -220,6 +220,15 @@ def test_off_loopback_on_every_interface_any_host_is_served_with_the_token(remot
     assert r.status_code == 200
 
 
+def test_on_every_interface_named_hosts_narrow_what_is_served() -> None:
+    settings = Settings(host="0.0.0.0", token="t", allowed_hosts=("lab-pc.example",))
+    with TestClient(_app(settings), base_url="http://lab-pc.example") as c:
+        auth = {"Authorization": "Bearer t"}
+        assert c.get("/api/session", headers=auth).status_code == 200
+        assert c.get("/api/session", headers={"Host": "127.0.0.1:8000", **auth}).status_code == 200
+        assert c.get("/api/session", headers={"Host": "other.example", **auth}).status_code == 421
+
+
 def test_a_bad_configured_origin_is_refused_at_start() -> None:
     with pytest.raises(HeapsegError, match="--allow-origin"):
         Policy.of(Settings(allowed_origins=("lab.example",)))

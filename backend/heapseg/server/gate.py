@@ -105,7 +105,7 @@ class Policy:
         name = host.host
         if name in self.hosts or name == self.bound:
             return None
-        if self.loopback and is_loopback(name):
+        if (self.loopback or self.wildcard) and is_loopback(name):
             return None
         if self.wildcard and not self.hosts:
             return None  # every interface, any name: the token guards (it is always set off loopback)
