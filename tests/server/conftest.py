@@ -5,6 +5,8 @@ from pathlib import Path
 
 import pytest
 from fastapi.testclient import TestClient
+from tests.server._client import LocalClient
+from tests.server._fuzzing import TALLY
 
 from heapseg.server.app import create_app
 from heapseg.server.settings import ROOT, Settings
@@ -34,5 +36,12 @@ def client(folders: tuple[Path, Path]) -> Iterator[TestClient]:
         strategies_dir=strategies,
         viser=False,
     )
-    with TestClient(create_app(settings)) as c:
+    with LocalClient(create_app(settings)) as c:
         yield c
+
+
+def pytest_terminal_summary(terminalreporter: pytest.TerminalReporter) -> None:
+    """The server fuzz tests' counts (requests by status, messages, the slowest, memory growth)."""
+    line = TALLY.summary()
+    if line is not None:
+        terminalreporter.write_line(line)
