@@ -8,7 +8,8 @@ from typing import Any
 
 from fastapi.testclient import TestClient
 
-H = {"X-Client-Id": "tester"}
+H: dict[str, str] = {}
+"""A program's controls: no client id, so they pass while no tab holds the control lease."""
 
 
 def greeting(client: TestClient, until: set[str]) -> dict[str, Any]:
@@ -33,7 +34,6 @@ def steps(client: TestClient, n: int) -> dict[str, Any]:
 def test_step_numbers_hold_after_scrubbing_back_and_forth(client: TestClient) -> None:
     """Issue 14, defect 1: reset, Step x3, scrub to 1 then to 3, Step: the timeline said step 4, the log
     "step 2", and the summary counted 2 steps."""
-    client.post("/api/session/lease", json={"client_id": "tester", "force": True})
     client.post("/api/session/reset", json={"seed": 0}, headers=H)
     steps(client, 3)
     client.post("/api/session/seek", json={"step": 1}, headers=H)

@@ -11,11 +11,13 @@ from typing import Any
 
 import pytest
 from fastapi.testclient import TestClient
+from tests.server._client import LocalClient
 
 from heapseg.server.app import create_app
 from heapseg.server.settings import ROOT, Settings
 
-H = {"X-Client-Id": "tester"}
+H: dict[str, str] = {}
+"""A program's controls: no client id, so they pass while no tab holds the control lease."""
 
 
 @pytest.fixture(scope="module")
@@ -29,8 +31,7 @@ def client(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
         strategies_dir=strategies,
         viser=False,
     )
-    with TestClient(create_app(settings)) as c:
-        c.post("/api/session/lease", json={"client_id": "tester", "force": True})
+    with LocalClient(create_app(settings)) as c:
         yield c
 
 
@@ -104,6 +105,18 @@ def test_a_broken_scenario_is_refused_naming_the_part_and_the_line(client: TestC
     assert r.status_code == 422 and r.json()["detail"]["ok"] is False
     r = client.post("/api/scenario", json=dict(scenario, format="other/1"), headers=H)
     assert r.status_code == 422 and "format" in r.text
+
+
+@pytest.mark.parametrize(
+    "field, value",
+    [("scene_file", "../../x.yaml"), ("scene_file", ".."), ("strategy_file", "a/b.yaml"), ("seed", -1)],
+)
+def test_a_scenario_names_no_path_and_no_bad_seed(client: TestClient, field: str, value: object) -> None:
+    """Its file names name files here (the scene's copy, the strategy's path): a word, as every name a
+    client sends; a path or a dot name is refused, as is a seed numpy cannot take."""
+    scenario = client.get("/api/scenario").json()
+    r = client.post("/api/scenario", json=dict(scenario, **{field: value}), headers=H)
+    assert r.status_code == 422 and field in r.text, r.text
 
 
 def test_slow_motion_replays_a_step_through_the_live_pump_and_changes_nothing(client: TestClient) -> None:

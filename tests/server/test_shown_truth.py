@@ -9,11 +9,13 @@ from typing import Any
 
 import pytest
 from fastapi.testclient import TestClient
+from tests.server._client import LocalClient
 
 from heapseg.server.app import create_app
 from heapseg.server.settings import ROOT, Settings
 
-H = {"X-Client-Id": "tester"}
+H: dict[str, str] = {}
+"""A program's controls: no client id, so they pass while no tab holds the control lease."""
 
 
 @pytest.fixture(scope="module")
@@ -28,8 +30,7 @@ def paper(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[TestClient
         viser=False,
         seed=0,
     )
-    with TestClient(create_app(settings)) as c:
-        c.post("/api/session/lease", json={"client_id": "tester", "force": True})
+    with LocalClient(create_app(settings)) as c:
         frames = [c.get("/api/session/frame").json()]
         for _ in range(7):
             frames.append(c.post("/api/session/step", headers=H).json())

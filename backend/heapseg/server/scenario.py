@@ -18,29 +18,31 @@ from heapseg.control.model import Strategy
 from heapseg.errors import SceneError
 from heapseg.scene.loader import parse_scene
 from heapseg.scene.spec import SceneSpec
+from heapseg.server import files, reports
 from heapseg.server import messages as M
-from heapseg.server import reports
-from heapseg.server.bodies import Body
+from heapseg.server.bodies import MAX_SEED, Body
 from heapseg.server.errors import InvalidStrategy, SessionError
 from heapseg.server.session import Session
 from heapseg.yamlfile import parse_yaml
 
 FORMAT: Literal["heapseg-scenario/1"] = "heapseg-scenario/1"
 MAX_STEP = 500
+FILE_NAME = rf"^{files.NAME.pattern}(\{files.SUFFIX})?$"
+"""A file name as the server takes names (no path, no dot but the suffix's): it names files here."""
 
 
 class Scenario(Body):
     """A moment of a session: scene, strategy, seed and step."""
 
     format: Literal["heapseg-scenario/1"]
-    scene_file: str = Field(max_length=200)
+    scene_file: str = Field(max_length=200, pattern=FILE_NAME)
     """The scene's file name where it was made (shown; the text is what is loaded)."""
     scene: str = Field(max_length=2_000_000)
     """The scene file's text (heapseg-scene/1)."""
-    strategy_file: str = Field(max_length=200)
+    strategy_file: str = Field(max_length=200, pattern=FILE_NAME)
     strategy: str = Field(max_length=2_000_000)
     """The running strategy's text (heapseg-strategy/1), as applied, saved or not."""
-    seed: int
+    seed: int = Field(ge=0, le=MAX_SEED)
     step: int = Field(ge=0, le=MAX_STEP)
     """The step the timeline showed."""
 
