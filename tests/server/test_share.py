@@ -13,6 +13,7 @@ import pytest
 from fastapi.testclient import TestClient
 from tests.server._client import LocalClient
 
+from heapseg.server import scenario
 from heapseg.server.app import create_app
 from heapseg.server.settings import ROOT, Settings
 
@@ -117,6 +118,14 @@ def test_a_scenario_names_no_path_and_no_bad_seed(client: TestClient, field: str
     scenario = client.get("/api/scenario").json()
     r = client.post("/api/scenario", json=dict(scenario, **{field: value}), headers=H)
     assert r.status_code == 422 and field in r.text, r.text
+
+
+def test_a_scenario_s_strategy_is_its_file_not_the_scenario(client: TestClient) -> None:
+    """Loaded, the strategy is named as the file it came from: the page validates and saves it by that
+    name (it was "scenario strategy (strategy-1.yaml)", which the page then sent as a file name)."""
+    s = scenario.Scenario(**client.get("/api/scenario").json())
+    _, strategy = scenario.checked(s.model_copy(update={"strategy_file": "strategy-1"}), ROOT / "scenes")
+    assert strategy.path == "strategies/strategy-1.yaml"
 
 
 def test_slow_motion_replays_a_step_through_the_live_pump_and_changes_nothing(client: TestClient) -> None:

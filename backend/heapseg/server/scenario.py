@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import tempfile
+from dataclasses import replace
 from pathlib import Path
 from typing import Literal
 
@@ -77,7 +78,13 @@ def checked(s: Scenario, scenes_dir: Path) -> tuple[SceneSpec, Strategy]:
     strategy, report = reports.validate(s.strategy, f"scenario strategy ({s.strategy_file})")
     if strategy is None or not report.ok:
         raise InvalidStrategy(report)
-    return scene, strategy
+    # Loaded, it is the strategy file it came from (the page names, validates and saves it by that name).
+    return scene, replace(strategy, path=f"strategies/{strategy_file(s)}")
+
+
+def strategy_file(s: Scenario) -> str:
+    """The scenario's strategy file name, with its suffix."""
+    return s.strategy_file.removesuffix(files.SUFFIX) + files.SUFFIX
 
 
 def scene_file(s: Scenario, scenes_dir: Path) -> Path:
@@ -101,7 +108,7 @@ def load(session: Session, s: Scenario, scenes_dir: Path, strategies_dir: Path) 
     session.scene_path = scene_file(s, scenes_dir)
     session.scene = scene
     session.strategy = strategy  # its text is the scenario's (Strategy.source)
-    session.strategy_path = strategies_dir / Path(s.strategy_file).name
+    session.strategy_path = strategies_dir / strategy_file(s)
     frame = session.reset(s.seed)
     while frame.step < s.step and not frame.done:
         frame = session.step()
