@@ -9,7 +9,13 @@ const UNITS: Record<string, string> = {
   wrist_force: "N", wrist_torque: "N m", jaw_force_left: "N", jaw_force_right: "N", opening: "m",
   vacuum: "kPa", weight: "N",
 };
-const W = 300, H = 64, AXIS = 12;
+/** A chart's size in CSS px: its box's width, a height and axis in rem, so its text is as large as the
+ * panel's (readable when presenting too: the canvas is drawn at its CSS size, never scaled). */
+function chartSize(c: HTMLCanvasElement): { W: number; H: number; AXIS: number; font: number } {
+  const rem = parseFloat(getComputedStyle(document.documentElement).fontSize) || 13;
+  const W = Math.round(c.clientWidth) || 300;
+  return { W, H: Math.round(5 * rem), AXIS: Math.round(1.1 * rem), font: Math.round(0.85 * rem) };
+}
 
 export interface Trace { step: number; times: number[]; readings: Record<string, number[]>; thresholds: Threshold[] }
 
@@ -96,12 +102,13 @@ class SensorsPanel implements Panel {
       box.dataset.sensor = name;
       box.innerHTML = `<span class="name"></span>`;
       c = document.createElement("canvas");
-      c.width = W;
-      c.height = H;
       box.appendChild(c);
       this.host.appendChild(box);
       this.canvases.set(name, c);
     }
+    const { W, H, AXIS, font } = chartSize(c);
+    if (c.width !== W) c.width = W;
+    if (c.height !== H) c.height = H;
     const times = this.trace.times;
     const limits = this.trace.thresholds.filter((t) => t.sensor === name);
     const unit = UNITS[name] ? ` ${UNITS[name]}` : "";
@@ -120,7 +127,7 @@ class SensorsPanel implements Panel {
     const x = (t: number): number => (t / (t1 || 1)) * (W - 2) + 1;
     const y = (v: number): number => plotH - 3 - ((v - lo) / span) * (plotH - 6);
     g.clearRect(0, 0, W, H);
-    g.font = "9px sans-serif";
+    g.font = `${font}px sans-serif`;
     g.fillStyle = "#6b7280";
     g.strokeStyle = "#d1d5db";
     g.beginPath();
