@@ -193,7 +193,7 @@ test("defect 9: the header, a reloaded page and another tab show the strategy th
   await waitFor(async () => /applied/.test(await page.textContent("#editor-status")), 10000, "applied");
   await waitFor(() => page.isVisible("#strategy-pending"), 5000, "the header says what comes next");
   assert.match(await page.textContent("#strategy-pending"), /^next: strategy-1$/);
-  assert.match(await page.getAttribute("#strategy-pending", "title"), /at the next Look/);
+  assert.match(await page.getAttribute("#strategy-pending", "title"), /runs strategy-1 until the next Look/);
   await step();
   await waitFor(async () => !(await page.isVisible("#strategy-pending")), 5000, "applied at the Look");
   assert.match(await page.$eval("#strategy-switch", (s) => s.selectedOptions[0].textContent), /strategy-1 \(edited\)/);
