@@ -3,40 +3,45 @@ must hold whatever action runs long) can still be reset, paused, summarised and 
 
 from __future__ import annotations
 
-import re
 import threading
 import time
 from collections.abc import Iterator
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 from fastapi.testclient import TestClient
 from tests.server._client import LocalClient
 
+from heapseg.actions import executor
+from heapseg.actions.budget import ActionBudget
 from heapseg.server.app import create_app
 from heapseg.server.session import PAUSE_WAIT
-from heapseg.server.settings import ROOT, Settings
+from heapseg.server.settings import Settings
 
 ENDLESS = 1_000_000.0
 """Seconds of simulated shaking: hours of wall time."""
 
 
 @pytest.fixture(scope="module")
-def wedged(tmp_path_factory: pytest.TempPathFactory, folders: tuple[Path, Path]) -> Iterator[TestClient]:
-    text = (ROOT / "strategies" / "strategy-1.yaml").read_text()
-    text, n = re.subn(r"shake_duration: [0-9.]+", f"shake_duration: {ENDLESS}", text)
-    assert n == 1
-    strategy = tmp_path_factory.mktemp("endless") / "endless-shake.yaml"
-    strategy.write_text(text)
+def wedged(folders: tuple[Path, Path]) -> Iterator[TestClient]:
     scenes, strategies = folders
     settings = Settings(
         scene=scenes / "overlapped.yaml",
-        strategy=strategy,
+        strategy=strategies / "strategy-1.yaml",
         scenes_dir=scenes,
         strategies_dir=strategies,
         viser=False,
     )
-    with LocalClient(create_app(settings)) as c:
+    # No file or request can say it since the files' bounds (a shake is at most 10 s, an action at most
+    # 60 s simulated), so they are lifted here: the session's strategy is made endless in code (the next
+    # reset runs it), and the executor's request check and budget are off for this module.
+    with LocalClient(create_app(settings)) as c, pytest.MonkeyPatch.context() as patch:
+        patch.setattr(executor, "request_problem", lambda request: None)
+        patch.setattr(executor, "ActionBudget", lambda: ActionBudget(sim_seconds=ENDLESS))
+        session = c.app.state.session  # type: ignore[attr-defined]
+        params = {**session.strategy.params, "shake_duration": ENDLESS}
+        session.strategy = replace(session.strategy, params=params)
         yield c
 
 
