@@ -2,6 +2,7 @@
 // against `heapseg serve` on scenes/paper-heap.yaml, whose first Look has 20 regions. Readability is
 // measured: the font size of every text from computed styles, and every graph label's font size x zoom.
 import assert from "node:assert/strict";
+import { readFileSync } from "node:fs";
 import { after, before, test } from "node:test";
 import { launch, shot, startServer, waitFor } from "./harness.mjs";
 
@@ -14,7 +15,7 @@ const tabs = () => page.$$eval("#panel-side nav.tabs button", (bs) => bs.map((b)
 before(async () => {
   server = await startServer(Number(process.env.E2E_PRESENTATION_PORT ?? 0), "scenes/paper-heap.yaml");
   browser = await launch();
-  const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
   // The 3D view starts off (its switch; the last test turns it on): software WebGL takes the CPU.
   await context.addInitScript(() => { if (!localStorage.getItem("heapseg.view3d.on")) localStorage.setItem("heapseg.view3d.on", "off"); });
   page = await context.newPage();
@@ -271,6 +272,17 @@ test("the README's first session: ambiguous projected at 1280x720, the scene-cha
   await page.keyboard.press("Escape");
   await page.keyboard.press("ArrowRight");
   await waitFor(async () => (await body("held")) === "" && (await body("step")) === "5", 60000, "the action finished");
+  // Step 8: the trace, the digraph's picture and one file that reopens this moment.
+  await page.click('.tabs button[data-tab="export"]');
+  const save = async (id) => {
+    const [d] = await Promise.all([page.waitForEvent("download"), page.click(id)]);
+    return readFileSync(await d.path());
+  };
+  const trace = (await save("#export-trace")).toString().trim().split("\n").map((l) => JSON.parse(l));
+  assert.deepEqual(trace.map((l) => l.step), [0, 1, 2, 3, 4]);
+  assert.deepEqual([...(await save("#export-digraph")).subarray(0, 4)], [0x89, 0x50, 0x4e, 0x47], "a PNG");
+  const scenario = JSON.parse((await save("#scenario-save")).toString());
+  assert.deepEqual([scenario.scene_file, scenario.step], ["ambiguous.yaml", 5]);
   await page.keyboard.press("p");
   assert.deepEqual(errors, [], "no uncaught page error");
 });
