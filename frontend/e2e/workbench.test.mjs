@@ -262,3 +262,17 @@ test("contact and force overlays switch on and off in the 3D view", async () => 
   await page.uncheck("#show-forces");
   await waitFor(async () => Object.keys((await api("/api/debug/viewer")).overlays).length === 0, 10000, "overlays off");
 });
+
+test("defect 14: reloading a tab and closing another (3D view on) logs no traceback", async () => {
+  const other = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  await other.goto(server.base + "/");
+  await other.waitForSelector("#conn.ok");
+  await other.frameLocator("#viser").locator("canvas").first().waitFor({ timeout: 60000 });
+  await other.reload();
+  await other.waitForSelector("#conn.ok");
+  await other.close();
+  await page.reload();
+  await page.waitForSelector("#conn.ok");
+  await page.waitForTimeout(1000);  // the server notices the closed sockets
+  assert.doesNotMatch(server.log(), /Traceback/, "the server's log");
+});
