@@ -237,6 +237,11 @@ def _random(places: _Places, r: dict[str, Any]) -> RandomSpec:
         mix = tuple((cls, float(r["mix"][cls])) for cls in CLASSES if cls in r["mix"])
         if sum(w for _, w in mix) <= 0:
             raise places.error(("random", "mix"), "weights must be >= 0 and not all zero")
+    layers = r.get("layers")
+    if layers is not None and layers > default.count:
+        raise places.error(
+            ("random", "layers"), f"{layers} layers need at least as many objects, got count {default.count}"
+        )
     return RandomSpec(
         default.count,
         mix,
@@ -245,4 +250,6 @@ def _random(places: _Places, r: dict[str, Any]) -> RandomSpec:
         cavity=float(r.get("cavity", 0.0)),
         seed=r.get("seed", 0),
         spread=float(r.get("spread", default.spread)),
+        flexible=bool(r.get("flexible", False)),
+        layers=layers,
     )

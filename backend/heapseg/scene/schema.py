@@ -22,6 +22,7 @@ from heapseg.scene.spec import (
     MAX_ANGLE_DEG,
     MAX_COUNT,
     MAX_HEIGHT,
+    MAX_LAYERS,
     MAX_MASS,
     MAX_SCALE,
     MAX_SEED,
@@ -208,6 +209,13 @@ def _random_schema() -> dict[str, Any]:
             "porous": _fraction("probability that an object is porous"),
             "hole": _fraction("probability that an object has a hole through it"),
             "cavity": _fraction("probability that an object without a hole has a cavity"),
+            "flexible": {"type": "boolean", "description": "every flat of the heap bends; default false"},
+            "layers": {
+                "type": "integer",
+                "minimum": 1,
+                "maximum": MAX_LAYERS,
+                "description": "stack the heap to this many object layers instead of pouring it",
+            },
             "seed": {
                 "type": "integer",
                 "minimum": 0,

@@ -33,6 +33,8 @@ MAX_SCALE = 1000.0
 """A mesh's scale factor: 0.001 reads a file in millimetres, 1 one in metres; more is surely a mistake."""
 MAX_COUNT = 60
 """Objects in a random heap: more do not fit the tray in a few layers."""
+MAX_LAYERS = 12
+"""Layers a stacked heap may ask for: more than a dozen thin flats and boxes topple before they are built."""
 MAX_SEED = 2**31 - 1
 MIN_SPREAD = 0.1
 """A random heap is poured over at least a tenth of the tray per axis (less piles it into a tower)."""
@@ -110,6 +112,10 @@ class RandomSpec:
     seed: int = 0
     spread: float = 0.45
     """Fraction of the tray (per axis) over which objects are poured: smaller piles higher."""
+    flexible: bool = False
+    """Every flat of the heap is flexible (bends under its weight and under contact)."""
+    layers: int | None = None
+    """Stack the heap to this many object layers (the support graph's longest chain) instead of pouring."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "mix", tuple((MailClass(c), w) for c, w in self.mix))
