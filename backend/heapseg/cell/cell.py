@@ -9,6 +9,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import mujoco
+import networkx as nx
 import numpy as np
 from numpy.typing import NDArray
 
@@ -17,9 +18,11 @@ from heapseg.cell.build.spec import build_spec
 from heapseg.cell.config import CellConfig
 from heapseg.cell.heap import SettleReport, in_tray, place, pour, settle
 from heapseg.cell.objects import sample_objects
-from heapseg.cell.physics import PhysicsState
+from heapseg.cell.physics import PhysicsState, object_geoms
 from heapseg.cell.robot import Robot, RobotState
 from heapseg.cell.sensor import RangeSensor
+from heapseg.cell.stacking import stack
+from heapseg.cell.support import awake_copy, support_edges
 from heapseg.perception.image import RangeImage
 from heapseg.scene.spec import SceneSpec
 
@@ -74,7 +77,7 @@ class Cell:
     def _geom_to_object(self) -> NDArray[np.int32]:
         out = np.zeros(self.m.ngeom, dtype=np.int32)
         for entry, body in zip(self.objects, self.body_ids, strict=True):
-            out[self.m.geom_bodyid == body] = entry.id
+            out[object_geoms(self.m, body)] = entry.id
         return out
 
     def _build_heap(self) -> SettleReport:
@@ -84,8 +87,21 @@ class Cell:
             place(self.m, self.d, e)
         mujoco.mj_forward(self.m, self.d)
         report = SettleReport(0.0, 0.0, 0, 0, True)
-        if poured:
-            spread = self.scene.random.spread if self.scene.random else 0.5
+        random = self.scene.random
+        if poured and random is not None and random.layers is not None:
+            report = stack(
+                self.m,
+                self.d,
+                poured,
+                self.config.inner_half,
+                random.spread,
+                random.layers,
+                self.rng,
+                self.support_graph,
+                self.geom_to_object,
+            )
+        elif poured:
+            spread = random.spread if random else 0.5
             report = pour(self.m, self.d, poured, self.config.inner_half, spread, self.rng)
         if self.scene.settle and declared:
             t0 = time.perf_counter()
@@ -98,6 +114,15 @@ class Cell:
             )
         mujoco.mj_forward(self.m, self.d)
         return report
+
+    def support_graph(self) -> nx.DiGraph:
+        """Truth: u -> v where object u rests on object v, over the objects in the tray (their ids)."""
+        present = {e.id for e in self.objects_in_tray()}
+        roots = {b: e.id for e, b in zip(self.objects, self.body_ids, strict=True)}
+        g = nx.DiGraph()
+        g.add_nodes_from(sorted(present))
+        g.add_edges_from(support_edges(self.m, awake_copy(self.m, self.d), roots, present))
+        return g
 
     def close(self) -> None:
         self.sensor.close()

@@ -88,6 +88,33 @@ class RobotConfig:
 
 
 @dataclass(frozen=True)
+class FlexConfig:
+    """Flexible flats: a few plates along a flat's length on stiff damped hinges (see
+    `heapseg.cell.build.flexible`), as stiff as a stack of paper sheets."""
+
+    plates: int = 3
+    """Plates along a flat's length: 3 (two hinges) drape over an edge, sag between two supports and bend
+    when lifted by one end; more bend more smoothly and cost more (a flat's contacts grow with its plates)."""
+    sheet_modulus: float = 4.0e9
+    """Pa, Young's modulus of paper."""
+    sheet_thickness: float = 1.0e-4
+    """m, one sheet of paper. A flat (an envelope, a catalogue) is a stack of sheets free to slide on one
+    another, so each bends on its own: the stack's bending stiffness is n E s^3 / 12 with n = t / s sheets,
+    E s^2 t / 12 per metre of width, (t / s)^2 times below that of a solid card of the flat's thickness."""
+    damping_ratio: float = 1.0
+    """Of each hinge's spring against the plate it turns: critically damped, a bent flat comes to rest
+    without ringing."""
+    armature: float = 6.0
+    """Added inertia of each hinge, in multiples of the plate's own about the hinge. Without it a light plate
+    pressed between stiff contacts chatters at the 2 ms step (a heap never came to rest, its settle ran to
+    the time limit); the bend at rest does not depend on it."""
+
+    def bending_stiffness(self, thickness: float) -> float:
+        """N m (per metre of width): the plate bending stiffness D of a flat `thickness` thick."""
+        return self.sheet_modulus * self.sheet_thickness**2 * thickness / 12.0
+
+
+@dataclass(frozen=True)
 class CellConfig:
     """The tray, stage, bin and rack geometry and the physics settings."""
 
@@ -116,6 +143,7 @@ class CellConfig:
     sleep_tolerance: float = 0.002
     sensor: SensorConfig = field(default_factory=SensorConfig)
     robot: RobotConfig = field(default_factory=RobotConfig)
+    flex: FlexConfig = field(default_factory=FlexConfig)
 
     def in_bin_plan(self, x: float, y: float) -> bool:
         """Whether (x, y) lies inside the release bin's footprint."""

@@ -10,7 +10,15 @@ import numpy as np
 
 from heapseg.cell.build.groups import GROUP_OBJECT, GROUP_TRAY
 from heapseg.cell.build.objects import ObjectEntry
-from heapseg.cell.physics import free_qpos_adr, is_asleep, max_speed, rpy_to_quat, set_free_pose, wake_all
+from heapseg.cell.physics import (
+    free_qpos_adr,
+    is_asleep,
+    max_speed,
+    object_root,
+    rpy_to_quat,
+    set_free_pose,
+    wake_all,
+)
 from heapseg.errors import HeapsegError
 
 
@@ -97,12 +105,13 @@ def place(m: mujoco.MjModel, d: mujoco.MjData, entry: ObjectEntry) -> None:
 
 
 def deepest_penetration(m: mujoco.MjModel, d: mujoco.MjData, body: int) -> float:
-    """The largest penetration (m, >= 0) of `body` into anything, from a fresh collision pass."""
+    """The largest penetration (m, >= 0) of the object `body` (any of its parts) into anything, from a fresh
+    collision pass."""
     mujoco.mj_forward(m, d)
     deepest = 0.0
     for i in range(d.ncon):
         c = d.contact[i]
-        if body in (m.geom_bodyid[c.geom1], m.geom_bodyid[c.geom2]):
+        if body in (object_root(m, c.geom1), object_root(m, c.geom2)):
             deepest = max(deepest, -float(c.dist))
     return deepest
 

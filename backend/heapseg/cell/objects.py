@@ -55,8 +55,19 @@ def sample_objects(spec: RandomSpec, tray_size: tuple[float, float]) -> list[Obj
         porous = bool(rng.random() < spec.porous)
         hole = bool(rng.random() < spec.hole)
         cavity = bool(not hole and rng.random() < spec.cavity)
+        flexible = spec.flexible and kind == MailClass.FLAT
         out.append(
-            ObjectSpec(kind, size, position, rpy, porous=porous, hole=hole, cavity=cavity, name=f"{kind}-{i}")
+            ObjectSpec(
+                kind,
+                size,
+                position,
+                rpy,
+                porous=porous,
+                hole=hole,
+                cavity=cavity,
+                flexible=flexible,
+                name=f"{kind}-{i}",
+            )
         )
     return out
 

@@ -49,12 +49,38 @@ def free_dof_adr(m: mujoco.MjModel, body: int) -> int:
 
 
 def set_free_pose(m: mujoco.MjModel, d: mujoco.MjData, body: int, pos: np.ndarray, quat: np.ndarray) -> None:
-    """Teleport a free body and stop it."""
+    """Teleport a free body and stop it (a flexible flat straightened too)."""
     a = free_qpos_adr(m, body)
     d.qpos[a : a + 3] = pos
     d.qpos[a + 3 : a + 7] = quat
     v = free_dof_adr(m, body)
     d.qvel[v : v + 6] = 0.0
+    for j in inner_joints(m, body):
+        d.qpos[m.jnt_qposadr[j]] = m.qpos0[m.jnt_qposadr[j]]
+        d.qvel[m.jnt_dofadr[j]] = 0.0
+
+
+def object_root(m: mujoco.MjModel, geom: int) -> int:
+    """The root body (the world's child) of a geom's body: for an object, its free body, whichever of its
+    parts (a flexible flat's plates) the geom belongs to."""
+    return int(m.body_rootid[m.geom_bodyid[geom]])
+
+
+def object_geoms(m: mujoco.MjModel, root: int) -> np.ndarray:
+    """Every geom of the object whose free body is `root`."""
+    return np.flatnonzero(m.body_rootid[m.geom_bodyid] == root)
+
+
+def inner_bodies(m: mujoco.MjModel, root: int) -> np.ndarray:
+    """The bodies of an object below its free body (a flexible flat's outer plates); none for a rigid one."""
+    bodies = np.flatnonzero(m.body_rootid == root)
+    return bodies[bodies != root]
+
+
+def inner_joints(m: mujoco.MjModel, root: int) -> np.ndarray:
+    """The joints of an object below its free joint (a flexible flat's hinges)."""
+    joints = np.flatnonzero(m.body_rootid[m.jnt_bodyid] == root)
+    return joints[m.jnt_type[joints] != mujoco.mjtJoint.mjJNT_FREE]
 
 
 def wake_all(m: mujoco.MjModel, d: mujoco.MjData) -> None:
@@ -75,9 +101,19 @@ def is_asleep(m: mujoco.MjModel, d: mujoco.MjData, body: int) -> bool:
 
 
 def max_speed(m: mujoco.MjModel, d: mujoco.MjData, bodies: list[int]) -> float:
-    """Largest linear speed among `bodies`, m/s."""
+    """Largest linear speed among the objects whose free bodies are `bodies` (and their plates), m/s."""
     best = 0.0
     for b in bodies:
         v = free_dof_adr(m, b)
         best = max(best, float(np.linalg.norm(d.qvel[v : v + 3])))
+        for part in inner_bodies(m, b):
+            best = max(best, body_speed(m, d, int(part)))
     return best
+
+
+def body_speed(m: mujoco.MjModel, d: mujoco.MjData, body: int) -> float:
+    """Linear speed of a body's origin, from its com-based velocity (`cvel` is taken at the subtree centre
+    of mass of the body's root, in world axes)."""
+    omega, v = d.cvel[body, :3], d.cvel[body, 3:]
+    offset = d.xpos[body] - d.subtree_com[m.body_rootid[body]]
+    return float(np.linalg.norm(v + np.cross(omega, offset)))

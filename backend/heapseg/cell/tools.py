@@ -25,6 +25,7 @@ from heapseg.cell.build.objects import ObjectEntry
 from heapseg.cell.build.robot import HAND
 from heapseg.cell.build.tools import CUP_MARGIN, SUCTION_ACTUATOR, TOOLS, rack_pose, tool_body
 from heapseg.cell.config import CellConfig, RobotConfig
+from heapseg.cell.physics import object_geoms
 from heapseg.vocabulary import Tool
 
 COUPLE_TOLERANCE = 0.006
@@ -71,7 +72,7 @@ class ToolRack:
         for e in objects:
             b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, e.body)
             kind = "leak" if (e.spec.porous or e.spec.hole) else ("cavity" if e.spec.cavity else "sealed")
-            for g in np.flatnonzero(m.geom_bodyid == b):
+            for g in object_geoms(m, b):
                 self.material[int(g)] = kind
         self.vacuum_on = False
 

@@ -1,7 +1,7 @@
 """Ground truth, for evaluation only: the true object-level On-Top-Of relation and scene state.
 
 Computed from MuJoCo contacts with the heap woken up (sleeping bodies report no new contacts), on a copy
-of the state so that the evaluation does not disturb the simulation.
+of the state so that the evaluation does not disturb the simulation (`heapseg.cell.support`).
 """
 
 from __future__ import annotations
@@ -15,11 +15,11 @@ import numpy as np
 from heapseg.cell.build.groups import GROUP_OBJECT, GROUP_TRAY
 from heapseg.cell.build.objects import ObjectEntry
 from heapseg.cell.cell import Cell
+from heapseg.cell.physics import object_geoms
+from heapseg.cell.support import awake_copy, depth, support_edges
 from heapseg.perception.state import SceneState, scene_state
 from heapseg.vocabulary import MailClass
 
-SUPPORT_NORMAL_Z = 0.4
-"""A contact whose normal is this close to vertical (|n_z|) is support, not side-by-side touching."""
 MIN_VISIBLE_PIXELS = 30
 
 
@@ -36,20 +36,15 @@ class Truth:
     """u -> v where u lies over v (rests on it, or covers part of it from above): the spatial relation a
     range image can show, against which the perceived edges are scored."""
 
+    @property
+    def layers(self) -> int:
+        """Object layers of the heap: the longest chain of `graph` (objects resting on one another in a
+        cycle count as one layer)."""
+        return depth(self.graph)
+
 
 def true_graph(cell: Cell) -> nx.DiGraph:
-    m, d0 = cell.m, cell.d
-    d = mujoco.MjData(m)
-    d.qpos[:] = d0.qpos
-    d.qvel[:] = 0.0
-    d.mocap_pos[:] = d0.mocap_pos
-    d.mocap_quat[:] = d0.mocap_quat
-    flags = m.opt.enableflags
-    m.opt.enableflags = flags & ~int(mujoco.mjtEnableBit.mjENBL_SLEEP)
-    try:
-        mujoco.mj_forward(m, d)
-    finally:
-        m.opt.enableflags = flags
+    """Object ids in the tray (name, kind, shape); u -> v where u rests on v."""
     body_to_obj = {b: e.id for e, b in zip(cell.objects, cell.body_ids, strict=True)}
     in_tray = {e.id for e in cell.objects_in_tray()}
     g = nx.DiGraph()
@@ -61,19 +56,7 @@ def true_graph(cell: Cell) -> nx.DiGraph:
                 kind=e.spec.mail_class,
                 shape=e.spec.mail_class.shape,
             )
-    for i in range(d.ncon):
-        c = d.contact[i]
-        if c.dist > 0.001:
-            continue
-        b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
-        o1, o2 = body_to_obj.get(b1), body_to_obj.get(b2)
-        if o1 is None or o2 is None or o1 == o2 or o1 not in in_tray or o2 not in in_tray:
-            continue
-        nz = float(c.frame[2])  # contact normal points from geom1 to geom2
-        if abs(nz) < SUPPORT_NORMAL_Z:
-            continue
-        top, bottom = (o1, o2) if nz < 0 else (o2, o1)
-        g.add_edge(top, bottom)
+    g.add_edges_from(support_edges(cell.m, awake_copy(cell.m, cell.d), body_to_obj, in_tray))
     return g
 
 
@@ -110,14 +93,14 @@ def lies_over(cell: Cell, spacing: float = SAMPLE_SPACING_M, layers: int = 6) ->
         if e.id not in in_tray:
             continue
         hits: dict[int, int] = {}
-        for start in _underside_points(d.xpos[b], d.xmat[b].reshape(3, 3), e, spacing):
-            exclude = b
+        for part, start in _underside(cell, e, b, spacing):
+            exclude = part
             for _ in range(layers):
                 dist = mujoco.mj_ray(m, d, start, down, groups, 1, exclude, gid)
                 if dist < 0 or gid[0] < 0:
                     break
                 body = int(m.geom_bodyid[gid[0]])
-                other = body_to_obj.get(body)
+                other = body_to_obj.get(int(m.body_rootid[body]))
                 if other is None:
                     break  # the tray
                 if other in in_tray and other != e.id:
@@ -134,9 +117,30 @@ def _grid(half: float, spacing: float) -> np.ndarray:
     return np.linspace(-reach, reach, max(2, int(np.ceil(2 * reach / spacing)) + 1))
 
 
-def _underside_points(pos: np.ndarray, rot: np.ndarray, e: ObjectEntry, spacing: float) -> list[np.ndarray]:
-    """World points just inside every downward-facing face of a box or flat, or a tube's lower barrel."""
-    hx, hy, hz = e.spec.half_extents
+def _underside(cell: Cell, e: ObjectEntry, body: int, spacing: float) -> list[tuple[int, np.ndarray]]:
+    """(body, world point) just inside the underside of each rigid part of an object: the object itself, or
+    each plate of a flexible flat (the body its rays must not hit first)."""
+    m, d = cell.m, cell.d
+    if not (e.spec.flexible and e.spec.mesh is None):
+        return [(body, p) for p in _underside_points(d.xpos[body], d.xmat[body].reshape(3, 3), e, spacing)]
+    out: list[tuple[int, np.ndarray]] = []
+    for g in object_geoms(m, body):
+        half = (float(m.geom_size[g][0]), float(m.geom_size[g][1]), float(m.geom_size[g][2]))
+        points = _underside_points(d.geom_xpos[g], d.geom_xmat[g].reshape(3, 3), e, spacing, half)
+        out += [(int(m.geom_bodyid[g]), p) for p in points]
+    return out
+
+
+def _underside_points(
+    pos: np.ndarray,
+    rot: np.ndarray,
+    e: ObjectEntry,
+    spacing: float,
+    half_extents: tuple[float, float, float] | None = None,
+) -> list[np.ndarray]:
+    """World points just inside every downward-facing face of a box or flat (or of a box of
+    `half_extents`: one plate of a flexible flat), or a tube's lower barrel."""
+    hx, hy, hz = half_extents or e.spec.half_extents
     local: list[np.ndarray] = []
     if e.spec.kind == MailClass.TUBE:
         r = hy

@@ -1,4 +1,5 @@
-"""Adds the heap's objects to the model, parked above the cell: boxes, cylinders, or a mesh's convex parts."""
+"""Adds the heap's objects to the model, parked above the cell: boxes, cylinders, a mesh's convex parts, or
+a flexible flat's plates."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import mujoco
 import numpy as np
 
 from heapseg.cell.build.convex import convex_parts
+from heapseg.cell.build.flexible import add_plates
 from heapseg.cell.build.groups import GROUP_OBJECT
 from heapseg.cell.config import CellConfig
 from heapseg.cell.objects import colour_of, mass_of
@@ -75,6 +77,8 @@ def add_object(spec: mujoco.MjSpec, config: CellConfig, obj: ObjectSpec, index: 
             quat=[math.sqrt(0.5), 0, math.sqrt(0.5), 0],
             **rolling,
         )
+    elif obj.kind == MailClass.FLAT and obj.flexible:
+        add_plates(body, body_name, obj.half_extents, mass, config.flex, common)
     else:
         body.add_geom(name=f"{body_name}:geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=[hx, hy, hz], **common)
     return ObjectEntry(index, obj, body_name, mass)
