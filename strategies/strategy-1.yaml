@@ -20,9 +20,8 @@ params:
   force_limit: 45.0          # N, raised (strategies 2-4 use 25; the sensor is rated 60)
   torque_limit: 1.2          # N m, raised past the coupling's 0.9 (strategies 2-4 use 0.4; rated 1.5)
   collision_threshold: 20.0  # N, raised (strategies 2-4 use 10)
-  shake_amplitude: 0.01      # m
-  shake_frequency: 6.0       # Hz, the linear stage "in a vibration mode at maximum speed"
-  shake_duration: 1.5        # s
+  shake_duration: 1.5        # s; no amplitude or frequency: the linear stage "in a vibration mode at
+                             # maximum speed and acceleration" (the cell's stage limits)
   max_failures: 4            # consecutive pathological outcomes before giving up
   max_tool_retries: 2        # tool re-acquisitions allowed
   max_actions: 200           # action budget

@@ -19,9 +19,8 @@ params:
   torque_limit: 0.4          # N m, below the tool coupling's 0.9 N m: refusals, not losses
   collision_threshold: 10.0  # N
   push_distance: 0.06        # m, default push distance
-  shake_amplitude: 0.01      # m
-  shake_frequency: 6.0       # Hz
-  shake_duration: 1.5        # s
+  shake_duration: 1.5        # s; no amplitude or frequency: the linear stage "in a vibration mode at
+                             # maximum speed and acceleration" (the cell's stage limits)
   max_failures: 4            # consecutive pathological outcomes before giving up
   max_tool_retries: 2        # tool re-acquisitions allowed
   max_actions: 200           # action budget

@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from heapseg.actions import ActionRunner
+from heapseg.cell.cell import Cell
+from heapseg.cell.config import CellConfig, SensorConfig
 from heapseg.control.model import ActionRequest
+from heapseg.scene.spec import SceneSpec
 
 from ._cells import ObjectSpec, cell
 
@@ -52,12 +57,31 @@ def test_a_suction_push_blocked_by_a_heavy_box_keeps_the_tool() -> None:
     assert runner.execute(ActionRequest("get_tool", tool="suction")).event == "has_tool"
 
 
-def test_shake_moves_a_tube() -> None:
-    c = cell(ObjectSpec("tube", (0.2, 0.05), (0.0, 0.0)))
-    p0 = c.d.xpos[c.body_ids[0]].copy()
-    out = ActionRunner(c, {}).execute(ActionRequest("shake", amplitude=0.015, frequency=4.0, duration=1.0))
+@pytest.mark.parametrize(("accel", "speed"), [(None, None), (10.0, 0.5)])
+def test_a_shake_moves_the_heap_only_if_the_stage_beats_friction(
+    accel: float | None, speed: float | None
+) -> None:
+    """The stage vibrates along x at its limits. At a quarter g (the cell's stage) a box and a tube lying
+    along the stroke ride along and a tube across it rolls back and forth (measured: 0, 0, 0.8 mm); a
+    stage of 1 g beats friction (0.6 g) and the box slides (measured: 14 mm)."""
+    objects = (
+        ObjectSpec("tube", (0.2, 0.05), (0.0, 0.1), (0.0, 0.0, 90.0)),
+        ObjectSpec("tube", (0.2, 0.05), (0.0, -0.1)),
+        ObjectSpec("parcel", (0.10, 0.08, 0.05), (0.15, 0.0), mass=0.3),
+    )
+    config = CellConfig(sensor=SensorConfig(backend="raycast"))
+    if accel is not None and speed is not None:
+        config = replace(config, stage_max_accel=accel, stage_max_speed=speed)
+    c = Cell(SceneSpec("shake", objects=objects), config, seed=0)
+    p0 = c.d.xpos[c.body_ids].copy()
+    out = ActionRunner(c, {}).execute(ActionRequest("shake", duration=1.5))
     assert out.event == "shaken"
-    assert np.linalg.norm(c.d.xpos[c.body_ids[0]][:2] - p0[:2]) > 0.005
+    assert out.measured["peak_acceleration"] == pytest.approx(c.config.stage_max_accel)
+    across, along, box = np.linalg.norm(c.d.xpos[c.body_ids][:, :2] - p0[:, :2], axis=1)
+    if accel is None:
+        assert across < 0.003 and along < 0.001 and box < 0.001
+    else:
+        assert box > 0.005
 
 
 def test_look_parks_the_arm_out_of_view() -> None:

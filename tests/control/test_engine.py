@@ -393,7 +393,8 @@ def test_manual_requests_are_made_as_the_strategy_makes_its_own() -> None:
     assert push_box.tool == "push_tool" and push_box.point != parcel.centroid  # rule 10: at the edge
     assert push_box.distance == s.params.get("push_distance", DEFAULT_PUSH_DISTANCE)
     shake = e.manual_request("shake", world, None)
-    assert shake.amplitude == s.params["shake_amplitude"]
+    assert shake.duration == s.params["shake_duration"]
+    assert shake.amplitude is None and shake.frequency is None  # the stage's vibration mode
     assert all("manual" in r.notes for r in (pick_flat, pick_box, push_box, shake))
     with pytest.raises(ValueError, match="target region"):
         e.manual_request("pick", world, None)

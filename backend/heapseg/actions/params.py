@@ -14,12 +14,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from typing import Any
 
-from heapseg.control.vocabulary import (
-    DEFAULT_PUSH_DISTANCE,
-    DEFAULT_SHAKE_AMPLITUDE,
-    DEFAULT_SHAKE_DURATION,
-    DEFAULT_SHAKE_FREQUENCY,
-)
+from heapseg.control.vocabulary import DEFAULT_PUSH_DISTANCE, DEFAULT_SHAKE_DURATION
 
 
 @dataclass(frozen=True)
@@ -34,8 +29,10 @@ class ActionParams:
     """N: the jaw force set point of force-servoed grasping."""
     push_distance: float = DEFAULT_PUSH_DISTANCE
     """m: a push request's travel when it names none (the engine always names one)."""
-    shake_amplitude: float = DEFAULT_SHAKE_AMPLITUDE
-    shake_frequency: float = DEFAULT_SHAKE_FREQUENCY
+    shake_amplitude: float | None = None
+    """m; None: the stage's vibration mode at its top speed and acceleration (`heapseg.actions.vibration`)."""
+    shake_frequency: float | None = None
+    """Hz; None likewise."""
     shake_duration: float = DEFAULT_SHAKE_DURATION
 
     @staticmethod

@@ -12,6 +12,7 @@ from heapseg.actions import primitives as p
 from heapseg.actions import supervision as sv
 from heapseg.actions.automaton import ANY, ActionAutomaton, Final
 from heapseg.actions.context import ActionContext, Selection
+from heapseg.actions.vibration import stage_path, vibration
 from heapseg.cell.physics import wake_all
 from heapseg.control.model import ActionRequest
 from heapseg.vocabulary import ActionKind, Pathological
@@ -89,20 +90,23 @@ def shake_handlers() -> dict[str, Callable[[ActionContext], str]]:
         amp = req.amplitude if req and req.amplitude is not None else prm.shake_amplitude
         freq = req.frequency if req and req.frequency is not None else prm.shake_frequency
         dur = req.duration if req and req.duration is not None else prm.shake_duration
-        amp = min(float(amp), ctx.cell.config.stage_travel)
-        ax = [mujoco.mj_name2id(ctx.m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in ("stage_x", "stage_y")]
+        vib = vibration(ctx.cell.config, amp, freq, float(dur))
+        axis = mujoco.mj_name2id(ctx.m, mujoco.mjtObj.mjOBJ_ACTUATOR, "stage_x")
         wake_all(ctx.m, ctx.d)
-        t0, dt = float(ctx.d.time), ctx.m.opt.timestep
-        for i in range(round(float(dur) / dt)):
-            phase = 2 * math.pi * float(freq) * (i * dt)
-            ramp = min(1.0, i * dt / 0.1)
-            ctx.d.ctrl[ax[0]] = ramp * amp * math.sin(phase)
-            ctx.d.ctrl[ax[1]] = ramp * amp * math.sin(phase + math.pi / 2) * 0.6
+        t0 = float(ctx.d.time)
+        for x in stage_path(vib, ctx.cell.config, ctx.m.opt.timestep):
+            ctx.d.ctrl[axis] = x
             mujoco.mj_step(ctx.m, ctx.d)
             if ctx.observer is not None:
                 ctx.observer.stepped(ctx.d)
-        ctx.d.ctrl[ax[0]] = ctx.d.ctrl[ax[1]] = 0.0
-        ctx.measured.update(amplitude=amp, frequency=float(freq), duration=float(ctx.d.time - t0))
+        ctx.d.ctrl[axis] = 0.0
+        ctx.measured.update(
+            amplitude=vib.amplitude,
+            frequency=vib.frequency,
+            duration=float(ctx.d.time - t0),
+            peak_speed=vib.peak_speed,
+            peak_acceleration=vib.peak_acceleration,
+        )
         return ctx.record(ActionKind.SHAKE, "done")
 
     def settle(ctx: ActionContext) -> str:

@@ -127,6 +127,13 @@ class CellConfig:
     stage_damping: float = 400.0
     stage_travel: float = 0.03
     """Stage travel either side of home, metres."""
+    stage_max_speed: float = 0.25
+    """m/s: the linear stage's top speed. The paper gives no figure; this is a ball-screw positioning stage's
+    (a 5 mm lead at 3000 rpm). The shake runs the stage at it (`heapseg.actions.vibration`)."""
+    stage_max_accel: float = 2.5
+    """m/s^2: the stage's top acceleration loaded with the tray and a heap (a quarter g). Objects slide on the
+    tray only when it accelerates beyond friction (0.6 g), so at this limit only what rolls or lies on a
+    slope moves: bench/paper_findings.py measures the shake at other limits too."""
     bin_centre: tuple[float, float] = (0.52, 0.0)
     bin_size: tuple[float, float, float] = (0.26, 0.40, 0.12)
     rack_places: tuple[tuple[str, tuple[float, float, float]], ...] = (

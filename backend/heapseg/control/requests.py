@@ -17,9 +17,7 @@ from heapseg.control.rules.tools import at_edge, choose_tool
 from heapseg.control.vocabulary import (
     AUTO,
     DEFAULT_PUSH_DISTANCE,
-    DEFAULT_SHAKE_AMPLITUDE,
     DEFAULT_SHAKE_DURATION,
-    DEFAULT_SHAKE_FREQUENCY,
     OUTWARD,
 )
 from heapseg.vocabulary import Tool
@@ -35,6 +33,12 @@ def number(args: Args, params: Mapping[str, object], arg: str, param: str, defau
     return float(value) if isinstance(value, int | float) else default
 
 
+def optional_number(args: Args, params: Mapping[str, object], arg: str, param: str) -> float | None:
+    """The argument `arg`, else the strategy parameter `param`, else None (the runner's own choice)."""
+    value = args.get(arg, params.get(param))
+    return float(value) if isinstance(value, int | float) else None
+
+
 def push_distance(args: Args, sit: Situation) -> float:
     return number(args, sit.params, "distance", "push_distance", DEFAULT_PUSH_DISTANCE)
 
@@ -48,8 +52,8 @@ def shake(args: Args, sit: Situation, region: RegionInfo | None, notes: Sequence
     p = sit.params
     return ActionRequest(
         sit.kind,
-        amplitude=number(args, p, "amplitude", "shake_amplitude", DEFAULT_SHAKE_AMPLITUDE),
-        frequency=number(args, p, "frequency", "shake_frequency", DEFAULT_SHAKE_FREQUENCY),
+        amplitude=optional_number(args, p, "amplitude", "shake_amplitude"),
+        frequency=optional_number(args, p, "frequency", "shake_frequency"),
         duration=number(args, p, "duration", "shake_duration", DEFAULT_SHAKE_DURATION),
         notes=tuple(notes),
     )

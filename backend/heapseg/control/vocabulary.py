@@ -122,8 +122,8 @@ KNOWN_PARAMS: Final = {
     "torque_limit": "N m, wrist torque above which the runner aborts a motion",
     "collision_threshold": "N, contact force the runner treats as a collision",
     "push_distance": "m, default push distance",
-    "shake_amplitude": "m, default shake amplitude",
-    "shake_frequency": "Hz, default shake frequency",
+    "shake_amplitude": "m, default shake amplitude (none: the stage's vibration mode)",
+    "shake_frequency": "Hz, default shake frequency (none: the stage's vibration mode)",
     "shake_duration": "s, default shake duration",
     "max_failures": "consecutive failures before the strategy gives up (used in guards)",
     "max_tool_retries": "tool re-acquisitions allowed (used in guards)",
@@ -133,9 +133,6 @@ KNOWN_PARAMS: Final = {
 
 DEFAULT_PUSH_DISTANCE: Final = 0.05
 """m: how far a push moves an object when neither its ``distance`` nor ``params.push_distance`` says."""
-DEFAULT_SHAKE_AMPLITUDE: Final = 0.01
-"""m: the shake's amplitude when neither its ``amplitude`` nor ``params.shake_amplitude`` says."""
-DEFAULT_SHAKE_FREQUENCY: Final = 5.0
-"""Hz, likewise."""
 DEFAULT_SHAKE_DURATION: Final = 1.0
-"""s, likewise."""
+"""s: the shake's duration when neither its ``duration`` nor ``params.shake_duration`` says. A shake's
+amplitude and frequency left out likewise are the stage's vibration mode (`heapseg.actions.vibration`)."""

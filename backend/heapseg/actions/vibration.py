@@ -1,0 +1,87 @@
+"""The shake as the paper built it: "the linear stage in a vibration mode at maximum speed and acceleration".
+
+A sinusoid of amplitude A and angular frequency w peaks at speed A w and acceleration A w^2; both at the
+stage's limits gives A = v^2 / a and w = a / v, so the stage's limits alone set the vibration (with the
+cell's defaults, 25 mm at 1.6 Hz). A strategy may ask for less (a smaller amplitude, a lower frequency);
+never for more than the stage can do. To start and stop at rest without a jump in speed, the stage first
+moves to one end of the stroke at its limits, swings whole half-cycles from end to end, and moves back home.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from heapseg.cell.config import CellConfig
+
+
+@dataclass(frozen=True)
+class Vibration:
+    """One shake of the stage's x axis."""
+
+    amplitude: float
+    """m, either side of home."""
+    frequency: float
+    """Hz."""
+    half_cycles: int
+    """Swings from one end of the stroke to the other."""
+
+    @property
+    def peak_speed(self) -> float:
+        return self.amplitude * 2 * math.pi * self.frequency
+
+    @property
+    def peak_acceleration(self) -> float:
+        return self.amplitude * (2 * math.pi * self.frequency) ** 2
+
+
+def vibration(
+    config: CellConfig, amplitude: float | None, frequency: float | None, duration: float
+) -> Vibration:
+    """The vibration the stage makes for a request: what it names, within the stage's travel, speed and
+    acceleration; what it leaves out (None), at the stage's limits."""
+    v, a = config.stage_max_speed, config.stage_max_accel
+    if amplitude is None:
+        w = 2 * math.pi * frequency if frequency is not None else a / v
+        amp = min(v / w, a / w**2)
+    else:
+        amp = float(amplitude)
+    amp = min(amp, config.stage_travel)
+    w_max = min(v / amp, math.sqrt(a / amp))
+    w = min(2 * math.pi * frequency, w_max) if frequency is not None else w_max
+    half = w / (2 * math.pi) * 2  # half-cycles per second
+    return Vibration(amp, w / (2 * math.pi), max(1, round(duration * half)))
+
+
+def stage_path(vib: Vibration, config: CellConfig, dt: float) -> NDArray[np.float64]:
+    """The stage's x position at every step of the shake: out to -A, the swings, back home (m)."""
+    v, a = config.stage_max_speed, config.stage_max_accel
+    w = 2 * math.pi * vib.frequency
+    out = _move(0.0, -vib.amplitude, v, a, dt)
+    t = np.arange(1, round(vib.half_cycles * math.pi / w / dt) + 1) * dt
+    swings = -vib.amplitude * np.cos(w * t)
+    end = -vib.amplitude * math.cos(vib.half_cycles * math.pi)
+    back = _move(end, 0.0, v, a, dt)
+    return np.concatenate([out, swings, [end], back])
+
+
+def _move(start: float, goal: float, v: float, a: float, dt: float) -> NDArray[np.float64]:
+    """Positions of a rest-to-rest move at speed up to `v` and acceleration `a` (a trapezoid, or a
+    triangle on a short move), one per step, ending on `goal`."""
+    dist = abs(goal - start)
+    if dist < 1e-12:
+        return np.array([goal])
+    peak = min(v, math.sqrt(dist * a))
+    ta = peak / a
+    total = dist / peak + ta
+    t = np.arange(1, math.ceil(total / dt) + 1) * dt
+    t = np.minimum(t, total)
+    s = np.where(
+        t <= ta,
+        0.5 * a * t**2,
+        np.where(t <= total - ta, 0.5 * a * ta**2 + peak * (t - ta), dist - 0.5 * a * (total - t) ** 2),
+    )
+    return np.asarray(start + math.copysign(1.0, goal - start) * s, np.float64)
