@@ -7,9 +7,11 @@ import mujoco
 import numpy as np
 import pytest
 
+from heapseg.cell.build.spec import build_spec
 from heapseg.cell.cell import Cell
 from heapseg.cell.config import CellConfig, SensorConfig
-from heapseg.cell.physics import inner_joints, set_free_pose
+from heapseg.cell.heap import unpark
+from heapseg.cell.physics import inner_joints, set_free_pose, wake_all
 from heapseg.cell.truth import truth
 from heapseg.perception.state import SceneState
 from heapseg.scene.spec import ObjectSpec, SceneSpec
@@ -110,3 +112,24 @@ def test_moving_a_flexible_flat_straightens_it() -> None:
         assert len(joints) == 2 and np.abs(d.qpos[m.jnt_qposadr[joints]]).max() > 0.05
         set_free_pose(m, d, cell.body_ids[1], np.array([0.1, 0.1, 0.2]), np.array([1.0, 0, 0, 0]))
         assert np.abs(d.qpos[m.jnt_qposadr[joints]]).max() == 0.0
+
+
+def test_a_parked_flexible_flat_floats_until_it_is_poured() -> None:
+    """Parked objects float gravity-compensated above the cell; a flexible flat's plates must too, or it
+    sinks while the waves before it settle and falls onto the heap unplaced (it did: a heap stacked to 5
+    layers measured 3 and 7)."""
+    flat = ObjectSpec("flat", FLAT, (0.0, 0.0), flexible=True, name="flat")
+    spec, _ = build_spec(RAYCAST, [flat])
+    m = spec.compile()
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    root = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "obj:1:flat")
+    z0 = float(d.xpos[root][2])
+    for _ in range(500):
+        mujoco.mj_step(m, d)
+    assert float(d.xpos[root][2]) == pytest.approx(z0, abs=1e-4)
+    unpark(m, root)
+    wake_all(m, d)
+    for _ in range(100):
+        mujoco.mj_step(m, d)
+    assert float(d.xpos[root][2]) < z0 - 0.01

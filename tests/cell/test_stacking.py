@@ -49,7 +49,8 @@ def test_a_layer_is_one_above_the_highest_below_it(edges: list[tuple[int, int]])
 @pytest.mark.slow
 @pytest.mark.parametrize(("count", "layers"), [(12, 3), (15, 5)])
 def test_a_stacked_heap_reaches_its_requested_average_depth(count: int, layers: int) -> None:
-    """Measured over seeds 0-9 with 15 objects and 5 layers: 5, 7, 4, 5, 5, 4, 5, 4, 5, 7 (mean 5.1)."""
+    """Measured over seeds 0-9 with 15 objects and 5 layers: 5 every time; 12 objects and 3 layers, seeds
+    0-5: 3, 4, 3, 4, 3, 3."""
     reached = []
     for seed in range(4):
         spec = RandomSpec(count, MAIL_STREAM, seed=seed, spread=0.85, flexible=True, layers=layers)

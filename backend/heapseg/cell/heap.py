@@ -101,7 +101,13 @@ def place(m: mujoco.MjModel, d: mujoco.MjData, entry: ObjectEntry) -> None:
     else:
         pos, quat = np.array(spec.position, dtype=float), rpy_to_quat(spec.rpy_deg)
         set_free_pose(m, d, body, pos, quat)
-    m.body_gravcomp[body] = 0.0
+    unpark(m, body)
+
+
+def unpark(m: mujoco.MjModel, body: int) -> None:
+    """Let gravity act on an object parked above the cell (on every part of it: a flexible flat's plates
+    floated with it)."""
+    m.body_gravcomp[m.body_rootid == body] = 0.0
 
 
 def deepest_penetration(m: mujoco.MjModel, d: mujoco.MjData, body: int) -> float:

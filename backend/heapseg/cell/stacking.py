@@ -21,7 +21,7 @@ import numpy as np
 
 from heapseg.cell.build.groups import GROUP_OBJECT, GROUP_TRAY
 from heapseg.cell.build.objects import ObjectEntry
-from heapseg.cell.heap import SettleReport, drop_pose, in_tray, lift_clear, settle
+from heapseg.cell.heap import SettleReport, drop_pose, in_tray, lift_clear, settle, unpark
 from heapseg.cell.physics import set_free_pose
 from heapseg.cell.support import levels
 
@@ -29,6 +29,9 @@ CANDIDATES = 48
 """Drop positions tried per object; half of them over objects of the layer below."""
 FOOTPRINT = 5
 """Rays per side of an object's plan (5 x 5) that find what it would land on."""
+FOOTPRINT_MARGIN = 0.005
+"""m: the plan the rays cover reaches this far beyond the object's sides, so that it does not land with
+an edge on a neighbour of its own layer."""
 
 
 def layer_sizes(count: int, layers: int, rng: np.random.Generator) -> list[int]:
@@ -81,7 +84,7 @@ def stack(
             pos, quat = drop_pose(m, d, e, x, y, e.spec.rpy_deg)
             set_free_pose(m, d, ids[e.id], pos, quat)
             lift_clear(m, d, ids[e.id])
-            m.body_gravcomp[ids[e.id]] = 0.0
+            unpark(m, ids[e.id])
             planned[e.id] = aim
         waves += 1
         poured = [e for e in entries if e.id in planned]
@@ -156,8 +159,8 @@ def _under(
     groups[GROUP_TRAY] = groups[GROUP_OBJECT] = 1
     gid = np.zeros(1, dtype=np.int32)
     hit: set[int] = set()
-    for u in np.linspace(-0.9 * hx, 0.9 * hx, FOOTPRINT):
-        for v in np.linspace(-0.9 * hy, 0.9 * hy, FOOTPRINT):
+    for u in np.linspace(-hx - FOOTPRINT_MARGIN, hx + FOOTPRINT_MARGIN, FOOTPRINT):
+        for v in np.linspace(-hy - FOOTPRINT_MARGIN, hy + FOOTPRINT_MARGIN, FOOTPRINT):
             start = np.array([x + c * u - s * v, y + s * u + c * v, 2.0])
             mujoco.mj_ray(m, d, start, np.array([0.0, 0.0, -1.0]), groups, 1, -1, gid)
             if gid[0] >= 0 and geom_object[gid[0]] > 0 and geom_object[gid[0]] != e.id:

@@ -44,7 +44,8 @@ def add_plates(
     geom: dict[str, Any],
 ) -> None:
     """Add a flat's plates to its free root body `root` (an `MjsBody`): the middle plate in the root, the
-    others chained out to each end on hinges about the flat's width (local y).
+    others chained out to each end on hinges about the flat's width (local y), parked as the root is
+    (gravity-compensated until the heap is built).
 
     `geom` holds what every plate shares with a rigid object's geom (colour, group, friction, contact
     parameters); the mass is shared equally among the plates.
@@ -75,7 +76,9 @@ def add_plates(
         parent, parent_x = root, 0.0
         for i in indices:
             hinge_x = centres[i] - direction * length / 2
-            child = parent.add_body(name=plate_body(body_name, i), pos=[hinge_x - parent_x, 0.0, 0.0])
+            child = parent.add_body(
+                name=plate_body(body_name, i), pos=[hinge_x - parent_x, 0.0, 0.0], gravcomp=root.gravcomp
+            )
             child.add_joint(
                 name=hinge_name(body_name, i),
                 type=mujoco.mjtJoint.mjJNT_HINGE,
