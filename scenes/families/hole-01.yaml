@@ -8,4 +8,5 @@ random:
   mix: {parcel: 0.4, flat: 0.4, tube: 0.2}
   hole: 0.3
   spread: 0.28
+  flexible: true
   seed: 0

@@ -8,4 +8,5 @@ random:
   count: 10
   mix: {parcel: 0.4, flat: 0.4, tube: 0.2}
   spread: 0.32
+  flexible: true
   seed: 0

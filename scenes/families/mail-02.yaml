@@ -7,4 +7,5 @@ random:
   count: 12
   mix: {parcel: 0.4, flat: 0.4, tube: 0.2}
   spread: 0.26
+  flexible: true
   seed: 0

@@ -7,4 +7,5 @@ random:
   mix: {parcel: 0.3, flat: 0.6, tube: 0.1}
   porous: 0.5
   spread: 0.3
+  flexible: true
   seed: 0
