@@ -74,7 +74,10 @@ def format_report(report: LookReport) -> str:
     t = j["truth"]
     names = {o["id"]: o["name"] for o in t["objects"]}
     tedges = ", ".join(f"{names[u]}->{names[v]}" for u, v in t["edges"]) or "none"
-    lines.append(f"truth: {len(t['objects'])} objects in the tray, state {t['state']}")
+    lines.append(
+        f"truth: {len(t['objects'])} objects in the tray, state {t['state']}, {t['layers']} layers "
+        "(the longest chain of objects resting on one another)"
+    )
     lines.append(f"truth On-Top-Of (object u rests on v): {tedges}")
     if t["hidden"]:
         lines.append("hidden from the sensor: " + ", ".join(names[i] for i in t["hidden"]))

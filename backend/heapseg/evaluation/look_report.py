@@ -64,6 +64,7 @@ class LookReport:
                 ],
                 "edges": sorted([[int(u), int(v)] for u, v in g.edges]),
                 "hidden": list(self.truth.hidden),
+                "layers": self.truth.layers,
             },
             "vision_matches_truth": self.agrees,
             "note": self.note(),
