@@ -48,3 +48,11 @@ def test_seed_ranges() -> None:
     for bad in ("", "-1", "1-", "a-b", "1.5", "0-3,2"):
         with pytest.raises(PlanError):
             parse_seeds(bad)
+
+
+def test_the_paper_family_is_the_default_scene(tmp_path: Path) -> None:
+    """Without --scenes an evaluation runs the paper's heaps."""
+    from heapseg.cli import parser
+
+    args = parser().parse_args(["evaluate", "--strategies", STRATEGY, "--out", str(tmp_path)])
+    assert [Path(s) for s in args.scenes] == [ROOT / "scenes/families/paper.yaml"]

@@ -9,14 +9,19 @@ from pathlib import Path
 from types import FrameType
 
 
+PAPER_FAMILY = Path(__file__).resolve().parents[3] / "scenes" / "families" / "paper.yaml"
+"""The experiments' default heaps: the paper's (15 pieces of the mail stream stacked to five layers)."""
+
+
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--strategies", nargs="+", required=True, metavar="FILE", help="strategy files")
     p.add_argument(
         "--scenes",
         nargs="+",
-        required=True,
+        default=[str(PAPER_FAMILY)],
         metavar="FILE_OR_DIR",
-        help="scene files, or directories of *.yaml scene files",
+        help="scene files, or directories of *.yaml scene files (default: the paper's heaps, "
+        "scenes/families/paper.yaml)",
     )
     p.add_argument("--seeds", default="0-99", help="seeds: 0-99, 7, or 0-4,10 (default 0-99)")
     p.add_argument(
