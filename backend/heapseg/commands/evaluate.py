@@ -8,7 +8,6 @@ import signal
 from pathlib import Path
 from types import FrameType
 
-
 PAPER_FAMILY = Path(__file__).resolve().parents[3] / "scenes" / "families" / "paper.yaml"
 """The experiments' default heaps: the paper's (15 pieces of the mail stream stacked to five layers)."""
 
