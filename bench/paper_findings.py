@@ -2,13 +2,13 @@
 intervals and a verdict each.
 
     .venv/bin/python bench/paper_findings.py [--seeds 100-119] [--workers 2] [--out DIR]
-        [--accels 1.25,2.5,5,10] [--no-sweep]
+        [--accels 2.5,5,10,20] [--no-sweep]
 
 Runs strategy 1 on every scene family below and strategies 2-4 on the paper's heaps (families/paper.yaml,
 the same seeds), each episode with the trail of what every action did (`heapseg.experiments.trail`), then
-one shake of the ring and flat heaps per stage acceleration in `--accels` (the stage's top speed scaled so
-that its stroke stays 25 mm). Prints the table, and writes it as
-Markdown (DIR/findings.md) and a plot (DIR/findings.png). Episodes are kept in DIR/episodes.jsonl and the
+one shake of the rings and of the paper's heaps per stage acceleration in `--accels` (the stage's top speed
+scaled so that its stroke stays 25 mm). Prints the table, and writes it as Markdown (DIR/findings.md) and a
+plot (DIR/findings.png). Episodes are kept in DIR/episodes.jsonl and the
 shakes in DIR/sweep.jsonl: run the same command again to resume. The claims, their lines and verdicts are
 defined in `heapseg.experiments.findings`.
 """
@@ -51,9 +51,9 @@ SWEPT = [
     "scenes/families/ring-3.yaml",
     "scenes/families/ring-4.yaml",
     "scenes/ambiguous.yaml",
-    "scenes/families/paper-flats.yaml",
     "scenes/families/paper.yaml",
 ]
+"""The rings (does a shake break them?) and the paper's heaps (does it change what rests on what?)."""
 
 
 def stage_speed(accel: float) -> float:
@@ -95,7 +95,7 @@ def main() -> None:
     p.add_argument("--seeds", default="100-119", help="seeds per family (report on seeds not tuned on)")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     p.add_argument("--out", default=None, help="keep the results here (default: a temporary directory)")
-    p.add_argument("--accels", default="1.25,2.5,5,10", help="stage accelerations of the shake sweep, m/s^2")
+    p.add_argument("--accels", default="2.5,5,10,20", help="stage accelerations of the shake sweep, m/s^2")
     p.add_argument("--sweep", action=argparse.BooleanOptionalAction, default=True)
     p.add_argument("--max-actions", type=int, default=None)
     a = p.parse_args()
