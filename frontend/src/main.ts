@@ -1,34 +1,13 @@
 // The workbench page: one websocket for live state, REST for controls, panels linked by one selection.
+// The panels (panels/index.ts) build their own DOM; the page keeps the shared state and dispatches to them.
 import "./style.css";
 import { decode } from "@msgpack/msgpack";
 import { api, ApiError, clientId, setClientId } from "./api";
-import { AutomatonView, esc, type Diagram } from "./automaton";
-import { Charts } from "./charts";
-import { DigraphView } from "./digraph";
-import { StrategyEditor } from "./editor";
-import { RangeView } from "./rangeimage";
-import { saveQuality, savedQuality, viewerUrl, type Quality } from "./view3d";
+import { authorize } from "./auth";
+import { mountAll } from "./layout";
+import type { Diagram, Page, Panel, Stats } from "./panel";
+import { PANELS } from "./panels";
 import { PROTOCOL_VERSION, type Frame, type LogEntry, type RangeImageMsg, type ServerMessage } from "./generated/messages";
-
-const $ = <T extends HTMLElement = HTMLElement>(id: string): T => {
-  const el = document.getElementById(id);
-  if (!el) throw new Error(`#${id} missing`);
-  return el as T;
-};
-
-interface Stats {
-  /** Messages handled (acknowledged to the server for flow control). */
-  received: number;
-  frames: number;
-  /** Range images painted. */
-  images: number;
-  lastFrameAt: number;
-  /** Seconds from the server firing a transition to the page painting its highlight (server clock). */
-  highlight: number[];
-  /** Server clock minus this page's clock, from the ping with the shortest round trip. */
-  offset: number;
-  rtt: number;
-}
 
 const state = {
   frame: null as Frame | null,
@@ -43,42 +22,41 @@ const state = {
 const pending = { frame: null as Frame | null, image: null as ArrayBuffer | null, log: false, scheduled: false };
 let lastFired = 0;
 
-const range = new RangeView($<HTMLCanvasElement>("range"), $("range-tip"), $("range-info"), (region) => {
-  const r = state.frame?.regions.find((x) => x.id === region);
-  select(r?.object_id ?? 0, region);
-});
-const digraph = new DigraphView($("digraph"), (region, object) => select(object, region));
-const automaton = new AutomatonView($("automaton"), $("decision"));
-const charts = new Charts($("charts"));
-const editor = new StrategyEditor($("editor"), $("editor-status"), $<HTMLFormElement>("params-form"),
-  $<HTMLSelectElement>("strategy-select"));
+const page: Page = { state, select: (objectId, regionId) => select(objectId, regionId), control, say };
+const mounted = mountAll(PANELS, page);
 let ws: WebSocket | null = null;
-let scrubbing = false;
 
-// Exposed for the end-to-end tests and the benchmark.
-const exposed = { state, digraph, automaton, range, editor, clientId: "" };
+/** Call a hook on every panel, in registry order. A panel that throws is reported and the others still
+ * run: one broken panel must not stop the page drawing, nor acknowledging to the server. */
+function each(call: (panel: Panel) => void): void {
+  for (const m of mounted) {
+    try { call(m.panel); } catch (e) { reportError(e); }
+  }
+}
+
+// Exposed for the end-to-end tests and the benchmark: the state, every panel by its id, and where each is.
+const exposed: Record<string, unknown> = { state, clientId: "",
+  panels: mounted.map((m) => ({ id: m.module.id, slot: m.module.place.slot })),
+  ...Object.fromEntries(mounted.map((m) => [m.module.id, m.panel])) };
 (window as unknown as Record<string, unknown>).heapseg = exposed;
 
 function say(text: string, error = false): void {
-  const el = $("message");
-  el.textContent = text;
-  el.className = `status ${error ? "error" : ""}`;
+  each((p) => p.notice?.(text, error));
 }
 
 function select(objectId: number, regionId: number, send = true): void {
   state.selectedObject = objectId;
   state.selectedRegion = regionId || (state.frame?.regions.find((r) => r.object_id === objectId && objectId)?.id ?? 0);
-  range.select(state.selectedRegion);
-  digraph.select(state.selectedRegion);
+  each((p) => p.selection?.(state.selectedObject, state.selectedRegion));
   if (send && ws?.readyState === WebSocket.OPEN) {
     ws.send(JSON.stringify({ type: "selection", object_id: objectId, region_id: state.selectedRegion, source: clientId }));
   }
 }
 
 function onFrame(f: Frame): void {
-  const first = state.frame === null;
-  if (state.frame && (f.step < state.frame.step || f.scene !== state.frame.scene || f.seed !== state.frame.seed)) range.rewind();
-  const newLook = !first && (f.step !== state.frame!.step || f.scene !== state.frame!.scene || f.seed !== state.frame!.seed);
+  const previous = state.frame;
+  const first = previous === null;
+  const newLook = !first && (f.step !== previous.step || f.scene !== previous.scene || f.seed !== previous.seed);
   state.frame = f;
   state.stats.lastFrameAt = performance.now();
   // Region ids are per Look: after a new one, the selection follows its object (or is cleared), so that a
@@ -86,44 +64,13 @@ function onFrame(f: Frame): void {
   if (newLook && (state.selectedObject || state.selectedRegion)) {
     const r = state.selectedObject ? f.regions.find((x) => x.object_id === state.selectedObject) : undefined;
     state.selectedRegion = r?.id ?? 0;
-    range.select(state.selectedRegion);
+    each((p) => p.selection?.(state.selectedObject, state.selectedRegion));
   }
-  $("scene-label").textContent = `${f.scene} · seed ${f.seed} · ${f.strategy}`;
-  const ss = $("scene-state");
-  ss.textContent = f.scene_state === "none" ? "–" : f.scene_state;
-  ss.className = `big-state ${f.scene_state}`;
-  $("automaton-state").textContent = `${f.automaton_state}${f.done ? ` — ${f.end_reason}` : ""}`;
-  $("automaton-state").title = $("automaton-state").textContent ?? "";
-  automaton.update(f);
-  // The digraph (cytoscape, ~25 ms for 30 regions in software) follows in the next animation frame, so
-  // the automaton's highlight and the step are painted first; a newer frame by then supersedes it.
-  requestAnimationFrame(() => { if (state.frame === f) digraph.update(f, state.selectedRegion); });
-  const readings = f.held?.readings ?? f.sensors;
-  if (Object.keys(readings).length) charts.push(readings, !$("tab-sensors").hidden);
-  const tl = $<HTMLInputElement>("timeline");
-  tl.max = String(f.history - 1);
-  if (!scrubbing) tl.value = String(f.step);
-  const past = f.step < f.history - 1;
-  $("timeline-label").textContent = `step ${f.step} / ${f.history - 1}${f.running ? " · running" : f.held ? " · held mid-action"
-    : f.done && !past ? " · the run is over: Reset, or scrub back and fork" : past ? " · looking back: Step or Run forks here" : ""}`;
-  $("held").textContent = f.held ? `Held inside ${f.held.action}: state ${f.held.state}, primitive ${f.held.primitive} → ${f.held.result}` +
-    " — Step primitive: the next one · Step: finish the action · Run: go on · anything else abandons it" : "";
+  each((p) => p.frame?.(f, previous));
   document.body.dataset.held = f.held ? `${f.held.state}:${f.held.primitive}@${f.held.sim_time.toFixed(3)}` : "";
-  $<HTMLButtonElement>("btn-run").disabled = f.running || (f.done && !past);
-  $<HTMLButtonElement>("btn-step").disabled = $<HTMLButtonElement>("btn-step-primitive").disabled = f.done && !past;
-  $<HTMLButtonElement>("btn-pause").disabled = !f.running;
   document.body.dataset.running = String(f.running);
   document.body.dataset.automatonState = f.automaton_state;
   document.body.dataset.step = String(f.step);
-  $("speed-label").textContent = `${f.speed >= 10 ? Math.round(f.speed) : Number(f.speed.toPrecision(2))}×`;
-  markCurrentLog();
-  if (first) {
-    const stem = f.strategy_path.split("/").pop()!.replace(/\.yaml$/, "");
-    void editor.list(stem).then(() => editor.open(stem)).catch(() => undefined);
-    $<HTMLInputElement>("seed").value = String(f.seed);
-  }
-  const sel = $<HTMLSelectElement>("scene-select");
-  if (document.activeElement !== sel && [...sel.options].some((o) => o.value === f.scene)) sel.value = f.scene;
 }
 
 function schedule(): void {
@@ -141,9 +88,14 @@ function render(): void {
   if (pending.image) {
     const msg = decode(new Uint8Array(pending.image)) as RangeImageMsg;
     pending.image = null;
-    if (range.show(msg)) state.stats.images += 1;
+    let painted = false;
+    each((p) => { painted = (p.rangeImage?.(msg) ?? false) || painted; });
+    if (painted) state.stats.images += 1;
   }
-  if (pending.log) { pending.log = false; renderLog(); }
+  if (pending.log) {
+    pending.log = false;
+    each((p) => p.log?.(state.log));
+  }
   const fired = f && f.fired_at > 0 && f.fired_at !== lastFired ? f.fired_at : 0;
   if (fired) lastFired = fired;
   // Right after this frame is painted (a task queued from the animation frame runs after its paint).
@@ -169,23 +121,6 @@ function onPong(t: number, serverTime: number): void {
   }
 }
 
-function renderLog(): void {
-  const ol = $("log");
-  const box = ol.parentElement!;  // the tab scrolls, not the list: follow the newest entry unless scrolled up
-  const atEnd = box.scrollHeight - box.scrollTop - box.clientHeight < 40;
-  ol.innerHTML = state.log.map((e) => `<li class="${e.kind}" data-step="${e.step}"><a href="#step-${e.step}" data-step="${e.step}">` +
-    `<span class="muted">step ${e.step}</span> ${esc(e.text)}</a></li>`).join("");
-  if (atEnd) box.scrollTop = box.scrollHeight;
-  markCurrentLog();
-}
-
-function markCurrentLog(): void {
-  const step = state.frame?.step ?? -1;
-  document.querySelectorAll("#log li").forEach((li) => {
-    li.classList.toggle("current", Number((li as HTMLElement).dataset.step) === step);
-  });
-}
-
 function dispatch(m: ServerMessage): void {
   switch (m.type) {
     case "hello":
@@ -196,7 +131,7 @@ function dispatch(m: ServerMessage): void {
       renderLease();
       break;
     case "frame": pending.frame = m; state.stats.frames += 1; break;
-    case "diagram": automaton.load(m.diagram as unknown as Diagram); if (state.frame) automaton.update(state.frame); break;
+    case "diagram": each((p) => p.diagram?.(m.diagram as unknown as Diagram)); break;
     case "log":
       state.log.push(m);
       if (m.kind === "breakpoint") say(m.text);  // the run stopped: say why where the user looks
@@ -221,12 +156,7 @@ function leaseChanged(controller: string | null): void {
 
 function renderLease(): void {
   const mine = state.controller === clientId;
-  const el = $("lease");
-  el.textContent = state.controller === null ? "free: your first control takes it"
-    : mine ? "you control" : `watching (${state.controller} controls)`;
-  el.title = "One tab controls the session at a time; the others watch.";
-  el.className = `lease ${state.controller === null ? "free" : mine ? "mine" : "other"}`;
-  $("btn-take").hidden = mine || state.controller === null;
+  each((p) => p.lease?.(state.controller, mine));
   document.body.dataset.lease = state.controller === null ? "free" : mine ? "mine" : "other";
 }
 
@@ -235,11 +165,14 @@ function connect(): void {
   ws = new WebSocket(`${proto}://${location.host}/ws`);
   ws.binaryType = "arraybuffer";
   ws.onopen = () => {
-    $("conn").textContent = "connected"; $("conn").className = "pill ok";
+    each((p) => p.connection?.(true));
     state.stats.rtt = Infinity;
     for (let i = 0; i < 5; i++) setTimeout(ping, 100 * i);
   };
-  ws.onclose = () => { $("conn").textContent = "disconnected"; $("conn").className = "pill"; setTimeout(connect, 1000); };
+  ws.onclose = () => {
+    each((p) => p.connection?.(false));
+    setTimeout(connect, 1000);
+  };
   ws.onmessage = (ev) => {
     state.stats.received += 1;
     if (typeof ev.data === "string") dispatch(JSON.parse(ev.data) as ServerMessage);
@@ -264,125 +197,11 @@ async function control(path: string, body: unknown = {}): Promise<boolean> {
   }
 }
 
-function wire(): void {
-  $("btn-run").onclick = () => void control("run");
-  $("btn-pause").onclick = () => void control("pause");
-  $("btn-step").onclick = () => void control("step");
-  $("btn-step-primitive").onclick = () => void control("step_primitive");
-  $("btn-take").onclick = () => void api("POST", "/api/session/lease", { client_id: clientId, force: true });
-  const speed = $<HTMLInputElement>("speed");
-  speed.onchange = () => void control("speed", { speed: Math.max(0.05, Math.round(10 ** Number(speed.value) * 100) / 100) });
-  const resetTo = (): Promise<boolean> => control("reset", { seed: Number($<HTMLInputElement>("seed").value) || 0,
-    scene: $<HTMLSelectElement>("scene-select").value || null });
-  $("btn-reset").onclick = () => void resetTo();
-  $<HTMLSelectElement>("scene-select").onchange = () => void resetTo();  // choosing a scene loads it
-  $("btn-save-scene").onclick = async () => {
-    const name = window.prompt("Save the heap as scenes/NAME.yaml — name:", `${state.frame?.scene ?? "heap"}-step${state.frame?.step ?? 0}`);
-    if (!name) return;
-    try {
-      await api("POST", "/api/scenes/save", { name });
-    } catch (e) {
-      if (!(e instanceof ApiError && e.status === 409 && window.confirm(`${e.message}. Overwrite?`))) { say((e as Error).message, true); return; }
-      await api("POST", "/api/scenes/save", { name, overwrite: true });
-    }
-    say(`saved scenes/${name}.yaml`);
-    await listScenes();
-  };
-  // The timeline seeks while dragging: at most one seek in flight, the newest position wins.
-  const tl = $<HTMLInputElement>("timeline");
-  let seeking = false, wanted = -1;
-  const seek = async (): Promise<void> => {
-    if (seeking || wanted < 0) return;
-    const step = wanted;
-    wanted = -1;
-    seeking = true;
-    try { await control("seek", { step }); } finally { seeking = false; }
-    if (wanted >= 0) void seek();
-  };
-  tl.oninput = () => { scrubbing = true; wanted = Number(tl.value); void seek(); };
-  tl.onchange = () => { scrubbing = false; wanted = Number(tl.value); void seek(); };
-  $("log").addEventListener("click", (e) => {
-    const a = (e.target as HTMLElement).closest("a");
-    if (!a) return;
-    e.preventDefault();
-    void control("seek", { step: Number(a.dataset.step) });
-  });
-  document.querySelectorAll<HTMLButtonElement>(".tabs button").forEach((b) => {
-    b.onclick = () => {
-      document.querySelectorAll(".tabs button").forEach((x) => x.classList.toggle("active", x === b));
-      document.querySelectorAll<HTMLElement>(".tab").forEach((t) => { t.hidden = t.id !== `tab-${b.dataset.tab}`; });
-      if (b.dataset.tab === "editor") editor.view.requestMeasure();
-      if (b.dataset.tab === "sensors") charts.redraw();
-    };
-  });
-  const overlays = (): void => void api("POST", "/api/session/overlays", {
-    contacts: $<HTMLInputElement>("show-contacts").checked, forces: $<HTMLInputElement>("show-forces").checked,
-  }).catch((e: Error) => say(e.message, true));
-  $("show-contacts").onchange = overlays;
-  $("show-forces").onchange = overlays;
-  $<HTMLInputElement>("show-patho").onchange = (e) => automaton.setShowPathological((e.target as HTMLInputElement).checked);
-  $("btn-validate").onclick = () => void editor.validate();
-  $("btn-apply").onclick = () => void editor.apply();
-  $("btn-save-strategy").onclick = () => void editor.save().catch((e: Error) => say(e.message, true));
-  $("btn-revert").onclick = () => void editor.open(editor.name);
-  $("btn-breakpoints").onclick = () => {
-    const list = (id: string): string[] => $<HTMLInputElement>(id).value.split(",").map((s) => s.trim()).filter(Boolean);
-    const transitions = list("bp-transitions").map((t) => t.replace(/^t/i, ""));
-    const bad = transitions.filter((t) => !/^\d+$/.test(t));
-    if (bad.length) { say(`breakpoints: ${bad.join(", ")} is not a transition number (t5 or 5)`, true); return; }
-    void control("breakpoints", { states: list("bp-states"), transitions: transitions.map(Number),
-      scene_change: $<HTMLInputElement>("bp-scene").checked }).then((ok) => { if (ok) say("breakpoints set"); });
-  };
-  document.querySelectorAll<HTMLButtonElement>("[data-manual]").forEach((b) => {
-    b.onclick = async () => {
-      const kind = b.dataset.manual!;
-      if (kind !== "shake" && !state.selectedRegion) { $("manual-status").textContent = "select a region first"; return; }
-      await control("manual", { kind, region: state.selectedRegion });
-    };
-  });
-}
-
-async function listScenes(): Promise<void> {
-  const items = await api<{ name: string; shipped: boolean }[]>("GET", "/api/scenes");
-  const sel = $<HTMLSelectElement>("scene-select");
-  sel.innerHTML = items.map((i) => `<option value="${i.name}">${i.name}${i.shipped ? "" : " (saved)"}</option>`).join("");
-  if (state.frame) sel.value = state.frame.scene;
-}
-
-async function authorize(): Promise<void> {
-  const cfg = await api<{ token_required: boolean; authorized: boolean }>("GET", "/api/config");
-  if (!cfg.token_required || cfg.authorized) return;
-  const dialog = $<HTMLDialogElement>("token-dialog");
-  dialog.showModal();
-  await new Promise<void>((resolve) => {
-    $<HTMLFormElement>("token-form").onsubmit = async (e) => {
-      e.preventDefault();
-      try {
-        await api("POST", "/api/auth", { token: $<HTMLInputElement>("token-input").value });
-        dialog.close();
-        resolve();
-      } catch {
-        $("token-error").textContent = "wrong token";
-      }
-    };
-  });
-}
-
 async function start(): Promise<void> {
   await authorize();
-  wire();
   connect();
   setInterval(ping, 5000);
-  const quality = $<HTMLSelectElement>("view3d-quality");
-  const load3d = (): void => {
-    const { url, mode } = viewerUrl("/viser/", quality.value as Quality);
-    $("view3d-mode").textContent = quality.value === "auto" ? ` ${mode}` : "";
-    $<HTMLIFrameElement>("viser").src = url;
-  };
-  quality.value = savedQuality();
-  quality.onchange = () => { saveQuality(quality.value as Quality); load3d(); };
-  load3d();
-  await listScenes();
+  each((p) => p.start?.());
 }
 
 void start();

@@ -9,12 +9,12 @@ import mujoco
 import numpy as np
 import pytest
 
-from heapseg.actions import ActionRunner
+from heapseg.actions import ActionExecutor
 from heapseg.actions.observer import ActionObserver
+from heapseg.actions.outcome import PrimitiveRecord
 from heapseg.cell.cell import Cell
 from heapseg.cell.physics import inner_joints
 from heapseg.control.model import ActionRequest, RegionInfo
-from heapseg.episode.record import StepRecord
 
 from ._cells import ObjectSpec, cell, in_bin, pick, settle, top
 
@@ -33,7 +33,7 @@ class Bend(ActionObserver):
         if d.geom_xpos[self.geoms][:, 2].min() > 0.05:
             self.largest = max(self.largest, float(np.abs(d.qpos[self.adr]).sum()))
 
-    def primitive_done(self, action: str, record: StepRecord) -> None:
+    def primitive_done(self, action: str, record: PrimitiveRecord) -> None:
         pass
 
 
@@ -43,7 +43,7 @@ def test_suction_lifts_a_flexible_flat_and_it_bends(where: str) -> None:
     c = cell(ObjectSpec("flat", (0.22, 0.14, 0.004), (0.0, 0.05), flexible=True))
     point = top(c) + (np.array([0.085, 0.0, 0.0]) if where == "end" else 0.0)
     bend = Bend(c)
-    out = pick(ActionRunner(c, {}, observer=bend), c, tool="suction", point=point, shape="flat")
+    out = pick(ActionExecutor(c, {}, observer=bend), c, tool="suction", point=point, shape="flat")
     assert out.event == "picked", out.final_state
     assert out.measured["vacuum"] == c.config.robot.vacuum_sealed
     if where == "end":
@@ -60,7 +60,7 @@ def test_the_jaws_grip_a_tube_lying_on_a_flexible_flat() -> None:
     x, y, z = top(c, 1)
     p = (float(x), float(y), float(z))
     req = ActionRequest("pick", tool="gripper", target_region=2, point=p, yaw_deg=70.0)
-    out = ActionRunner(c, {}).execute(req, RegionInfo(2, "tube", p, (0.22, 0.05, 0.031), yaw_deg=70.0))
+    out = ActionExecutor(c, {}).execute(req, RegionInfo(2, "tube", p, (0.22, 0.05, 0.031), yaw_deg=70.0))
     assert out.event == "picked", [(s.primitive, s.result) for s in out.steps]
     assert out.measured["width"] == pytest.approx(0.05, abs=0.005)
     settle(c)

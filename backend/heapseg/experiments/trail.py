@@ -119,7 +119,7 @@ def episode_trail(job: Job) -> dict[str, Any]:
 def shake_trial(job: Job, accel: float, speed: float | None = None) -> dict[str, Any]:
     """Build the job's heap, shake it once (the strategy's shake, the stage given `accel` m/s^2 and `speed`
     m/s), and keep the truth and the Look before and after."""
-    from heapseg.actions import ActionRunner
+    from heapseg.actions import ActionExecutor
     from heapseg.actions.params import ActionParams
     from heapseg.control.loader import load_strategy
     from heapseg.control.model import ActionRequest
@@ -133,7 +133,7 @@ def shake_trial(job: Job, accel: float, speed: float | None = None) -> dict[str,
         before, look_before = truth_view(cell), perceive(cell.sense()).state.value
         edges = set(true_graph(cell).edges)
         params = ActionParams.from_params(strategy.params)
-        out = ActionRunner(cell, params).execute(
+        out = ActionExecutor(cell, params).execute(
             ActionRequest(ActionKind.SHAKE, duration=params.shake_duration)
         )
         after, look_after = truth_view(cell), perceive(cell.sense()).state.value

@@ -11,7 +11,7 @@ import numpy as np
 from heapseg.cell.cell import Cell
 from heapseg.cell.config import CellConfig, SensorConfig
 from heapseg.scene.spec import ObjectSpec, SceneSpec
-from heapseg.server.scene3d import Mesh, Scene3D
+from heapseg.server.view3d import Mesh, View3D
 
 
 class Handle:
@@ -57,7 +57,7 @@ def test_a_draped_flexible_flat_is_drawn_as_its_plates_and_selected_whole() -> N
     with Cell(SceneSpec("drape", objects=(box, flat)), config) as cell:
         selected: list[int] = []
         server = FakeServer()
-        view = Scene3D(server, selected.append)
+        view = View3D(server, selected.append)
         view.build(cell.m, cell.d, cell.geom_to_object)
         boxes = next(b for b in view.batches if b.shape == Mesh.CUBOID)
         plates = np.flatnonzero(cell.geom_to_object[boxes.geoms] == 2)
