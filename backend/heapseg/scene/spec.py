@@ -44,6 +44,8 @@ MAX_OBJECTS = 40
 13 s simulated (10 s of CPU), while 60 kept escaping the tray and took 110 s simulated (170 s of CPU)."""
 MAX_COUNT = MAX_OBJECTS
 """Objects in a random heap."""
+MAX_LAYERS = 12
+"""Layers a stacked heap may ask for: more than a dozen thin flats and boxes topple before they are built."""
 MAX_SEED = 2**31 - 1
 MAX_MESH_BYTES = 8 << 20
 """A mesh file's size: an ASCII STL of `MAX_MESH_FACES` triangles takes about 5 MiB."""
@@ -142,6 +144,10 @@ class RandomSpec:
     seed: int = 0
     spread: float = 0.45
     """Fraction of the tray (per axis) over which objects are poured: smaller piles higher."""
+    flexible: bool = False
+    """Every flat of the heap is flexible (bends under its weight and under contact)."""
+    layers: int | None = None
+    """Stack the heap to this many object layers (the support graph's longest chain) instead of pouring."""
     line: int | None = field(default=None, compare=False)
     """The line of the scene file's random block."""
 
