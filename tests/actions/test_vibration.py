@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from heapseg.actions.vibration import stage_path, vibration
+from heapseg.actions.vibration import stage_path, stage_positions, vibration
 from heapseg.cell.config import CellConfig
 
 CONFIG = CellConfig()
@@ -61,3 +61,17 @@ def test_the_stage_never_exceeds_its_travel_speed_or_acceleration(
     top_speed, top_accel = peaks(path)
     assert top_speed <= speed * 1.02 + 1e-6
     assert top_accel <= accel * 1.1
+
+
+def test_a_vanishing_amplitude_stays_within_the_physics_step() -> None:
+    """5e-324 m passes the schema (more than 0); its frequency is bounded by the step, not infinite."""
+    vib = vibration(CONFIG, 5e-324, None, 1.0)
+    assert math.isfinite(vib.frequency) and vib.frequency <= 25.0
+    assert vib.half_cycles == 50
+
+
+def test_a_long_shake_is_walked_lazily() -> None:
+    """A shake of 1e12 s (past every budget) starts at once: its path is never built whole."""
+    positions = stage_positions(vibration(CONFIG, None, None, 1e12), CONFIG, DT)
+    first = [next(positions) for _ in range(5)]
+    assert first[0] < 0.0 and first == sorted(first, reverse=True)

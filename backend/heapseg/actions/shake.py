@@ -11,7 +11,7 @@ from heapseg.actions import primitives as p
 from heapseg.actions.automaton import ANY, ActionAutomaton, FinalState
 from heapseg.actions.context import ActionContext, Selection
 from heapseg.actions.park import home, in_view
-from heapseg.actions.vibration import stage_path, vibration
+from heapseg.actions.vibration import stage_positions, vibration
 from heapseg.cell.physics import wake_all
 from heapseg.control.model import ActionRequest
 from heapseg.vocabulary import ActionKind, Pathological
@@ -47,7 +47,7 @@ def shake_handlers() -> dict[str, Callable[[ActionContext], str]]:
         wake_all(ctx.m, ctx.d)
         t0 = float(ctx.d.time)
         try:
-            for x in stage_path(vib, ctx.cell.config, ctx.m.opt.timestep):
+            for x in stage_positions(vib, ctx.cell.config, ctx.m.opt.timestep):
                 ctx.clock.check(ctx.d)
                 ctx.d.ctrl[axis] = x
                 mujoco.mj_step(ctx.m, ctx.d)

@@ -10,12 +10,14 @@ moves to one end of the stroke at its limits, swings whole half-cycles from end 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from heapseg.cell.config import CellConfig
+from heapseg.control.ranges import SHAKE_FREQUENCY
 
 
 @dataclass(frozen=True)
@@ -50,22 +52,29 @@ def vibration(
     else:
         amp = float(amplitude)
     amp = min(amp, config.stage_travel)
-    w_max = min(v / amp, math.sqrt(a / amp))
+    # A tiny amplitude would allow any frequency: the physics step bounds it (SHAKE_FREQUENCY's why).
+    w_max = min(v / amp, math.sqrt(a / amp), 2 * math.pi * SHAKE_FREQUENCY.high)
     w = min(2 * math.pi * frequency, w_max) if frequency is not None else w_max
     half = w / (2 * math.pi) * 2  # half-cycles per second
     return Vibration(amp, w / (2 * math.pi), max(1, round(duration * half)))
 
 
-def stage_path(vib: Vibration, config: CellConfig, dt: float) -> NDArray[np.float64]:
-    """The stage's x position at every step of the shake: out to -A, the swings, back home (m)."""
+def stage_positions(vib: Vibration, config: CellConfig, dt: float) -> Iterator[float]:
+    """The stage's x position at every step of the shake, one at a time (a budget may end a long shake
+    long before its last step, so the path is never held whole): out to -A, the swings, back home (m)."""
     v, a = config.stage_max_speed, config.stage_max_accel
     w = 2 * math.pi * vib.frequency
-    out = _move(0.0, -vib.amplitude, v, a, dt)
-    t = np.arange(1, round(vib.half_cycles * math.pi / w / dt) + 1) * dt
-    swings = -vib.amplitude * np.cos(w * t)
+    yield from _move(0.0, -vib.amplitude, v, a, dt).tolist()
+    for i in range(1, round(vib.half_cycles * math.pi / w / dt) + 1):
+        yield -vib.amplitude * math.cos(w * i * dt)
     end = -vib.amplitude * math.cos(vib.half_cycles * math.pi)
-    back = _move(end, 0.0, v, a, dt)
-    return np.concatenate([out, swings, [end], back])
+    yield end
+    yield from _move(end, 0.0, v, a, dt).tolist()
+
+
+def stage_path(vib: Vibration, config: CellConfig, dt: float) -> NDArray[np.float64]:
+    """`stage_positions` as one array (for a short shake: a test, a plot)."""
+    return np.fromiter(stage_positions(vib, config, dt), np.float64)
 
 
 def _move(start: float, goal: float, v: float, a: float, dt: float) -> NDArray[np.float64]:
