@@ -16,11 +16,10 @@ import urllib.request
 from pathlib import Path
 
 import pytest
+from tests._slowshake import LONGEST, SLOW_HEAPSEG
 from websockets.sync.client import connect
 
 from heapseg.server.settings import ROOT
-
-HEAPSEG = ROOT / ".venv" / "bin" / "heapseg"
 
 
 def _free_port() -> int:
@@ -47,7 +46,7 @@ def _post(base: str, path: str, body: dict[str, object]) -> int:
 def test_a_signal_stops_the_server_while_an_endless_action_runs(tmp_path: Path, sig: signal.Signals) -> None:
     text = re.sub(
         r"shake_duration: [0-9.]+",
-        "shake_duration: 1000000.0",
+        f"shake_duration: {LONGEST}",
         (ROOT / "strategies/strategy-1.yaml").read_text(),
     )
     strategy = tmp_path / "endless.yaml"
@@ -55,7 +54,10 @@ def test_a_signal_stops_the_server_while_an_endless_action_runs(tmp_path: Path, 
     port = _free_port()
     args = ["serve", "--port", str(port), "--no-viser", "--scene", str(ROOT / "scenes/overlapped.yaml")]
     server = subprocess.Popen(
-        [str(HEAPSEG), *args, "--strategy", str(strategy)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT
+        [*SLOW_HEAPSEG, *args, "--strategy", str(strategy)],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
     )
     base = f"http://127.0.0.1:{port}"
     try:

@@ -1,5 +1,5 @@
-"""A session wedged by an endless action (a strategy's shake of 10^6 s: the files' budgets bound it, this
-must hold whatever action runs long) can still be reset, paused, summarised and closed."""
+"""A session wedged by an endless action (the longest shake a strategy may ask for, each physics step slowed:
+`tests._slowshake`) can still be reset, paused, summarised and closed."""
 
 from __future__ import annotations
 
@@ -11,20 +11,18 @@ from pathlib import Path
 
 import pytest
 from fastapi.testclient import TestClient
+from tests._slowshake import LONGEST, slow_shake
 from tests.server._client import LocalClient
 
 from heapseg.server.app import create_app
 from heapseg.server.session import PAUSE_WAIT
 from heapseg.server.settings import ROOT, Settings
 
-ENDLESS = 1_000_000.0
-"""Seconds of simulated shaking: hours of wall time."""
-
 
 @pytest.fixture(scope="module")
 def wedged(tmp_path_factory: pytest.TempPathFactory, folders: tuple[Path, Path]) -> Iterator[TestClient]:
     text = (ROOT / "strategies" / "strategy-1.yaml").read_text()
-    text, n = re.subn(r"shake_duration: [0-9.]+", f"shake_duration: {ENDLESS}", text)
+    text, n = re.subn(r"shake_duration: [0-9.]+", f"shake_duration: {LONGEST}", text)
     assert n == 1
     strategy = tmp_path_factory.mktemp("endless") / "endless-shake.yaml"
     strategy.write_text(text)
@@ -36,7 +34,7 @@ def wedged(tmp_path_factory: pytest.TempPathFactory, folders: tuple[Path, Path])
         strategies_dir=strategies,
         viser=False,
     )
-    with LocalClient(create_app(settings)) as c:
+    with slow_shake(), LocalClient(create_app(settings)) as c:
         yield c
 
 
