@@ -127,3 +127,18 @@ def test_states_as_a_list_and_narrowed_to() -> None:
     assert s.transitions[0].targets == ("DISPERSED", "EMPTY") and s.transitions[0].explicit_to
     assert s.transitions[2].targets == ("HALT",)
     assert "unable_to_pick" in s.states and "lost_tool" not in s.states
+
+
+def test_a_bad_guard_is_quoted_short() -> None:
+    """A long guard that fails to parse is named by its start, not copied whole into the message."""
+    guard = "counters.failures" + " " * 800 + "> nosuchname"
+    with pytest.raises(StrategyError) as info:
+        strategy(
+            f"""
+            transitions:
+              - {{from: START, action: look, when: "{guard}"}}
+              - {{from: EMPTY, action: stop}}
+            """
+        )
+    assert "nosuchname" in info.value.detail
+    assert len(info.value.detail) < 300, info.value.detail

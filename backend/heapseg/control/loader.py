@@ -285,7 +285,8 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
             try:
                 guard = parse_guard(raw["when"], ns)
             except GuardError as exc:
-                raise marks.error((*at, "when"), f"bad guard {shorten(str(raw['when']), 60)!r}: {exc}") from None
+                shown = shorten(str(raw["when"]), 60)  # a guard may be 1000 characters long
+                raise marks.error((*at, "when"), f"bad guard {shown!r}: {exc}") from None
         for source in dict.fromkeys(sources):
             if states[source].kind == StateKind.STOPPED:
                 raise marks.error((*at, "from"), f"{source} is a stopped state: nothing can follow it")
