@@ -19,6 +19,9 @@ from numpy.typing import NDArray
 from heapseg.cell.config import CellConfig
 from heapseg.control.ranges import SHAKE_FREQUENCY
 
+CHUNK = 4096
+"""Steps of the swing computed at a time (numpy's cosine, as the whole path once was, to the last bit)."""
+
 
 @dataclass(frozen=True)
 class Vibration:
@@ -65,8 +68,10 @@ def stage_positions(vib: Vibration, config: CellConfig, dt: float) -> Iterator[f
     v, a = config.stage_max_speed, config.stage_max_accel
     w = 2 * math.pi * vib.frequency
     yield from _move(0.0, -vib.amplitude, v, a, dt).tolist()
-    for i in range(1, round(vib.half_cycles * math.pi / w / dt) + 1):
-        yield -vib.amplitude * math.cos(w * i * dt)
+    steps = round(vib.half_cycles * math.pi / w / dt)
+    for first in range(1, steps + 1, CHUNK):
+        t = np.arange(first, min(first + CHUNK, steps + 1)) * dt
+        yield from (-vib.amplitude * np.cos(w * t)).tolist()
     end = -vib.amplitude * math.cos(vib.half_cycles * math.pi)
     yield end
     yield from _move(end, 0.0, v, a, dt).tolist()
