@@ -9,6 +9,8 @@ import msgpack
 import numpy as np
 from fastapi.testclient import TestClient
 
+from heapseg.server.settings import ROOT
+
 H: dict[str, str] = {}
 """A program's controls: no client id, so they pass while no tab holds the control lease."""
 
@@ -227,3 +229,20 @@ def test_without_viser_the_overlays_are_refused_and_the_viewer_is_empty(client: 
         "proxied_frames": 0,
         "overlays": {},
     }
+
+
+def test_a_saved_heap_names_its_mesh_files_relative_to_scenes(client: TestClient, folders) -> None:  # type: ignore[no-untyped-def]
+    """A heap saved into scenes/ names a mesh as `meshes/...`, so the folder can be moved or shared."""
+    import shutil
+
+    from heapseg.scene import load_scene
+
+    shutil.copytree(ROOT / "scenes" / "meshes", folders[0] / "meshes", dirs_exist_ok=True)
+    try:
+        assert client.post("/api/session/reset", json={"scene": "mesh-trough"}, headers=H).status_code == 200
+        text = client.post("/api/scenes/save", json={"name": "trough-copy"}).json()["text"]
+        assert "file: meshes/trough.obj" in text, text
+        scene = load_scene(str(folders[0] / "trough-copy.yaml"))
+        assert scene.objects[0].mesh is not None and scene.objects[0].mesh.path.endswith("/meshes/trough.obj")
+    finally:
+        client.post("/api/session/reset", json={"scene": "overlapped"}, headers=H)

@@ -394,8 +394,8 @@ class Session:
         self._publish("selection", sel)
 
     def scene_yaml(self, name: str) -> str:
-        """The heap as it is now, as a scene file named `name`."""
-        return self.call(lambda: scene_document(self.ep.cell, name))
+        """The heap as it is now, as a scene file `name` in the scenes folder (mesh paths relative to it)."""
+        return self.call(lambda: scene_document(self.ep.cell, name, self.settings.scenes_dir))
 
     def summary(self) -> EpisodeSummary:
         return self.call(self.ep.summary)
