@@ -150,3 +150,18 @@ def test_a_transition_is_called_by_its_name_else_its_note_else_its_label() -> No
 def test_the_strategy_keeps_the_text_it_was_loaded_from() -> None:
     path = ROOT / "strategies/strategy-1.yaml"
     assert load_strategy(path).source == path.read_text()
+
+
+def test_a_bad_guard_is_quoted_short() -> None:
+    """A long guard that fails to parse is named by its start, not copied whole into the message."""
+    guard = "counters.failures" + " " * 800 + "> nosuchname"
+    with pytest.raises(StrategyError) as info:
+        strategy(
+            f"""
+            transitions:
+              - {{from: START, action: look, when: "{guard}"}}
+              - {{from: EMPTY, action: stop}}
+            """
+        )
+    assert "nosuchname" in info.value.detail
+    assert len(info.value.detail) < 300, info.value.detail

@@ -19,6 +19,7 @@ import jsonschema
 
 from heapseg.control.catalogue import ACTIONS, default_targets
 from heapseg.control.guards import GuardError, Namespace, parse_guard
+from heapseg.control.guards.errors import shorten
 from heapseg.control.model import StateSpec, Strategy, Transition, frozen_map
 from heapseg.control.rules import RULES, RuleConfig
 from heapseg.control.schema import FORMAT, validator
@@ -296,7 +297,8 @@ def parse_strategy(text: str, path: str = "<string>") -> Strategy:
             try:
                 guard = parse_guard(raw["when"], ns)
             except GuardError as exc:
-                raise marks.error((*at, "when"), f"bad guard {raw['when']!r}: {exc}") from None
+                shown = shorten(str(raw["when"]), 60)  # a guard may be 1000 characters long
+                raise marks.error((*at, "when"), f"bad guard {shown!r}: {exc}") from None
         for source in dict.fromkeys(sources):
             if states[source].kind == StateKind.STOPPED:
                 raise marks.error((*at, "from"), f"{source} is a stopped state: nothing can follow it")
