@@ -125,27 +125,27 @@ test("defect 5 and intent: sensors sampled through a suction pick, threshold lin
   await shot(page, "e2e-b2-sensors");
 });
 
-test("defect 5, 4 and failures: charts cleared by a reset; a shake's lost parcel said as truth; a failed pick explained; the run summary", async () => {
-  await reset("paper-heap.yaml", 0);
+test("defect 5, 4 and failures: charts cleared by a reset; a parcel dropped out of the tray said as truth; a failed pick explained; the run summary", async () => {
+  await reset("paper-heap.yaml", 2);  // step 7: a pick drops parcel-7 out of the tray
   await waitFor(() => page.evaluate(() => window.heapseg.sensors.trace.times.length === 0 &&
     document.querySelectorAll("#charts .chart").length === 0), 10000, "the charts cleared by the reset");
   await tab("log");
   await steps(7);
   const f = await frame();
-  assert.equal(f.pathological, "unable_to_pick");
+  assert.equal(f.pathological, "lost_object_above_workspace");
   const lost = await page.$$eval("#log li.lost", (li) => li.map((x) => ({ step: x.dataset.step, text: x.textContent })));
   assert.equal(lost.length, 1);
-  assert.equal(lost[0].step, "5");
-  assert.match(lost[0].text, /parcel-11 left the tray and is lost \(the robot does not know\)/);
-  assert.match(await page.textContent("#truth-note"), /simulation truth: 1 object lost \(parcel-11\): the robot's sensors did not report it/);
-  assert.match(await page.textContent("#automaton-state"), /parcel-11/);
+  assert.equal(lost[0].step, "7");
+  assert.match(lost[0].text, /parcel-7 left the tray and is lost \(the robot does not know\)/);
+  assert.match(await page.textContent("#truth-note"), /simulation truth: 1 object lost \(parcel-7\): the robot's sensors did not report it/);
+  assert.match(await page.textContent("#automaton-state"), /parcel-7/);
   const detail = await page.textContent('#log li.pathological[data-step="7"] .detail');
-  assert.match(detail, /primitive close in state GRASP gave 'empty'.*jaw_force_left [\d.]+ N/);
+  assert.match(detail, /primitive move_to in state PLACE gave 'dropped'.*jaw_force_left [\d.]+ N/);
   await tab("summary");
   await waitFor(() => page.evaluate(() => window.heapseg.summary.summary?.steps === 7), 10000, "the summary");
   const s = await page.evaluate(() => window.heapseg.summary.summary);
   assert.equal(s.objects_lost, 1);
-  assert.equal(s.pathological.unable_to_pick, 1);
+  assert.equal(s.pathological.lost_object_above_workspace, 1);
   assert.match(await page.textContent("#summary"), /objects lost\s*1/);
   assert.match(await page.textContent("#summary"), /picks that succeeded\s*\d+ of \d+/);
   await shot(page, "e2e-b3-lost-and-failed");

@@ -20,15 +20,16 @@ H: dict[str, str] = {}
 
 @pytest.fixture(scope="module")
 def paper(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[TestClient, list[dict[str, Any]]]]:
-    """paper-heap, seed 0, stepped to step 7 (a shake loses parcel-11 at step 5, a pick fails at 7), with
-    every frame the steps returned."""
+    """paper-heap, seed 2, stepped to step 7 (a pick drops parcel-7 out of the tray at step 7: the robot
+    calls it lost above the workspace), with every frame the steps returned. (On seed 0 a shake threw a
+    parcel out until the shake was built at the stage's limits.)"""
     settings = Settings(
         scene=ROOT / "scenes" / "paper-heap.yaml",
         strategy=ROOT / "strategies" / "strategy-1.yaml",
         scenes_dir=ROOT / "scenes",
         strategies_dir=tmp_path_factory.mktemp("strategies"),
         viser=False,
-        seed=0,
+        seed=2,
     )
     with LocalClient(create_app(settings)) as c:
         frames = [c.get("/api/session/frame").json()]
@@ -37,21 +38,21 @@ def paper(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[TestClient
         yield c, frames
 
 
-def test_an_object_thrown_out_by_a_shake_is_said_lost_as_simulation_truth(
+def test_an_object_that_left_the_tray_is_said_lost_as_simulation_truth(
     paper: tuple[TestClient, list[dict[str, Any]]],
 ) -> None:
     client, frames = paper
-    f4, f5 = frames[4], frames[5]
-    assert f5["request"]["kind"] == "shake"
-    where = {o["name"]: o["where"] for o in f5["objects"]}
-    assert where["parcel-11"] == "lost" and {o["where"] for o in f4["objects"]} <= {"tray", "bin", "held"}
-    assert f4["truth_note"] == ""
-    assert "simulation truth" in f5["truth_note"] and "parcel-11" in f5["truth_note"]
-    assert "did not report" in f5["truth_note"], "the robot's own account is said apart"
+    f6, f7 = frames[6], frames[7]
+    assert f7["request"]["kind"] == "pick"
+    where = {o["name"]: o["where"] for o in f7["objects"]}
+    assert where["parcel-7"] == "lost" and {o["where"] for o in f6["objects"]} <= {"tray", "bin", "held"}
+    assert f6["truth_note"] == ""
+    assert "simulation truth" in f7["truth_note"] and "parcel-7" in f7["truth_note"]
+    assert "did not report" in f7["truth_note"], "the robot's own account is said apart"
     with client.websocket_connect("/ws") as ws:  # the log a page gets on connect
         log = _log(ws)
     lost = [e for e in log if e["kind"] == "lost"]
-    assert [(e["step"], "parcel-11" in e["text"]) for e in lost] == [(5, True)]
+    assert [(e["step"], "parcel-7" in e["text"]) for e in lost] == [(7, True)]
     assert client.get("/api/session/summary").json()["objects_lost"] == 1
 
 
@@ -59,12 +60,12 @@ def test_a_failed_pick_names_the_primitive_that_failed_and_its_readings(
     paper: tuple[TestClient, list[dict[str, Any]]],
 ) -> None:
     client, frames = paper
-    assert frames[7]["pathological"] == "unable_to_pick"
+    assert frames[7]["pathological"] == "lost_object_above_workspace"
     with client.websocket_connect("/ws") as ws:
         log = _log(ws)
     (entry,) = [e for e in log if e["kind"] == "pathological" and e["step"] == 7]
-    # The grasp closed on nothing; the retreat after it is not the failure.
-    assert "primitive close in state GRASP gave 'empty'" in entry["detail"]
+    # The parcel slipped out on the way to the bin: the move that noticed it, not the release after it.
+    assert "primitive move_to in state PLACE gave 'dropped'" in entry["detail"]
     assert "jaw_force_left" in entry["detail"] and " N" in entry["detail"]
 
 
@@ -109,12 +110,15 @@ def test_live_samples_and_intents_reach_the_page_while_an_action_runs(
     client, _ = paper
     with client.websocket_connect("/ws") as ws:
         _log(ws)
-        frame = client.post("/api/session/step", headers=H).json()
-        seen: list[dict[str, Any]] = []
-        while not any(m["type"] == "frame" and m["step"] == frame["step"] for m in seen):
-            m = ws.receive()
-            if m.get("text"):
-                seen.append(json.loads(m["text"]))
+        for _ in range(3):  # up to an action that moves (a Look samples nothing)
+            frame = client.post("/api/session/step", headers=H).json()
+            seen: list[dict[str, Any]] = []
+            while not any(m["type"] == "frame" and m["step"] == frame["step"] for m in seen):
+                m = ws.receive()
+                if m.get("text"):
+                    seen.append(json.loads(m["text"]))
+            if frame["request"]["kind"] != "look":
+                break
     samples = [m for m in seen if m["type"] == "sensor_samples"]
     assert samples and samples[0]["first"] == 0 and samples[0]["thresholds"]
     assert all(m["step"] == frame["step"] for m in samples)
