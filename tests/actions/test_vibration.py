@@ -75,3 +75,11 @@ def test_a_long_shake_is_walked_lazily() -> None:
     positions = stage_positions(vibration(CONFIG, None, None, 1e12), CONFIG, DT)
     first = [next(positions) for _ in range(5)]
     assert first[0] < 0.0 and first == sorted(first, reverse=True)
+
+
+def test_a_vanishing_frequency_still_swings_within_the_duration() -> None:
+    """5e-324 Hz passes the schema; it once divided by zero (its square underflows) and would never swing."""
+    for amplitude in (None, 0.01):
+        vib = vibration(CONFIG, amplitude, 5e-324, 0.5)
+        assert vib.frequency == pytest.approx(1.0) and vib.half_cycles == 1
+        assert len(stage_path(vib, CONFIG, DT)) < 2 * 0.5 / DT

@@ -49,15 +49,22 @@ def vibration(
     """The vibration the stage makes for a request: what it names, within the stage's travel, speed and
     acceleration; what it leaves out (None), at the stage's limits."""
     v, a = config.stage_max_speed, config.stage_max_accel
+    # A tiny amplitude would allow any frequency: the physics step bounds it (SHAKE_FREQUENCY's why). A tiny
+    # frequency would never swing: the shake swings at least once within its duration.
+    w_top = 2 * math.pi * SHAKE_FREQUENCY.high
+    w_floor = min(math.pi / duration, w_top) if duration > 0 else w_top
+
+    def bounded(w: float) -> float:
+        return min(max(w, w_floor), w_top)
+
     if amplitude is None:
-        w = 2 * math.pi * frequency if frequency is not None else a / v
+        w = bounded(2 * math.pi * frequency) if frequency is not None else a / v
         amp = min(v / w, a / w**2)
     else:
         amp = float(amplitude)
     amp = min(amp, config.stage_travel)
-    # A tiny amplitude would allow any frequency: the physics step bounds it (SHAKE_FREQUENCY's why).
-    w_max = min(v / amp, math.sqrt(a / amp), 2 * math.pi * SHAKE_FREQUENCY.high)
-    w = min(2 * math.pi * frequency, w_max) if frequency is not None else w_max
+    w_max = min(v / amp, math.sqrt(a / amp), w_top)
+    w = min(bounded(2 * math.pi * frequency), w_max) if frequency is not None else w_max
     half = w / (2 * math.pi) * 2  # half-cycles per second
     return Vibration(amp, w / (2 * math.pi), max(1, round(duration * half)))
 
@@ -68,7 +75,7 @@ def stage_positions(vib: Vibration, config: CellConfig, dt: float) -> Iterator[f
     v, a = config.stage_max_speed, config.stage_max_accel
     w = 2 * math.pi * vib.frequency
     yield from _move(0.0, -vib.amplitude, v, a, dt).tolist()
-    steps = round(vib.half_cycles * math.pi / w / dt)
+    steps = round(min(vib.half_cycles * math.pi / w / dt, 2.0**62))  # a duration set in code may be 1e300
     for first in range(1, steps + 1, CHUNK):
         t = np.arange(first, min(first + CHUNK, steps + 1)) * dt
         yield from (-vib.amplitude * np.cos(w * t)).tolist()
