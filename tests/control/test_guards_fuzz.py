@@ -115,10 +115,15 @@ def _operands_in(name: str) -> int:
     return 1 + name.count("'") // 2
 
 
+def _depth_in(name: str) -> int:
+    """The parser nests a call's arguments one level down: regions() is depth 1."""
+    return 1 if "(" in name else 0
+
+
 def typed() -> st.SearchStrategy[Sized]:
     """Guards that type-check: numeric sums compared, joined with and / or / not, sized as they grow."""
     number: st.SearchStrategy[Sized] = st.recursive(
-        st.sampled_from(NUMERIC).map(lambda name: (name, _operands_in(name), 0)),
+        st.sampled_from(NUMERIC).map(lambda name: (name, _operands_in(name), _depth_in(name))),
         lambda inner: st.one_of(
             st.builds(_join, inner, st.sampled_from(ARITHMETIC), inner),
             inner.map(lambda x: (f"-({x[0]})", x[1], x[2] + 2)),  # the minus and the parenthesis
@@ -228,6 +233,7 @@ def typed_guard_holds(sized: Sized) -> None:
 
 @settings(max_examples=QUICK, **SETTINGS)  # type: ignore[arg-type]
 @given(typed())
+@example(_deepen(("not (counters.shakes < -(-(-(-(regions())))))", 2, 11), 11))  # a call is a level: depth 33
 def test_well_typed_guards_parse_within_the_bounds_and_evaluate(sized: Sized) -> None:
     typed_guard_holds(sized)
 
