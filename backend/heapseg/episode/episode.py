@@ -65,6 +65,8 @@ class Snapshot:
     """Everything needed to return to a step and go on from there (a fork)."""
 
     step: int
+    history: tuple[StepRecord, ...]
+    """The steps up to here: a restore brings them back, also after a restore to an earlier step."""
     cell: CellState
     """MuJoCo's state, the robot's and its tool rack's, the sensor noise generator's."""
     engine: EngineState
@@ -104,6 +106,8 @@ class Episode:
         self.done = False
         self.end_reason = ""
         self._pending_strategy: Strategy | None = None
+        self.acting: Decision | None = None
+        """The decision whose action runs now (None between steps): what a watcher of the action shows."""
         self.last_look_ms = 0.0
         self._wall = 0.0
         self._sim_start = self.cell.d.time
@@ -135,8 +139,11 @@ class Episode:
             raise RuntimeError(f"the episode is over: {self.end_reason}")
         t0 = time.perf_counter()
         state_before = self.engine.state
-        decision = self.engine.decide(self.obs)
-        record = self._execute(decision, state_before)
+        decision = self.acting = self.engine.decide(self.obs)
+        try:
+            record = self._execute(decision, state_before)
+        finally:
+            self.acting = None
         self._wall += time.perf_counter() - t0
         return record
 
@@ -147,7 +154,11 @@ class Episode:
             self.engine.step, self.engine.state, None, request, {}, (), "manual", "manual action by the user"
         )
         tool_before = self.hands.tool
-        outcome = self.hands.execute(request, self.look)
+        self.acting = decision
+        try:
+            outcome = self.hands.execute(request, self.look)
+        finally:
+            self.acting = None
         look = self.take_look()
         self.obs = self._observation(look, outcome.event, outcome.readings, outcome.tool)
         self._count(request, outcome, tool_before)
@@ -317,6 +328,7 @@ class Episode:
     def snapshot(self) -> Snapshot:
         return Snapshot(
             len(self.history),
+            tuple(self.history),
             self.cell.snapshot(),
             self.engine.snapshot(),
             self.hands.snapshot(),
@@ -330,15 +342,16 @@ class Episode:
         )
 
     def restore(self, snap: Snapshot) -> None:
-        """Return to `snap`; the steps after it are dropped, so the run goes on from there (a fork) exactly
-        as it went on from the snapshot the first time."""
+        """Return to `snap`: its history replaces the episode's (the steps after it are dropped, those
+        before it come back even when an earlier snapshot was restored in between), so the run goes on from
+        there (a fork) exactly as it went on from the snapshot the first time."""
         self.cell.restore(snap.cell)
         self.engine.restore(snap.engine)
         self.hands.restore(snap.hands)
         self.look, self.image, self.obs = snap.look, snap.image, snap.obs
         self.tally = copy.deepcopy(snap.tally)
         self.done, self.end_reason = snap.done, snap.end_reason
-        del self.history[snap.step :]
+        self.history = list(snap.history)
 
     def set_strategy(self, strategy: Strategy) -> None:
         """Swap the strategy in at the next Look (the automaton restarts from its initial state)."""

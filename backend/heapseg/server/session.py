@@ -14,6 +14,7 @@ import contextlib
 import time
 from collections.abc import Callable
 from concurrent.futures import Future
+from dataclasses import replace
 from pathlib import Path
 from typing import TypeVar
 
@@ -26,14 +27,15 @@ from heapseg.perception.image import RangeImage
 from heapseg.scene import load_scene
 from heapseg.scene.spec import SceneSpec
 from heapseg.scene.writer import scene_document
-from heapseg.server import files, frames, views
+from heapseg.server import files, frames, replay, views
 from heapseg.server import messages as M
 from heapseg.server.errors import SessionError
 from heapseg.server.hub import Hub
 from heapseg.server.lease import ControlLease
 from heapseg.server.manual import ManualAction, manual_request
 from heapseg.server.mirror import StateMirror
-from heapseg.server.pump import LivePump, Watcher
+from heapseg.server.narrator import Narrator
+from heapseg.server.pump import LivePump
 from heapseg.server.runloop import Breakpoints, RunLoop
 from heapseg.server.settings import Settings
 from heapseg.server.stepping import Held, PrimitiveGate
@@ -61,6 +63,8 @@ class Session:
         self.scene: SceneSpec = load_scene(str(settings.scene))
         self.strategy: Strategy = load_strategy(str(settings.strategy))
         self.selection = M.Selection(0, 0, "server")
+        self.overlays = {"contacts": False, "forces": False}
+        """The 3D view's overlays, as every tab (and a reloaded one) is shown them."""
         self.timeline = Timeline()
         self.loop = RunLoop(settings.speed)
         self.lease = ControlLease(
@@ -71,6 +75,7 @@ class Session:
         """The command running the step whose action the gate holds."""
         self.pump = LivePump(hub, viewer, settings.live_hz, self._holding, self._live_message)
         self._mirror: StateMirror | None = None
+        self.narrator = Narrator(self._publish, viewer)
         self.worker = Worker("heapseg-session", self._idle)
         self.worker.start()
         self.worker.call(lambda: self._new_episode(None))
@@ -130,13 +135,15 @@ class Session:
             previous.close()
         ep = self.ep = Episode(self.scene, self.strategy, seed=self.seed)
         self._mirror = self.pump.attach(ep.cell.m, ep.cell.config)
-        ep.hands.observe(Interruptible(Watcher(self._mirror, self.gate), self.worker.checkpoint))
+        watcher = self.narrator.watcher(ep, self._mirror, self.gate)
+        ep.hands.observe(Interruptible(watcher, self.worker.checkpoint))
         self.timeline.clear()
         self._record(None)
         if self.viewer is not None:
             self.viewer.build(ep.cell.m, ep.cell.d, ep.cell.geom_to_object)
         self._publish("diagram", self.diagram_msg())
         self._publish("log", M.LogReset(self.timeline.entries()))
+        self.narrator.idle(0)
         self._show(self.timeline.current)
 
     def _step(self, manual: ActionRequest | None = None) -> Point:
@@ -146,16 +153,19 @@ class Session:
             self._publish("log", M.LogReset(timeline.entries()))
             self._note(frames.fork(timeline.cursor))
         before = ep.engine.strategy
+        self.narrator.begin(len(timeline))
         try:
             with self.pump.action():
                 rec = ep.manual(manual) if manual is not None else ep.step()
         except ActionAborted:
+            self.narrator.idle(timeline.cursor)
             ep.restore(timeline.current.snapshot)  # back to the point before the action
             timeline.restored = timeline.cursor
             self._note(frames.info(timeline.cursor, "action abandoned mid-way: back to this step"))
             self._show(timeline.current)
             raise
         point = self._record(rec, fired_at=time.time())
+        self.narrator.idle(point.step)
         if ep.engine.strategy is not before:
             self.strategy = ep.engine.strategy
             self._publish("diagram", self.diagram_msg())
@@ -163,14 +173,9 @@ class Session:
         return point
 
     def _record(self, rec: StepRecord | None, fired_at: float = 0.0) -> Point:
-        ep = self.ep
-        look = ep.look
-        owners = views.region_objects(look, ep.cell.label_image()) if look is not None else {}
-        step = len(self.timeline)
-        frame = frames.frame(ep, rec, step, fired_at, owners, self._context())
-        image = views.encode_binary(views.range_image(step, ep.image, look, live=False))
-        log = [frames.log_entry(rec)] if rec is not None else []
-        point = Point(step, ep.snapshot(), frame, image, log)
+        narrated = self.narrator.finish() if rec is not None else (None, None)
+        before = self.timeline.points[-1].frame.objects if len(self.timeline) else []
+        point = frames.point(self.ep, rec, len(self.timeline), fired_at, self._context(), narrated, before)
         self.timeline.append(point)
         return point
 
@@ -188,10 +193,35 @@ class Session:
 
     def current_frame(self) -> M.Frame:
         """The frame of the point the timeline shows, as it stands now."""
-        return frames.shown(self.timeline.current.frame, len(self.timeline), self._context(), self.gate.held)
+        frame = frames.shown(self.timeline.current.frame, len(self.timeline), self._context(), self.gate.held)
+        held, acting = frame.held, self.ep.acting
+        if held is not None and acting is not None:  # the step being made, not the one the frame shows
+            index = acting.transition.index if acting.transition is not None else -1
+            held = replace(held, transition=index, fired_from=acting.state)
+        return replace(frame, held=held, overlays=dict(self.overlays))
 
     def diagram_msg(self) -> M.DiagramMsg:
-        return M.DiagramMsg(self.ep.engine.diagram().to_dict())
+        """The running strategy (its automaton and text) and the one applied to take over, if any."""
+        running = self.ep.engine.strategy
+        pending = self.strategy if self.strategy is not running else None
+        return M.DiagramMsg(
+            self.ep.engine.diagram().to_dict(),
+            text=running.source,
+            path=running.path,
+            saved=self._on_disk(running),
+            pending=pending.name if pending is not None else "",
+            pending_text=pending.source if pending is not None else "",
+        )
+
+    def _on_disk(self, strategy: Strategy) -> bool:
+        """Whether `strategy`'s text is its file's as the file is now (an edit applied unsaved is not)."""
+        path = Path(strategy.path)
+        if not path.is_absolute():  # applied from the editor as strategies/NAME.yaml
+            path = self.settings.strategies_dir / path.name
+        try:
+            return path.read_text(encoding="utf-8") == strategy.source
+        except OSError:
+            return False
 
     def _publish(self, key: str, msg: object) -> None:
         self.hub.publish(key, views.encode(msg))
@@ -334,6 +364,7 @@ class Session:
             self.scene, self.scene_path = new_scene, new_path
             if seed is not None:
                 self.seed = seed
+            self.select(M.Selection(0, 0, "server"))  # region and object ids name nothing in a new episode
             self._new_episode(self.ep)
             self.timeline.restored = 0
             return self.current_frame()
@@ -355,6 +386,8 @@ class Session:
                 else "the session switches to it at the next Look"
             )
             self._note(frames.info(self.timeline.cursor, f"strategy {strategy.name} applied: {when}"))
+            self._publish("diagram", self.diagram_msg())  # every tab's header and editor follow
+            self._publish_frame()
             return when
 
         return self.call(go)
@@ -371,6 +404,17 @@ class Session:
 
         return self.call(go)
 
+    def replay(self, rate: float) -> M.Frame:
+        """The physics of the step shown again at `rate` times real time, through the live pump (3D view,
+        live images, sensor charts); the state is the recorded one afterwards."""
+
+        def go() -> M.Frame:
+            self.loop.running = False
+            self._show(replay.replay(self.ep, self.timeline, self.pump.action, self.narrator, rate))
+            return self.current_frame()
+
+        return self.call(go, timeout=600)
+
     def set_breakpoints(self, states: list[str], transitions: list[int], scene_change: bool) -> None:
         self.loop.breakpoints = Breakpoints.checked(
             self.ep.engine.strategy, states, transitions, scene_change
@@ -381,6 +425,8 @@ class Session:
         viewer = self.viewer
         if viewer is None:
             raise SessionError("this server has no 3D view (started without viser)")
+        self.overlays = {"contacts": show_contacts, "forces": show_forces}
+        self._publish_frame()
         if self.gate.held is not None:  # the worker is parked inside the action: its state holds still
             viewer.set_overlays(show_contacts, show_forces, self.ep.cell.d)
             return

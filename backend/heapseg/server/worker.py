@@ -22,6 +22,7 @@ import mujoco
 
 from heapseg.actions.observer import ActionObserver
 from heapseg.actions.outcome import PrimitiveRecord
+from heapseg.control.model import ActionRequest
 from heapseg.server.errors import Interrupted, SessionBusy, SessionClosed
 from heapseg.threads import name_os_thread
 
@@ -147,6 +148,10 @@ class Interruptible:
 
     def __init__(self, inner: ActionObserver, checkpoint: Callable[[], None]) -> None:
         self.inner, self.checkpoint = inner, checkpoint
+
+    def action_started(self, request: ActionRequest, tool: str) -> None:
+        self.checkpoint()
+        self.inner.action_started(request, tool)
 
     def stepped(self, d: mujoco.MjData) -> None:
         self.checkpoint()

@@ -4,18 +4,26 @@ the page's own files."""
 
 from fastapi import APIRouter
 
-from heapseg.server.routes import auth, debug, frontend, live, scenes, session, strategies, viser
+from heapseg.server.routes import auth, debug, frontend, live, scenes, session, share, strategies, viser
 
 ROUTERS: tuple[APIRouter, ...] = (
     session.router,
     strategies.router,
     scenes.router,
     debug.router,
+    share.router,
     auth.router,
     live.router,
     viser.router,
 )
-REST: tuple[APIRouter, ...] = (session.router, strategies.router, scenes.router, auth.router, debug.router)
+REST: tuple[APIRouter, ...] = (
+    session.router,
+    strategies.router,
+    scenes.router,
+    auth.router,
+    debug.router,
+    share.router,
+)
 """The REST routers, whose replies the page's TypeScript types are generated from."""
 OPEN_PATHS = frozenset({"/api/config", "/api/auth"})
 """Routes that need no token: whether one is needed, and giving it."""
