@@ -216,6 +216,11 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
         return change_tool(ctx, tool)
 
     def open_(ctx: ActionContext) -> str:
+        planned = ctx.request.opening if ctx.request is not None else None
+        if planned is not None:  # a planned grasp: the opening its fingers have room for
+            if planned > ctx.rc.max_opening + 1e-6:
+                return ctx.record("open", "too_wide")
+            return p.open_jaws(ctx, planned)
         width = ctx.plan.get("width", ctx.rc.max_opening)
         if width + TOO_WIDE_MARGIN > ctx.rc.max_opening:
             return ctx.record("open", "too_wide")
@@ -231,8 +236,11 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
 
     def descend(ctx: ActionContext) -> str:
         _x, _y, z = _target(ctx)
+        planned = ctx.request.tip_z if ctx.request is not None else None
         depth = grasp_depth(ctx.plan) if gripper else 0.015
         tip_goal = max(z - depth, FLOOR_CLEARANCE) if gripper else z - depth
+        if gripper and planned is not None:  # the fingertips' height the planner found free under them
+            tip_goal = max(planned, FLOOR_CLEARANCE)
         res = p.descend_until_contact(ctx, tip_goal + ctx.robot.tip_offset)
         tip = ctx.robot.wrist_pos()[2] - ctx.robot.tip_offset
         if gripper and res == "contact" and tip > z - 0.004:
@@ -274,7 +282,8 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
 
     def release(ctx: ActionContext) -> None:
         if gripper:
-            p.open_jaws(ctx, ctx.plan.get("width", ctx.rc.max_opening) + OPEN_CLEARANCE)
+            planned = ctx.request.opening if ctx.request is not None else None
+            p.open_jaws(ctx, planned or ctx.plan.get("width", ctx.rc.max_opening) + OPEN_CLEARANCE)
         else:
             p.vacuum_off(ctx)
         ctx.holding = None

@@ -30,27 +30,34 @@ def _fast(ctx: ActionContext) -> tuple[float, float]:
 def move_to(ctx: ActionContext, goal: Vec, yaw: float) -> str:
     """Transit: up to the travel height, across (turning to `yaw`), down to `goal`. Guarded against
     collisions and, while carrying, against losing the object. A held object is first drawn `NEAR_ZONE`
-    straight up at `NEAR_SPEED` (out of the heap), and the last `NEAR_ZONE` down to the goal is slow too."""
+    straight up at `NEAR_SPEED` (out of the heap), and the last `NEAR_ZONE` down to the goal is slow too.
+
+    The hand turns only up at the travel height, on the way across: turning while it rises draws a held
+    object round between its neighbours (a block lifted out of a row turned into the next one), and
+    turning on the way down sweeps the fingers over what stands beside the goal."""
     vmax, amax = _fast(ctx)
     travel = max(ctx.rc.travel_z, float(goal[2]))
     here = ctx.robot.target
-    legs = []
+    yaw_now = ctx.robot.yaw
+    legs: list[tuple[Vec, float]] = []
     slow_legs = 0
     if ctx.holding is not None and here[2] < travel - NEAR_ZONE - 1e-3:
-        legs.append(np.array([here[0], here[1], here[2] + NEAR_ZONE]))  # draw it out of the heap gently
+        legs.append((np.array([here[0], here[1], here[2] + NEAR_ZONE]), yaw_now))  # out of the heap gently
         slow_legs = 1
     if here[2] < travel - 1e-3:
-        legs.append(np.array([here[0], here[1], travel]))
-    if np.linalg.norm(goal[:2] - here[:2]) > 1e-4 or abs(yaw - ctx.robot.yaw) > 0.1:
-        legs.append(np.array([goal[0], goal[1], travel]))
+        legs.append((np.array([here[0], here[1], travel]), yaw_now))
+    if np.linalg.norm(goal[:2] - here[:2]) > 1e-4 or abs(yaw - yaw_now) > 0.1:
+        legs.append((np.array([goal[0], goal[1], travel]), yaw))
     goal = np.asarray(goal, dtype=float)
     if travel - goal[2] > NEAR_ZONE + 1e-3:
-        legs.append(goal + np.array([0.0, 0.0, NEAR_ZONE]))
+        legs.append((goal + np.array([0.0, 0.0, NEAR_ZONE]), yaw))
     result = "arrived"
-    for i, leg in enumerate([*legs, goal]):
-        near = i < slow_legs or (leg is goal and len(legs) > 0 and legs[-1][2] - goal[2] <= NEAR_ZONE + 1e-3)
+    for i, (leg, leg_yaw) in enumerate([*legs, (goal, yaw)]):
+        near = i < slow_legs or (
+            leg is goal and len(legs) > 0 and legs[-1][0][2] - goal[2] <= NEAR_ZONE + 1e-3
+        )
         ctx.tare = ctx.robot.wrench()[0]
-        result = sv.move(ctx, leg, yaw, NEAR_SPEED if near else vmax, amax, sv.transport_guard)
+        result = sv.move(ctx, leg, leg_yaw, NEAR_SPEED if near else vmax, amax, sv.transport_guard)
         if result != "arrived":
             break
     return ctx.record("move_to", result)

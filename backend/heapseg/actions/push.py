@@ -1,8 +1,9 @@
 """Local displacement (push) with the gripper, the push tool (spatula) or the suction tool.
 
 Boxes and tubes are pushed at an edge (rule 10): the tip goes down beside the object, behind the contact
-point, and translates along the push direction under force guard. Flats are pushed by suction at the
-visible centroid (rule 9): the cup seals on the flat and drags it along.
+point (a planned push: at its planned descent point, with the suction cup's side too), and translates along
+the push direction under force guard. Flats are pushed by suction at the visible centroid (rule 9): the cup
+seals on the flat and drags it along.
 """
 
 from __future__ import annotations
@@ -95,6 +96,8 @@ def _geometry(ctx: ActionContext) -> tuple[np.ndarray, np.ndarray, float]:
     u = np.array(req.direction or (1.0, 0.0), dtype=float)
     u /= max(float(np.linalg.norm(u)), 1e-9)
     distance = req.distance if req.distance is not None else ctx.params.push_distance
+    if req.descent is not None:  # planned on the object's seen outline, walls included
+        return np.array(point, dtype=float), u, float(distance)
     return np.array(point, dtype=float), u, min(float(distance), _room(ctx, u))
 
 
@@ -114,24 +117,45 @@ def _room(ctx: ActionContext, u: np.ndarray) -> float:
     )
 
 
-def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
-    by_suction = tool == Tool.SUCTION
+def _planned_descent(ctx: ActionContext) -> np.ndarray | None:
+    """A planned edge push's descent point (the blade's centre, its edge's height), if the request has one."""
+    req = ctx.request
+    if req is None or req.descent is None:
+        return None
+    return np.array(req.descent, dtype=float)
+
+
+def handlers(tool: str, edge_planned: bool = False) -> dict[str, Callable[[ActionContext], str]]:
+    """`edge_planned`: a planned edge push (the request's descent), which the suction tool too makes with
+    its cup's side, vacuum off; else the suction tool seals on the object and drags it (rule 9)."""
+    by_suction = tool == Tool.SUCTION and not edge_planned
 
     def start(ctx: ActionContext, setback: float | None = None) -> np.ndarray:
         point, u, _ = _geometry(ctx)
         if by_suction:
             return point
-        tip_z = max(0.008, point[2] - 0.012)
         extra = ctx.plan.get("setback", 0.0) if setback is None else setback
+        descent = _planned_descent(ctx)
+        if descent is not None:  # where the range image shows the blade's footprint free
+            return descent - extra * np.array([u[0], u[1], 0.0])
+        tip_z = max(0.008, point[2] - 0.012)
         back = CLEARANCE + (0.012 if tool == Tool.GRIPPER else 0.006) + extra
         return np.array([point[0] - back * u[0], point[1] - back * u[1], tip_z])
+
+    def travel(ctx: ActionContext, dist: float) -> float:
+        """How far the tip translates from where it came down: to the object, then `dist`."""
+        req = ctx.request
+        extra = ctx.plan.get("setback", 0.0)
+        if req is not None and req.travel is not None and req.descent is not None and not by_suction:
+            return req.travel + extra
+        return dist + (0.0 if by_suction else CLEARANCE + extra)
 
     def check_reach(ctx: ActionContext) -> str:
         _, u, dist = _geometry(ctx)
         if dist < MIN_PUSH:
             return ctx.record("check_reach", "at_wall")
         s = start(ctx)
-        end = s[:2] + u * (dist + CLEARANCE)
+        end = s[:2] + u * travel(ctx, dist)
         ok = all(ctx.robot.reachable(float(x), float(y), float(s[2])) for x, y in (s[:2], end))
         return ctx.record("check_reach", "ok" if ok else "unreachable")
 
@@ -163,7 +187,7 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
             _, u, dist = _geometry(ctx)
             extra = ctx.plan.get("setback", 0.0) + CLEARANCE
             s = start(ctx, extra)
-            end = s[:2] + u * (dist + CLEARANCE + extra)
+            end = s[:2] + u * (travel(ctx, dist) + CLEARANCE)
             if not all(ctx.robot.reachable(float(x), float(y), float(s[2])) for x, y in (s[:2], end)):
                 return "blocked"
             ctx.plan["setback"] = extra
@@ -190,8 +214,8 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
 
     def push(ctx: ActionContext) -> str:
         _, u, dist = _geometry(ctx)
-        setback = 0.0 if by_suction else CLEARANCE + ctx.plan.get("setback", 0.0)
-        travel = dist + setback
+        length = travel(ctx, dist)
+        setback = length - dist
         ctx.plan["touched"] = 0.0
         resistance: list[float] = []
         origin = ctx.robot.wrist_pos()
@@ -212,7 +236,7 @@ def handlers(tool: str) -> dict[str, Callable[[ActionContext], str]]:
             c.plan["over"] = c.plan.get("over", 0.0) + 1.0 if over else 0.0
             return "blocked" if c.plan["over"] >= SUSTAINED else None
 
-        res = p.translate(ctx, np.array([u[0], u[1], 0.0]) * travel, guard)
+        res = p.translate(ctx, np.array([u[0], u[1], 0.0]) * length, guard)
         moved = float(np.dot(ctx.robot.wrist_pos()[:2] - origin[:2], u))
         ctx.measured["pushed"] = max(0.0, moved - setback)
         ctx.measured["peak_force"] = ctx.peak_force
@@ -259,4 +283,4 @@ AUTOMATA = (PUSH,)
 
 
 def select(request: ActionRequest, tool: str) -> Selection:
-    return PUSH, handlers(tool)
+    return PUSH, handlers(tool, request.descent is not None)

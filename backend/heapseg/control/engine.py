@@ -53,6 +53,12 @@ from heapseg.control.vocabulary import COUNTERS, PERCEIVED, StateKind
 from heapseg.vocabulary import ActionKind, Pathological, Role, Tool
 
 
+def blocked(alternatives: tuple[Alternative, ...]) -> str:
+    """Why each disabled alternative is disabled, one clause each (the transition's label, the reason)."""
+    reasons = [f"{a.label}: {a.reason}" for a in alternatives if not a.enabled]
+    return "; ".join(reasons) if reasons else "no outgoing transition"
+
+
 class EngineError(ValueError):
     """The runner asked the engine something impossible (an unknown state, a foreign decision)."""
 
@@ -187,7 +193,7 @@ class Engine:
                 frozen_map(),
                 frozen,
                 "none",
-                f"no transition out of {self.state} is enabled: stop",
+                f"no transition out of {self.state} is enabled: stop ({blocked(frozen)})",
             )
         if strategy.choice == "random":
             chosen = enabled[self._rng.randrange(len(enabled))] if len(enabled) > 1 else enabled[0]
@@ -250,6 +256,9 @@ class Engine:
                 self._failed_picks = [*self._failed_picks, current] if failed else []
             elif spec.role is Role.LOCAL_DISPLACEMENT:
                 self._failed_pushes = [*self._failed_pushes, current] if failed else []
+            if spec.role is Role.LOCAL_DISPLACEMENT and not failed and current.centroid is not None:
+                # The object was moved: a pick that failed on it where it lay may not fail where it lies now.
+                self._failed_picks = [f for f in self._failed_picks if not self._near(f, current, strategy)]
             if req.tool not in (None, Tool.GRIPPER) and "tool" in spec.args:
                 self._last_tool = req.tool  # a tool from the rack: what get_tool(auto) fetches again
         kind_next = strategy.states[next_state].kind
@@ -267,6 +276,12 @@ class Engine:
         if decision.transition is None:
             return strategy.states[next_state].kind == StateKind.STOPPED
         return next_state in decision.transition.targets
+
+    @staticmethod
+    def _near(a: LastAction, b: LastAction, strategy: Strategy) -> bool:
+        if a.centroid is None or b.centroid is None:
+            return a.target == b.target
+        return math.dist(a.centroid, b.centroid) <= same_object_tolerance(strategy.rules)
 
     def _same(self, current: LastAction, tolerance: float) -> bool:
         last = self._last

@@ -11,7 +11,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from heapseg.control.planners.planner import Plan, Planner
 
 Vec3 = tuple[float, float, float]
 
@@ -54,6 +57,9 @@ class Observation:
     workspace: tuple[float, float] | None = None
     """Half sizes (x, y) of the tray floor inside its walls, m: the cell's geometry, which pushes must respect
     (None: not known, no wall is taken into account)."""
+    planner: Planner | None = field(default=None, compare=False, repr=False)
+    """The planners on this Look's range image (None: no image, e.g. a scripted world: requests are aimed
+    at the regions' centroids and boxes, as the Look measured them)."""
 
     @staticmethod
     def initial() -> Observation:
@@ -79,9 +85,21 @@ class ActionRequest:
     frequency: float | None = None
     duration: float | None = None
     yaw_deg: float | None = None
-    """Grasp yaw for the gripper (the region's yaw: close across W)."""
+    """Grasp yaw for the gripper (the fingers' length; the jaws close across it)."""
+    opening: float | None = None
+    """A planned grasp: how far the jaws open before the descent (None: the region's W and a margin)."""
+    tip_z: float | None = None
+    """A planned grasp: the fingertips' height at the bottom of the descent."""
+    normal: Vec3 | None = None
+    """A planned seal: the surface's normal at `point`."""
+    descent: Vec3 | None = None
+    """A planned edge push: where the blade's centre comes down (z: its lower edge at the bottom)."""
+    travel: float | None = None
+    """A planned edge push: how far the blade translates from `descent` (to the object, then `distance`)."""
     notes: tuple[str, ...] = ()
     """Which rules shaped the request, for the trace."""
+    plan: Plan | None = field(default=None, compare=False, repr=False)
+    """The plan the request follows, with the candidates weighed (for the trace and the page)."""
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {"kind": self.kind}
@@ -96,6 +114,11 @@ class ActionRequest:
             "frequency",
             "duration",
             "yaw_deg",
+            "opening",
+            "tip_z",
+            "normal",
+            "descent",
+            "travel",
         ):
             value = getattr(self, key)
             if value is not None:

@@ -19,8 +19,14 @@ from heapseg.control.targeting import choose_target
 __all__ = ["Context", "LastAction", "request_for", "resolve", "situation"]
 
 
-def situation(kind: str, strategy: Strategy, obs: Observation, ctx: Context) -> Situation:
-    """What the rules and the builder of `kind` see in `obs`, with the engine's memory `ctx`."""
+def situation(
+    kind: str,
+    strategy: Strategy,
+    obs: Observation,
+    ctx: Context,
+    args: Mapping[str, object] | None = None,
+) -> Situation:
+    """What the rules and the builder of `kind` with `args` see in `obs`, with the engine's memory `ctx`."""
     spec = ACTIONS[kind]
     configs = strategy.rules
     active = tuple(
@@ -29,7 +35,7 @@ def situation(kind: str, strategy: Strategy, obs: Observation, ctx: Context) -> 
         if name in spec.rules and name in configs and configs[name].enabled
     )
     tolerance = same_object_tolerance(configs)
-    return Situation(kind, spec.role, obs, ctx, strategy.params, tolerance, active)
+    return Situation(kind, spec.role, obs, ctx, strategy.params, tolerance, active, args or {})
 
 
 def resolve(
@@ -37,7 +43,7 @@ def resolve(
 ) -> tuple[ActionRequest | None, str]:
     """The request for `t` in this situation, or (None, why it cannot be done)."""
     spec = ACTIONS[t.action]
-    sit = situation(t.action, strategy, obs, ctx)
+    sit = situation(t.action, strategy, obs, ctx, t.args)
     if not spec.targeted:
         return spec.build(t.args, sit, None, ()), ""
     region, notes, why = choose_target(t.args, sit)
@@ -57,4 +63,4 @@ def request_for(
 ) -> ActionRequest:
     """The request for `action` with `args` (a transition's, or a user's), on `region` for a targeted kind:
     the tool by rules 9 and 10, the contact point, the strategy's defaults for what `args` leaves out."""
-    return ACTIONS[action].build(args, situation(action, strategy, obs, ctx), region, notes)
+    return ACTIONS[action].build(args, situation(action, strategy, obs, ctx, args), region, notes)

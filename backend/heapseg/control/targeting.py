@@ -7,7 +7,8 @@
    region nearest where the previous action aimed first; the rules' ``prefer`` hooks move some first (rule 4).
 3. After failures the recovery tries another target first: a region on which a pick with the tool it would
    get again, or a push, failed since the last pick (push) that did not goes after the others.
-4. A push needs room inside the tray's walls (`heapseg.control.geometry.push_plan`).
+4. A push needs room inside the tray's walls (`heapseg.control.geometry.push_plan`); with the Look's range
+   image, an edge push needs a feasible plan (`heapseg.control.rules.tools.planned_push`).
 5. The rules' ``exclude`` hooks drop what they forbid (rule 1). The first remaining region is the target.
 """
 
@@ -20,7 +21,7 @@ from heapseg.control.memory import nearest_first, same_target
 from heapseg.control.observation import RegionInfo
 from heapseg.control.requests import push_distance
 from heapseg.control.rules.spec import Regions, Situation
-from heapseg.control.rules.tools import at_edge, choose_tool
+from heapseg.control.rules.tools import at_edge, choose_tool, planned_push
 from heapseg.control.vocabulary import (
     ANOTHER,
     ANY,
@@ -99,15 +100,24 @@ def _recovery(ordered: Regions, args: Mapping[str, object], sit: Situation, note
 
 
 def _roomy(ordered: Regions, args: Mapping[str, object], sit: Situation, notes: list[str]) -> Regions:
-    """The regions with room to be pushed inside the walls."""
+    """The regions with room to be pushed inside the walls (with a range image, with a feasible edge push)."""
     how = str(args.get("direction", OUTWARD))
     distance = push_distance(args, sit)
+    unplanned: list[str] = []
 
     def room(r: RegionInfo) -> bool:
-        return push_plan(r, sit.obs, how, distance, at_edge(choose_tool(args, sit, r, []), sit)) is not None
+        tool = choose_tool(args, sit, r, [])
+        plan = planned_push(r, sit, tool)
+        if plan is not None:
+            if plan.best is None:
+                unplanned.append(f"region {r.id}: {plan.why_not}")
+            return plan.best is not None
+        return push_plan(r, sit.obs, how, distance, at_edge(tool, sit)) is not None
 
     roomy = [r for r in ordered if room(r)]
-    if len(roomy) < len(ordered):
+    if unplanned:
+        notes.append("no feasible push of " + "; ".join(unplanned))
+    if len(roomy) + len(unplanned) < len(ordered):
         notes.append("no room to push a region against the tray walls")
     return roomy
 
@@ -125,7 +135,8 @@ def choose_target(args: Mapping[str, object], sit: Situation) -> tuple[RegionInf
         if spec.candidates is not None:
             pool = spec.candidates(cfg, pool, sit, notes)
     if not pool:
-        return None, notes, f"no {what} region to {sit.kind}"
+        why = f": {notes[-1]}" if notes else ""
+        return None, notes, f"no {what} region to {sit.kind}{why}"
     ordered = _order(selector, pool, sit, notes)
     if selector == LAST:
         ordered = nearest_first(ordered, sit.memory.last)

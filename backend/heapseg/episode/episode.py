@@ -18,9 +18,11 @@ from heapseg.actions.pick import PICKED
 from heapseg.cell.cell import Cell, CellState
 from heapseg.cell.config import CellConfig
 from heapseg.control.catalogue import ACTIONS
-from heapseg.control.engine import Engine
+from heapseg.control.engine import Engine, blocked
 from heapseg.control.engine_state import EngineState
 from heapseg.control.model import ActionRequest, Decision, Observation, Strategy
+from heapseg.control.planners.planner import Planner
+from heapseg.control.rules.tools import tool_changes
 from heapseg.control.vocabulary import DEFAULT_STOPPED, StateKind
 from heapseg.episode.hands import Hands, HandsState
 from heapseg.episode.observe import observation
@@ -29,18 +31,11 @@ from heapseg.episode.summary import EpisodeSummary, RobotCounts, TruthCounts, su
 from heapseg.perception.image import RangeImage
 from heapseg.perception.look import LookResult, perceive
 from heapseg.scene.spec import SceneSpec
-from heapseg.vocabulary import ActionKind, Pathological, Role, Tool
+from heapseg.vocabulary import ActionKind, Pathological, Role
 
 OBJECT_LOST = (Pathological.LOST_OBJECT_AWAY_FROM_WORKSPACE, Pathological.TOOL_AND_OBJECT_LOST)
 """Reports of an object lost to the robot (out of the workspace, or with the tool)."""
 TOOL_LOST = (Pathological.LOST_TOOL, Pathological.TOOL_AND_OBJECT_LOST)
-
-
-def tool_changes(before: str, after: str) -> int:
-    """Tool changes a pick or push made on the way: a release, an acquisition, or both."""
-    if before == after:
-        return 0
-    return 1 if Tool.GRIPPER in (before, after) else 2
 
 
 @dataclass
@@ -223,7 +218,8 @@ class Episode:
         self, look: LookResult, outcome: str, sensors: Mapping[str, float], tool: str
     ) -> Observation:
         config = self.cell.config
-        return observation(look, outcome, sensors, tool, config.inner_half, config.robot.max_opening)
+        planner = Planner(self.image, look) if self.image is not None else None
+        return observation(look, outcome, sensors, tool, config.inner_half, config.robot.max_opening, planner)
 
     def _count(self, req: ActionRequest, outcome: ActionOutcome, tool_before: str) -> None:
         t = self.tally
@@ -265,6 +261,9 @@ class Episode:
                 self.end_reason = (
                     f"stopped in {decision.state} by transition {decision.transition.index} ({note})"
                 )
+                others = [a for a in decision.alternatives if not a.enabled]
+                if others:  # what kept the other transitions from firing: objects and rules
+                    self.end_reason += f"; {blocked(tuple(others))}"
         elif self.max_actions is not None and self.engine.counters["actions"] >= self.max_actions:
             self.done = True
             self.end_reason = f"action budget of {self.max_actions} spent in {self.engine.state}"

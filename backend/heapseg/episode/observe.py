@@ -7,6 +7,7 @@ from collections.abc import Mapping
 from heapseg.actions.pick import OPEN_CLEARANCE
 from heapseg.cell.config import RobotConfig
 from heapseg.control.model import Observation, RegionInfo
+from heapseg.control.planners.planner import Planner
 from heapseg.perception.graphops import top_most
 from heapseg.perception.look import LookResult
 from heapseg.vocabulary import Shape
@@ -57,10 +58,11 @@ def observation(
     tool: str = "none",
     workspace: tuple[float, float] | None = None,
     jaw_opening: float = JAW_OPENING,
+    planner: Planner | None = None,
 ) -> Observation:
     """`workspace`: the half sizes of the tray floor inside its walls (the cell's geometry, which the robot
     knows as it knows its reach), for pushes that respect the walls; `jaw_opening`: the robot's, for what
-    the gripper can take."""
+    the gripper can take; `planner`: the planners on the Look's range image."""
     return Observation(
         scene=look.state.value,
         regions=region_infos(look, jaw_opening),
@@ -69,4 +71,5 @@ def observation(
         sensors=dict(sensors or {}),
         tool=tool,
         workspace=workspace,
+        planner=planner,
     )

@@ -47,6 +47,7 @@ class StepRecord:
                 for a in d.alternatives
             ],
             "action": self.request.to_dict(),
+            "plan": None if self.request.plan is None else self.request.plan.to_json(),
             "outcome": None if self.outcome is None else self.outcome.to_dict(),
             "pathological": self.pathological,
             "next_state": self.state_after,

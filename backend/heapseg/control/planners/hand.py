@@ -12,6 +12,23 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from heapseg.vocabulary import Tool
+
+HalfSize = tuple[float, float]
+"""Half sizes along a push and across it, metres."""
+
+
+@dataclass(frozen=True)
+class Pusher:
+    """What of the hand pushes at an edge, and what rides above it: footprints in the push's frame (along
+    the push, across it), the pusher's from its lower edge (the tip) up, the others at a height above it."""
+
+    tool: Tool
+    half: HalfSize
+    """The part that meets the object: the push tool's blade, the suction cup, the closed fingers."""
+    above: tuple[tuple[HalfSize, float], ...]
+    """(half sizes, height of its underside above the tip) of each part higher up (fingers, palm)."""
+
 
 @dataclass(frozen=True)
 class HandGeometry:
@@ -43,6 +60,22 @@ class HandGeometry:
     """`cell.config.RobotConfig` reach envelope: horizontal radius around the base, tip height range."""
     floor_clearance: float = 0.008
     """`actions.pick.FLOOR_CLEARANCE`: the fingertips stop this far above the tray floor."""
+    push_opening: float = 0.01
+    """`actions.push`: the jaws' opening when the bare gripper pushes (its fingers are the blade)."""
+
+    def pusher(self, tool: str) -> Pusher:
+        """The pushing part of `tool` and the parts above it. A held tool's fingers, closed on its handle,
+        and the palm ride above the blade or the cup; the bare gripper pushes with its closed fingers (both
+        together, across the push), its palm above them."""
+        fh0, fh1 = self.finger_half
+        palm = (self.palm_half, self.finger_length)
+        if tool == Tool.GRIPPER:
+            return Pusher(Tool.GRIPPER, (fh0, self.push_opening / 2 + 2 * fh1), (palm,))
+        on_handle = ((fh0, self.handle_width / 2 + 2 * fh1), self.finger_above_tool_tip)
+        held = (on_handle, (self.palm_half, self.palm_above_tool_tip))
+        if tool == Tool.SUCTION:
+            return Pusher(Tool.SUCTION, (self.cup_radius, self.cup_radius), held)
+        return Pusher(Tool.PUSH_TOOL, (self.blade_half[0], self.blade_half[1]), held)
 
     @property
     def finger_above_tool_tip(self) -> float:

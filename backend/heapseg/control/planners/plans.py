@@ -11,9 +11,13 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from enum import StrEnum
+from typing import TYPE_CHECKING, Any
 
 from heapseg.errors import HeapsegError
 from heapseg.vocabulary import Tool
+
+if TYPE_CHECKING:
+    from heapseg.control.planners.drawing import PlanShape
 
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
@@ -153,6 +157,19 @@ class GraspPlan:
     def why_not(self) -> str:
         return why_not(self.best, self.candidates)
 
+    def shapes(self) -> tuple[PlanShape, ...]:
+        """The chosen grasp's finger footprints and centre, one rejected candidate of each reason."""
+        from heapseg.control.planners.drawing import grasp_shapes
+
+        return grasp_shapes(self)
+
+    def to_json(self) -> dict[str, Any]:
+        chosen = None
+        if (g := self.best) is not None:
+            keep = ("centre", "yaw_deg", "opening", "width", "depth", "tip_z", "clearance", "score")
+            chosen = {k: _rounded(getattr(g, k)) for k in keep}
+        return _plan_json(self, chosen, self.candidates, self.shapes())
+
 
 @dataclass(frozen=True)
 class SuctionPlan:
@@ -174,6 +191,21 @@ class SuctionPlan:
     def why_not(self) -> str:
         return why_not(self.best, self.candidates, dict(self.rejected_counts))
 
+    def shapes(self) -> tuple[PlanShape, ...]:
+        """The seal point and the cup's rim, one rejected seal point of each reason."""
+        from heapseg.control.planners.drawing import seal_shapes
+
+        return seal_shapes(self)
+
+    def to_json(self) -> dict[str, Any]:
+        chosen = None
+        if (s := self.best) is not None:
+            keep = ("point", "normal", "border_distance", "flatness", "tilt_deg", "seal", "score")
+            chosen = {k: _rounded(getattr(s, k)) for k in keep}
+        out = _plan_json(self, chosen, self.candidates, self.shapes())
+        out["rejected"] = {str(why): n for why, n in self.rejected_counts}
+        return out
+
 
 @dataclass(frozen=True)
 class PushPlan:
@@ -183,6 +215,7 @@ class PushPlan:
     best: Push | None
     candidates: tuple[Push, ...]
     tool: Tool = Tool.PUSH_TOOL
+    """What pushes: the push tool's blade, the suction cup's side, the gripper's closed fingers."""
 
     @property
     def score(self) -> float:
@@ -191,6 +224,50 @@ class PushPlan:
     @property
     def why_not(self) -> str:
         return why_not(self.best, self.candidates)
+
+    def shapes(self) -> tuple[PlanShape, ...]:
+        """The pusher where it comes down and stops, the path, the contact, the object after the push; one
+        rejected descent of each reason."""
+        from heapseg.control.planners.drawing import push_shapes
+
+        return push_shapes(self)
+
+    def to_json(self) -> dict[str, Any]:
+        chosen = None
+        if (p := self.best) is not None:
+            keep = ("direction", "contact", "descent", "length", "travel", "separation", "clean", "score")
+            chosen = {k: _rounded(getattr(p, k)) for k in keep}
+        return _plan_json(self, chosen, self.candidates, self.shapes())
+
+
+def _rounded(value: object) -> Any:
+    if isinstance(value, float):
+        return round(value, 4)
+    if isinstance(value, tuple):
+        return [_rounded(v) for v in value]
+    return value
+
+
+def _plan_json(
+    plan: GraspPlan | SuctionPlan | PushPlan,
+    chosen: dict[str, Any] | None,
+    candidates: Sequence[Grasp | Seal | Push],
+    shapes: Sequence[PlanShape],
+) -> dict[str, Any]:
+    """A plan for the trace: its tool, region, score, the chosen candidate, why none (when none), how many
+    candidates each reason rejected, and the shapes to draw."""
+    from heapseg.control.planners.drawing import rejected_counts
+
+    return {
+        "tool": str(plan.tool),
+        "region": plan.region,
+        "score": round(plan.score, 4),
+        "chosen": chosen,
+        "why_not": plan.why_not,
+        "candidates": len(candidates),
+        "rejected": rejected_counts(candidates),
+        "shapes": [s.to_json() for s in shapes],
+    }
 
 
 def why_not(

@@ -32,9 +32,11 @@ from heapseg.control.planners.clearance import (
     place,
     unit_axes,
 )
+from heapseg.control.planners.hand import Pusher
 from heapseg.control.planners.heightmap import F32, F64, HeightMap
 from heapseg.control.planners.plans import PlanningError, Push, PushPlan, Rejection, Vec2
 from heapseg.control.planners.scene import PlanningScene, Target
+from heapseg.vocabulary import Tool
 
 BLADE_BELOW_CONTACT = 0.012
 """`actions.push`: the blade's edge goes this far below the contact point (at the object's mid-height)."""
@@ -44,14 +46,20 @@ LANE_SAMPLES = 8
 """Samples along a blade's lane (a soft test: it only lowers the score)."""
 SHOVE_FACTOR = 0.5
 """Score factor of a push that runs the object into something (it moves that too, or stops short)."""
+SUPPORT_SPACING = 0.01
+"""The footprint is sampled this far apart inside its outline when it must come off what it lies on."""
 JITTER_FRACTION = 40
 """The object's path ignores its closest 1/40 of outline points (rasterisation), at least one."""
 
 
-def plan_push(scene: PlanningScene, region_id: int, direction: Vec2 | None = None) -> PushPlan:
-    """The best edge push of region `region_id`, along `direction` or near it (any way when None)."""
+def plan_push(
+    scene: PlanningScene, region_id: int, direction: Vec2 | None = None, tool: Tool = Tool.PUSH_TOOL
+) -> PushPlan:
+    """The best edge push of region `region_id` with `tool` (its blade, its cup's side, the closed fingers),
+    along `direction` or near it (any way when None)."""
     p, hand = scene.params, scene.hand
-    bt, bw, _ = hand.blade_half
+    pusher = hand.pusher(tool)
+    bt, bw = pusher.half
     behind = max(p.setbacks) + 2 * bt + max(hand.palm_half)
     target = scene.target(region_id, max(p.max_push + p.separation, behind) + p.blade_margin + 0.01)
     hm, region, c0 = target.window, target.region, target.centroid_xy
@@ -60,7 +68,7 @@ def plan_push(scene: PlanningScene, region_id: int, direction: Vec2 | None = Non
     tip_z = max(hand.floor_clearance, lowest, mid_z - BLADE_BELOW_CONTACT)
     contact_z = tip_z + BLADE_BELOW_CONTACT
 
-    angles, turns = _directions(direction, p.push_turns_deg, p.push_directions)
+    angles, turns = directions_around(direction, p.push_turns_deg, p.push_directions)
     u_ax, n_ax = unit_axes(angles)  # (D, 2) push direction, and across it (to its left)
     offsets = np.asarray(p.blade_offsets, np.float64)
     setbacks = np.asarray(p.setbacks, np.float64)
@@ -81,15 +89,15 @@ def plan_push(scene: PlanningScene, region_id: int, direction: Vec2 | None = Non
         + offsets[None, :, None, None] * n_ax[:, None, None, :]
     )  # (D, O, S, 2)
     d_count, o_count = descent.shape[:2]
-    chosen_s, blade_ok, has_free = _setbacks(scene, hm, descent, u_ax, touches, tip_z)
+    chosen_s, blade_ok, has_free = _setbacks(scene, pusher, hm, descent, u_ax, touches, tip_z)
     dd, oo = np.meshgrid(np.arange(d_count), np.arange(o_count), indexing="ij")
     start = descent[dd, oo, chosen_s]  # (D, O, 2)
     setback = setbacks[chosen_s]
     near_wall = np.asarray(hm.wall_distance[hm.index(start)] < bw + p.blade_margin)
 
     # The object's path: per direction, how far it can go and how free it is when it gets there.
-    length, separation, room, clean, free = _path(scene, target, u_ax)
-    lane_free = _lane_free(scene, target, free, start, u_ax, n_ax, setback + length[:, None])
+    length, separation, room, clean, free = slide_path(scene, target, u_ax)
+    lane_free = _lane_free(scene, bw, target, free, start, u_ax, n_ax, setback + length[:, None])
 
     reach = hand.reachable_all(start.reshape(-1, 2), tip_z).reshape(d_count, o_count)
     end = start + (setback + length[:, None])[..., None] * u_ax[:, None, :]
@@ -160,18 +168,24 @@ def plan_push(scene: PlanningScene, region_id: int, direction: Vec2 | None = Non
     # Feasible first, best first; the rejected keep their order (the natural candidate first).
     candidates.sort(key=lambda c: (c.rejection is not None, -c.score))
     best = candidates[0] if candidates and candidates[0].feasible else None
-    return PushPlan(region_id, best, tuple(candidates))
+    return PushPlan(region_id, best, tuple(candidates), tool)
 
 
 def _setbacks(
-    scene: PlanningScene, hm: HeightMap, descent: F64, u_ax: F64, touches: np.ndarray, tip_z: float
+    scene: PlanningScene,
+    pusher: Pusher,
+    hm: HeightMap,
+    descent: F64,
+    u_ax: F64,
+    touches: np.ndarray,
+    tip_z: float,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per candidate (D, O): the nearest setback where the blade comes down free and the hand above it
     clears what is taller (0 when none does), whether the blade was free at any, and whether both were.
     The blade is tested at every setback at once; the hand at the nearest free one, then (where it fails
     there) at the others."""
     p = scene.params
-    bt, bw, _ = scene.hand.blade_half
+    bt, bw = pusher.half
     d_count, o_count, s_count = descent.shape[:3]
     flat = descent.reshape(-1, 2)
     # The blade's distance field only where blades come down (the window also holds the pushes' paths).
@@ -190,18 +204,18 @@ def _setbacks(
     first = np.argmax(free, axis=1)
     rows = np.flatnonzero(free.any(axis=1))
     at = rows * s_count + first[rows]
-    retry = rows[~_hand_free(scene, hm, flat[at], u_k[at], tip_z)]
+    retry = rows[~_hand_free(scene, pusher, hm, flat[at], u_k[at], tip_z)]
     usable[retry, first[retry]] = False
     rest = np.argwhere(usable[retry])  # the other free setbacks of those, all at once
     if len(rest):
         cand = retry[rest[:, 0]] * s_count + rest[:, 1]
-        usable[retry[rest[:, 0]], rest[:, 1]] = _hand_free(scene, hm, flat[cand], u_k[cand], tip_z)
+        usable[retry[rest[:, 0]], rest[:, 1]] = _hand_free(scene, pusher, hm, flat[cand], u_k[cand], tip_z)
     chosen = np.argmax(usable, axis=1)
     shape = (d_count, o_count)
     return chosen.reshape(shape), free.any(axis=1).reshape(shape), usable.any(axis=1).reshape(shape)
 
 
-def _directions(direction: Vec2 | None, turns_deg: tuple[float, ...], count: int) -> tuple[F64, F64]:
+def directions_around(direction: Vec2 | None, turns_deg: tuple[float, ...], count: int) -> tuple[F64, F64]:
     """Push angles (degrees from +x) and their turns from the asked direction (0 when none was asked)."""
     if direction is None:
         return np.arange(count, dtype=np.float64) * (360.0 / count), np.zeros(count)
@@ -213,7 +227,9 @@ def _directions(direction: Vec2 | None, turns_deg: tuple[float, ...], count: int
     return base + turns, turns
 
 
-def _path(scene: PlanningScene, target: Target, u_ax: F64) -> tuple[F64, F64, np.ndarray, np.ndarray, F32]:
+def slide_path(
+    scene: PlanningScene, target: Target, u_ax: F64
+) -> tuple[F64, F64, np.ndarray, np.ndarray, F32]:
     """Per direction: the push length, the free distance around the object at its end, whether the walls
     leave room for at least `min_push`, and whether the object gets there without running into anything;
     and the distance map to what it could run into.
@@ -221,10 +237,15 @@ def _path(scene: PlanningScene, target: Target, u_ax: F64) -> tuple[F64, F64, np
     The object's border slides along; obstacles are cells higher than its underside that are not its own
     (nor its shadow); walls bound it analytically, `wall_margin` inside. A clean push goes as far as it
     takes to leave `separation` free around the object, or to the freest place before it would touch
-    something. Where something is right ahead (in a heap, most ways), the push shoves it along:
-    `shove_length`, within the walls, and no separation is promised."""
+    something. An object lying on others (`Target.support`) must also come off them, every part of its
+    footprint: that is what undoes its On-Top-Of edges (a push that only slides it across its support
+    leaves the heap as it was); when no length within reach does that, the push goes as far off as it can.
+    Where something is right ahead (in a heap, most ways), the push shoves it along: `shove_length`, within
+    the walls, and no separation is promised."""
     p, hm = scene.params, target.window
-    obstacles = (hm.top > target.bottom_z + p.object_tolerance) & ~(target.body | target.shadow)
+    obstacles = (hm.top > target.bottom_z + p.object_tolerance) & ~(
+        target.body | target.shadow | target.support
+    )
     free = distance_to(obstacles, hm.cell)
     pts = _outline_points(target.edge, 2 * hm.cell)
     steps = np.arange(0.0, p.max_push + 1e-9, PATH_STEP)  # (L,)
@@ -244,6 +265,12 @@ def _path(scene: PlanningScene, target: Target, u_ax: F64) -> tuple[F64, F64, np
     clean = allowed.any(axis=1)
     enough = allowed & (clearance >= p.separation)
     best_free = np.argmax(np.where(allowed, clearance, -1.0), axis=1)
+    if target.support.any():  # on others: off them first, then free; else the farthest off it gets
+        inside = _footprint_points(pts, SUPPORT_SPACING)
+        over = inside[None, None] + steps[None, :, None, None] * u_ax[:, None, None, :]
+        on = np.asarray(lookup(hm, target.support, over), bool).mean(axis=-1)  # (D, L) share still on
+        enough &= on == 0.0
+        best_free = np.argmax(np.where(allowed, -on + 1e-3 * clearance, -np.inf), axis=1)
     pick = np.where(enough.any(axis=1), np.argmax(enough, axis=1), best_free)
     rows = np.arange(len(u_ax))
     wall_room = np.where(room, steps[np.maximum(within.sum(axis=1) - 1, 0)], 0.0)
@@ -256,6 +283,23 @@ def _path(scene: PlanningScene, target: Target, u_ax: F64) -> tuple[F64, F64, np
         np.asarray(clean),
         free,
     )
+
+
+def _footprint_points(outline: F64, spacing: float) -> F64:
+    """The points of `outline` and a lattice `spacing` apart inside its convex hull (the convex outline's
+    points are in order round it, either way)."""
+    if len(outline) < 3:
+        return outline
+    lo, hi = outline.min(axis=0), outline.max(axis=0)
+    xs = np.arange(lo[0] + spacing / 2, hi[0], spacing)
+    ys = np.arange(lo[1] + spacing / 2, hi[1], spacing)
+    grid = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
+    hull = np.asarray(cv2.convexHull(np.ascontiguousarray(outline, np.float32)).reshape(-1, 2), np.float64)
+    side = np.roll(hull, -1, axis=0) - hull  # (H, 2)
+    rel = grid[:, None, :] - hull[None, :, :]  # (G, H, 2)
+    cross = side[None, :, 0] * rel[..., 1] - side[None, :, 1] * rel[..., 0]
+    inside = (cross >= 0).all(axis=1) | (cross <= 0).all(axis=1)
+    return np.concatenate([outline, grid[inside]])
 
 
 def _outline_points(edge: F64, spacing: float) -> F64:
@@ -289,12 +333,19 @@ def _wall_room(hm: HeightMap, pts: F64, u_ax: F64, margin: float) -> F64:
 
 
 def _lane_free(
-    scene: PlanningScene, target: Target, dist: F32, start: F64, u_ax: F64, n_ax: F64, travel: F64
+    scene: PlanningScene,
+    half_width: float,
+    target: Target,
+    dist: F32,
+    start: F64,
+    u_ax: F64,
+    n_ax: F64,
+    travel: F64,
 ) -> np.ndarray:
     """Per candidate (D, O): whether the blade's swept lane meets nothing but the object (else it pushes
     something else along). `dist`: the distance to what the object could run into (what is higher than
     its underside: a little more than the blade meets, which is higher than its edge)."""
-    hm, margin, half_width = target.window, scene.params.blade_margin, scene.hand.blade_half[1]
+    hm, margin = target.window, scene.params.blade_margin
     along = np.linspace(0.0, 1.0, LANE_SAMPLES)
     across = np.linspace(-half_width, half_width, max(2, int(np.ceil(2 * half_width / (2 * margin))) + 1))
     a, n = np.meshgrid(along, across, indexing="ij")
@@ -306,18 +357,18 @@ def _lane_free(
     return np.asarray(footprint_clearance(hm, dist, pts) >= margin)
 
 
-def _hand_free(scene: PlanningScene, hm: HeightMap, starts: F64, u_k: F64, tip_z: float) -> np.ndarray:
-    """Per descent point: whether the fingers closed on the tool's handle and the palm clear everything
-    under them (the hand's x along the push), on the coarse map (they are 5 and 14 cm above the tip)."""
-    hand, p = scene.hand, scene.params
-    fh0, fh1 = hand.finger_half
+def _hand_free(
+    scene: PlanningScene, pusher: Pusher, hm: HeightMap, starts: F64, u_k: F64, tip_z: float
+) -> np.ndarray:
+    """Per descent point: whether the parts riding above the pusher (fingers closed on a tool's handle, the
+    palm) clear everything under them (the hand's x along the push), on the coarse map (they are centimetres
+    above the tip)."""
+    p = scene.params
     n_k = np.stack([-u_k[:, 1], u_k[:, 0]], axis=1)
     out = np.ones(len(starts), bool)
     highest = float(hm.top.max()) if len(starts) else -np.inf
-    for half, bottom in (
-        ((fh0, hand.handle_width / 2 + 2 * fh1), tip_z + hand.finger_above_tool_tip),
-        (hand.palm_half, tip_z + hand.palm_above_tool_tip),
-    ):
+    for half, above in pusher.above:
+        bottom = tip_z + above
         if highest > bottom - p.height_tolerance:  # else nothing in reach stands that high
             out &= coarse_free(hm, starts, u_k, n_k, half, bottom - p.height_tolerance)
     return out

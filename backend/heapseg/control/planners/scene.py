@@ -7,7 +7,7 @@ Wiring: after each Look, `PlanningScene.from_look(image, look)`; then `plan_gras
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import cv2
@@ -62,6 +62,10 @@ class Target:
     or within a band lies on its border."""
     bottom_z: float
     """Height of what the object stands on: its top less the Look's H, no lower than the tray."""
+    support: Mask
+    """Cells of `window` where what the object lies on may be: the regions it lies on (the Look's On-Top-Of
+    edges from it) and, when there are any, its own cells (what it hides may be more of them). Empty when it
+    lies on the tray: a push that moves every part of it off these has undone the edges."""
 
     @property
     def centroid_xy(self) -> F64:
@@ -82,6 +86,8 @@ class PlanningScene:
     regions: Mapping[int, Region]
     hand: HandGeometry
     params: PlannerParams
+    supports: Mapping[int, frozenset[int]] = field(default_factory=lambda: MappingProxyType({}))
+    """Region id -> the regions it lies on (the Look's On-Top-Of edges from it)."""
 
     @staticmethod
     def from_look(
@@ -91,7 +97,12 @@ class PlanningScene:
         params: PlannerParams = DEFAULT_PARAMS,
     ) -> PlanningScene:
         """The planning scene of `look`, which perceived `image`."""
-        return PlanningScene.from_labels(image, look.labels, look.regions, hand, params)
+        supports: dict[int, set[int]] = {}
+        for u, v in look.graph.edges:
+            supports.setdefault(int(u), set()).add(int(v))
+        return PlanningScene.from_labels(
+            image, look.labels, look.regions, hand, params, {k: frozenset(v) for k, v in supports.items()}
+        )
 
     @staticmethod
     def from_labels(
@@ -100,6 +111,7 @@ class PlanningScene:
         regions: tuple[Region, ...],
         hand: HandGeometry = DEFAULT_HAND,
         params: PlannerParams = DEFAULT_PARAMS,
+        supports: Mapping[int, frozenset[int]] | None = None,
     ) -> PlanningScene:
         if labels.shape != image.depth.shape:
             raise PlanningError(
@@ -109,7 +121,8 @@ class PlanningScene:
         hm = build_height_map(image, labels)
         x, y, z, valid = tray_points(image)
         by_id = MappingProxyType({r.id: r for r in regions})
-        return PlanningScene(hm, labels, x, y, z, valid, by_id, hand, params)
+        below = MappingProxyType(dict(supports or {}))
+        return PlanningScene(hm, labels, x, y, z, valid, by_id, hand, params, below)
 
     def region(self, region_id: int) -> Region:
         try:
@@ -158,7 +171,11 @@ class PlanningScene:
         full = [np.zeros(window.shape, bool) for _ in range(3)]
         for out, part in zip(full, (cells, body, shadow), strict=True):
             out[near] = part
-        return Target(region, window, full[0], full[1], full[2], edge, float(bottom))
+        under = sorted(self.supports.get(region_id, ()))
+        support = np.zeros(window.shape, bool)
+        if under:
+            support = np.isin(window.labels, under) | full[1]
+        return Target(region, window, full[0], full[1], full[2], edge, float(bottom), support)
 
 
 def _distance_cells(mask: Mask) -> F32:

@@ -29,7 +29,7 @@ Every hook is optional and acts at one point; a rule acts only on the action kin
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol
 
 from heapseg.control.memory import Context
@@ -63,6 +63,8 @@ class Situation:
     """Metres within which two centroids are the same object (rule 1's ``tolerance``)."""
     active: tuple[tuple[RuleSpec, RuleConfig], ...]
     """The enabled rules this kind consults, in the paper's order."""
+    args: Mapping[str, object] = field(default_factory=dict)
+    """The action's arguments (a transition's, or a user's): what a push asks of its direction."""
 
 
 class Candidate(Protocol):

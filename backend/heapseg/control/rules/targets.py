@@ -8,6 +8,7 @@ from collections.abc import Mapping
 from heapseg.control.geometry import outermost_first, topological_generations
 from heapseg.control.memory import nearest_first, same_target
 from heapseg.control.rules.spec import Regions, RuleConfig, RuleSpec, Situation
+from heapseg.control.rules.tools import best_pick_value, graspable
 from heapseg.vocabulary import Pathological, Role
 
 # ------------------------------------------------------------------ rule 1
@@ -23,7 +24,11 @@ def _no_repeat(cfg: RuleConfig, ordered: Regions, sit: Situation, notes: list[st
         return ordered, ""
     notes.append(f"rule 1: not a {x + 1}th {sit.kind} on region {last.target}")
     if not kept:
-        return kept, f"rule 1 (no_repeat): {sit.kind} already repeated {x} times on that target"
+        where = f" at ({last.centroid[0]:.3f}, {last.centroid[1]:.3f})" if last.centroid is not None else ""
+        return (
+            kept,
+            f"rule 1 (no_repeat): {sit.kind} already repeated {x} times on region {last.target}{where}",
+        )
     return kept, ""
 
 
@@ -55,7 +60,12 @@ def _topological(cfg: RuleConfig, pool: Regions, sit: Situation, notes: list[str
         return None
     gens = topological_generations(sit.obs)
     notes.append("rule 2: topological order")
-    return sorted(pool, key=lambda r: (gens.get(r.id, 0), -r.centroid[2], r.id))
+    if sit.obs.planner is None:
+        return sorted(pool, key=lambda r: (gens.get(r.id, 0), -r.centroid[2], r.id))
+    # Within a generation any order is topological: the likeliest pick first, with the tool in the hand.
+    top = min(gens.get(r.id, 0) for r in pool)
+    value = {r.id: round(best_pick_value(r, sit), 2) for r in pool if gens.get(r.id, 0) == top}
+    return sorted(pool, key=lambda r: (gens.get(r.id, 0), -value.get(r.id, 0.0), -r.centroid[2], r.id))
 
 
 TOPOLOGICAL_ACQUISITION = RuleSpec(
@@ -65,7 +75,9 @@ TOPOLOGICAL_ACQUISITION = RuleSpec(
     "Acquisition follows topological order.",
     "Pick candidates are ordered by the topological generations of the condensation of the on-top-of "
     "digraph (top-most first; inside a cycle, the whole strongly connected component counts as one); "
-    "ties: higher first, then by id.",
+    "ties: with a range image, in the top generation the likeliest pick first (the planners' best score "
+    "with the tools rules 9 and 10 allow, discounted for tool changes from the tool in the hand); then "
+    "higher first, then by id.",
     order=_topological,
 )
 
@@ -75,10 +87,12 @@ TOPOLOGICAL_ACQUISITION = RuleSpec(
 def _graspable_only(cfg: RuleConfig, pool: Regions, sit: Situation, notes: list[str]) -> Regions:
     if sit.role is not Role.ACQUISITION:
         return pool
-    graspable = [r for r in pool if r.graspable]
-    if len(graspable) < len(pool):
-        notes.append("rule 4: non-graspable regions are not picked")
-    return graspable
+    kept = [r for r in pool if graspable(r, sit)]
+    if len(kept) < len(pool):
+        how = "no feasible grasp or seal" if sit.obs.planner is not None else "too wide for the tools"
+        dropped = ", ".join(str(r.id) for r in pool if r not in kept)
+        notes.append(f"rule 4: non-graspable regions are not picked ({how}: {dropped})")
+    return kept
 
 
 def _failed_pick_first(cfg: RuleConfig, ordered: Regions, sit: Situation, notes: list[str]) -> Regions:
@@ -99,7 +113,8 @@ DISPLACE_NON_GRASPABLE = RuleSpec(
     4,
     {},
     "Non-graspable objects are displaced.",
-    "Pick candidates exclude regions not judged graspable; a push is allowed from unable_to_pick "
+    "Pick candidates exclude regions not judged graspable (with a range image: no feasible plan for a tool "
+    "rules 9 and 10 allow; without: by the Look's size); a push is allowed from unable_to_pick "
     "(the loader rejects it otherwise) and then pushes the region the failed pick aimed at first.",
     candidates=_graspable_only,
     prefer=_failed_pick_first,
