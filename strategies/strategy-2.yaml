@@ -8,6 +8,14 @@
 #
 # Convergence (heapseg verify): successful picks remove vertices; picks and pushes are bounded by rule 1 and
 # the push budget; failures by the failure and action budgets, which stop.
+#
+# Where this departs from the paper's few words on strategy 2 (issue 11):
+# - "Push until dispersed" pushes the objects that lie on others (target: on_top, outermost first by rule 8):
+#   a dispersed scene is a null digraph, and pushing an object that lies on nothing removes no edge. The
+#   push planner slides each one off what it lies on and clear of its neighbours.
+# - After the push budget, an object nothing can pick (rule 4: no feasible grasp or seal) is still pushed,
+#   and when rule 1 forbids the only top-most target, another object is picked: the strategy does not stop
+#   while some object can be taken or moved.
 format: heapseg-strategy/1
 name: strategy-2
 description: Look, Push_Until_Dispersed, Pick, Look (Fig. 7). Push outermost first until dispersed, then pick.
@@ -68,15 +76,20 @@ transitions:
   # --- Look, Push_Until_Dispersed, Pick, Look ----------------------------------------------------------------
   - from: [OVERLAPPED, AMBIGUOUS, UNSTABLE]
     action: push
-    args: {tool: auto, target: outermost, direction: outward}
+    args: {tool: auto, target: on_top, direction: outward}
     when: counters.pushes < params.max_pushes
     priority: 20
-    note: push until dispersed, outermost first, radially outward (rule 8)
+    note: push until dispersed, what lies on others, outermost first, radially outward (rule 8)
   - from: [OVERLAPPED, AMBIGUOUS, UNSTABLE]
     action: pick
     args: {tool: auto, target: topmost}
     priority: 10
-    note: push budget spent (or rule 1), pick the top-most object
+    note: push budget spent (or nothing can be pushed apart), pick the top-most object
+  - from: [OVERLAPPED, AMBIGUOUS, UNSTABLE]
+    action: push
+    args: {tool: auto, target: topmost, direction: outward}
+    priority: 5
+    note: nothing on top can be picked (rule 4), displace it (past the push budget)
   - from: DISPERSED
     action: pick
     args: {tool: auto, target: any}
@@ -85,9 +98,13 @@ transitions:
   - from: DISPERSED
     action: push
     args: {tool: auto, target: any, direction: outward}
-    when: counters.pushes < params.max_pushes
     priority: 5
     note: nothing graspable is left (rule 4), displace it (a plate hiding a box looks like one wide box)
+  - from: "@scene"
+    action: pick
+    args: {tool: auto, target: another}
+    priority: 3
+    note: rule 1 forbids the only top-most target and nothing can be pushed, pick another object
   - from: "@scene"
     action: stop
     priority: -100

@@ -96,7 +96,7 @@ def pick(args: Args, sit: Situation, region: RegionInfo | None, notes: Sequence[
             opening=planned.opening,
             tip_z=planned.tip_z,
             notes=tuple(out),
-            plan=replace(plan, best=planned),
+            plan=plan,
         )
     if isinstance(planned, Seal) and planner is not None and (seals := planner.suction(region.id)):
         off = math.dist(planned.point[:2], region.centroid[:2])
@@ -119,7 +119,7 @@ def _why_not(region: RegionInfo, sit: Situation, tool: str) -> str:
         plan = planner.suction(region.id) if tool == Tool.SUCTION else planner.grasp(region.id)
     if plan is None:
         return "no plan"
-    return plan.why_not or "no grasp within the rule's width"
+    return plan.why_not or "wider than the strategy grips (rule 10)"
 
 
 def push(args: Args, sit: Situation, region: RegionInfo | None, notes: Sequence[str]) -> ActionRequest:

@@ -1,7 +1,7 @@
 """Choosing a targeted action's region: the selector's pool, then the rules and the recovery, in this order.
 
-1. The selector (`topmost`, `partially_visible`, `outermost`, `largest`, `any`, `another`, `last`) picks a
-   pool of regions; the rules' ``candidates`` hooks narrow it (rules 4, 7).
+1. The selector (`topmost`, `partially_visible`, `outermost`, `largest`, `any`, `another`, `last`,
+   `on_top`) picks a pool of regions; the rules' ``candidates`` hooks narrow it (rules 4, 7).
 2. The pool is ordered: by the selector when it says (`largest`, `outermost`), else by the first rule that
    orders for this action (rule 2 for acquisitions, rule 8 for displacements), else by id; ``last`` puts the
    region nearest where the previous action aimed first; the rules' ``prefer`` hooks move some first (rule 4).
@@ -27,6 +27,7 @@ from heapseg.control.vocabulary import (
     ANY,
     LARGEST,
     LAST,
+    ON_TOP,
     OUTERMOST,
     OUTWARD,
     PARTIALLY_VISIBLE,
@@ -54,6 +55,9 @@ def _pool(selector: str, regions: Regions, sit: Situation, notes: list[str]) -> 
         return [r for r in regions if not same_target(r, sit.memory.last, sit.tolerance)]
     if selector == LAST:
         return [r for r in regions if same_target(r, sit.memory.last, sit.tolerance)]
+    if selector == ON_TOP:
+        tails = {u for u, v in sit.obs.edges if u != v}
+        return [r for r in regions if r.id in tails]
     return regions
 
 

@@ -68,11 +68,13 @@ TOOLS: Final = tuple(t.value for t in Tool)
 AUTO: Final = "auto"
 """The ``tool`` argument that leaves the choice to rules 9 and 10."""
 TOOL_ARGS: Final = (*TOOLS, AUTO)
-TARGETS: Final = ("topmost", "partially_visible", "outermost", "largest", "any", "another", "last")
+TARGETS: Final = ("topmost", "partially_visible", "outermost", "largest", "any", "another", "last", "on_top")
 """Target selectors. Extensions to the paper's vocabulary: ``another``: any region but the previous action's
 target (to try a different object); ``last``: the previous action's target, if still visible (to push an
-object that could not be reached or picked)."""
-TOPMOST, PARTIALLY_VISIBLE, OUTERMOST, LARGEST, ANY, ANOTHER, LAST = TARGETS
+object that could not be reached or picked); ``on_top``: the regions lying on top of another (the tails of
+the On-Top-Of edges), what a push can move apart ("push until dispersed": a dispersed scene is a null
+digraph)."""
+TOPMOST, PARTIALLY_VISIBLE, OUTERMOST, LARGEST, ANY, ANOTHER, LAST, ON_TOP = TARGETS
 SHAPES: Final = tuple(s.value for s in Shape)
 PUSH_DIRECTIONS: Final = ("outward", "inward")
 """``outward``: radially away from the heap centroid; ``inward``: toward the tray centre (back into reach)."""

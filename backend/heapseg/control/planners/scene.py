@@ -37,6 +37,8 @@ BODY_GROWTH = 0.008
 Look leaves unlabelled along an object's edge (1-2 pixels, a few millimetres) and its steep sides."""
 SHADOW_REACH = 0.05
 """How far an object's shadow may reach from its body (a 0.15 m parcel at the tray's corner casts 5 cm)."""
+SUPPORT_GROWTH = 0.006
+"""How far what an object lies on is taken to reach beyond its seen cells."""
 _RING = np.ones((3, 3), np.uint8)
 _CROSS = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
 
@@ -63,9 +65,10 @@ class Target:
     bottom_z: float
     """Height of what the object stands on: its top less the Look's H, no lower than the tray."""
     support: Mask
-    """Cells of `window` where what the object lies on may be: the regions it lies on (the Look's On-Top-Of
-    edges from it) and, when there are any, its own cells (what it hides may be more of them). Empty when it
-    lies on the tray: a push that moves every part of it off these has undone the edges."""
+    """Cells of `window` of what the object lies on: the regions it lies on (the Look's On-Top-Of edges from
+    it) as seen, grown by `SUPPORT_GROWTH` (their edges the Look leaves unlabelled), less the object's own
+    body. Empty when it lies on the tray: a push that moves every part of it off these has undone the edges
+    (what the object hides of them is not known: this is the least it must go)."""
 
     @property
     def centroid_xy(self) -> F64:
@@ -174,7 +177,9 @@ class PlanningScene:
         under = sorted(self.supports.get(region_id, ()))
         support = np.zeros(window.shape, bool)
         if under:
-            support = np.isin(window.labels, under) | full[1]
+            grow = 2 * max(1, round(SUPPORT_GROWTH / window.cell)) + 1
+            seen = np.isin(window.labels, under).view(np.uint8)
+            support = cv2.dilate(seen, np.ones((grow, grow), np.uint8)).view(bool) & ~full[1]
         return Target(region, window, full[0], full[1], full[2], edge, float(bottom), support)
 
 

@@ -96,16 +96,25 @@ def _graspable_only(cfg: RuleConfig, pool: Regions, sit: Situation, notes: list[
 
 
 def _failed_pick_first(cfg: RuleConfig, ordered: Regions, sit: Situation, notes: list[str]) -> Regions:
+    """Displace first the region a pick just failed on, else (with a range image) the top-most regions no
+    tool has a feasible plan for: what blocks the acquisitions."""
+    if sit.role is not Role.LOCAL_DISPLACEMENT:
+        return ordered
     failed_pick = sit.memory.failed_pick
-    if sit.role is not Role.LOCAL_DISPLACEMENT or sit.memory.state != Pathological.UNABLE_TO_PICK:
+    if sit.memory.state == Pathological.UNABLE_TO_PICK and failed_pick is not None:
+        failed = nearest_first(
+            [r for r in ordered if same_target(r, failed_pick, sit.tolerance)], failed_pick
+        )
+        if failed:
+            notes.append("rule 4: displacing the region the pick failed on")
+            return failed + [r for r in ordered if r not in failed]
+    if sit.obs.planner is None:
         return ordered
-    if failed_pick is None:
+    stuck = [r for r in ordered if r.topmost and not graspable(r, sit)]
+    if not stuck or len(stuck) == len(ordered):
         return ordered
-    failed = nearest_first([r for r in ordered if same_target(r, failed_pick, sit.tolerance)], failed_pick)
-    if not failed:
-        return ordered
-    notes.append("rule 4: displacing the region the pick failed on")
-    return failed + [r for r in ordered if r not in failed]
+    notes.append("rule 4: displacing the top-most regions no tool can take first")
+    return stuck + [r for r in ordered if r not in stuck]
 
 
 DISPLACE_NON_GRASPABLE = RuleSpec(
@@ -115,7 +124,8 @@ DISPLACE_NON_GRASPABLE = RuleSpec(
     "Non-graspable objects are displaced.",
     "Pick candidates exclude regions not judged graspable (with a range image: no feasible plan for a tool "
     "rules 9 and 10 allow; without: by the Look's size); a push is allowed from unable_to_pick "
-    "(the loader rejects it otherwise) and then pushes the region the failed pick aimed at first.",
+    "(the loader rejects it otherwise) and then pushes the region the failed pick aimed at first; "
+    "with a range image, pushes take the top-most regions no tool has a plan for first.",
     candidates=_graspable_only,
     prefer=_failed_pick_first,
     required_for=lambda source, role: (

@@ -18,7 +18,7 @@ from collections.abc import Mapping
 from heapseg.control.geometry import push_direction
 from heapseg.control.memory import LastAction, same_target
 from heapseg.control.observation import RegionInfo
-from heapseg.control.planners.plans import Grasp, GraspPlan, PushPlan, Seal
+from heapseg.control.planners.plans import Grasp, PushPlan, Seal
 from heapseg.control.rules.spec import RuleConfig, RuleSpec, Situation
 from heapseg.control.vocabulary import AUTO, OUTWARD
 from heapseg.vocabulary import Role, Shape, Tool
@@ -74,15 +74,6 @@ def gripper_width_limit(sit: Situation) -> float | None:
     return None
 
 
-def planned_grasp(plan: GraspPlan | None, max_width: float | None) -> Grasp | None:
-    """The best feasible grasp of `plan` no wider than `max_width` between the jaws (any width: None)."""
-    if plan is None:
-        return None
-    return next(
-        (c for c in plan.candidates if c.feasible and (max_width is None or c.width <= max_width)), None
-    )
-
-
 def planned_seal(region: RegionInfo, sit: Situation) -> Seal | None:
     planner = sit.obs.planner
     plan = planner.suction(region.id) if planner is not None else None
@@ -97,7 +88,11 @@ def planned_pick(region: RegionInfo, sit: Situation, tool: str) -> Grasp | Seal 
     if tool == Tool.SUCTION:
         return planned_seal(region, sit)
     if tool == Tool.GRIPPER:
-        return planned_grasp(planner.grasp(region.id), gripper_width_limit(sit))
+        limit = gripper_width_limit(sit)
+        if limit is not None and min(region.size[0], region.size[1]) > limit:
+            return None  # rule 10: wider than this strategy grips (the planner keeps to the jaws' range)
+        plan = planner.grasp(region.id)
+        return plan.best if plan is not None else None
     return None
 
 
@@ -254,11 +249,11 @@ BOXES_TUBES_GRIPPER_EDGES = RuleSpec(
     "tool: auto resolves to the gripper or the suction tool for boxes and tubes: with a range image, the one "
     "whose plan scores best, discounted for tool changes from the tool in the hand and for a failure on the "
     "same object; without one, the gripper (suction when the region is wider than max_opening m, or when "
-    "a gripper pick of the same target failed since the last pick that did not). A grasp never spans more "
-    "than max_opening. Pushes are at the edge: with a range image, by the push tool's blade, the suction "
-    "cup's side or the gripper's closed fingers, the one whose push plan scores best with the same "
-    "discounts, at the planned contact on the object's seen outline; without one, by the push tool at the "
-    "far edge opposite the push direction, at mid-height.",
+    "a gripper pick of the same target failed since the last pick that did not); a region wider than "
+    "max_opening is never gripped. Pushes are at the edge: with a range image, by the push tool's blade, "
+    "the suction cup's side or the gripper's closed fingers, the one whose push plan scores best with the "
+    "same discounts, at the planned contact on the object's seen outline; without one, by the push tool "
+    "at the far edge opposite the push direction, at mid-height.",
     tool=_gripper_for_boxes,
     edge_contact=lambda tool: tool != Tool.SUCTION,
 )
