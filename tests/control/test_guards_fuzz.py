@@ -110,10 +110,15 @@ def _join(left: Sized, op: str, right: Sized, wrap: bool = False) -> Sized:
     return (f"({text})", left[1] + right[1], depth + 1) if wrap else (text, left[1] + right[1], depth)
 
 
+def _operands_in(name: str) -> int:
+    """The parser counts a call's literal arguments as operands too: graspable(shape='flat') is two."""
+    return 1 + name.count("'") // 2
+
+
 def typed() -> st.SearchStrategy[Sized]:
     """Guards that type-check: numeric sums compared, joined with and / or / not, sized as they grow."""
     number: st.SearchStrategy[Sized] = st.recursive(
-        st.sampled_from(NUMERIC).map(lambda name: (name, 1, 0)),
+        st.sampled_from(NUMERIC).map(lambda name: (name, _operands_in(name), 0)),
         lambda inner: st.one_of(
             st.builds(_join, inner, st.sampled_from(ARITHMETIC), inner),
             inner.map(lambda x: (f"-({x[0]})", x[1], x[2] + 2)),  # the minus and the parenthesis
