@@ -12,6 +12,7 @@ from heapseg.cli import main
 from heapseg.control.loader import load_strategy
 from heapseg.episode import Episode
 from heapseg.scene import load_scene
+from heapseg.vocabulary import ActionKind
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -122,3 +123,16 @@ def test_bad_strategy_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     bad.write_text("format: heapseg-strategy/1\nstates: [unclosed\n")
     assert main(["run", str(ROOT / "scenes" / "empty.yaml"), "--strategy", str(bad)]) == 2
     assert "line" in capsys.readouterr().err
+
+
+def test_a_planned_action_records_its_plan_and_the_shapes_to_draw() -> None:
+    """The workbench draws the plan before the action runs: the trace holds it, for the pick's tool."""
+    with episode("dispersed", max_actions=3) as ep:
+        ep.run()
+        picks = [r.to_json() for r in ep.history if r.request.kind == ActionKind.PICK]
+    assert picks
+    for j in picks:
+        plan = j["plan"]
+        assert plan is not None and plan["chosen"] is not None, j["why"]
+        assert plan["tool"] == j["action"]["tool"]
+        assert any(s["chosen"] for s in plan["shapes"])
