@@ -2,8 +2,8 @@
 
 Boxes and tubes are pushed at an edge (rule 10): the tip goes down beside the object, behind the contact
 point (a planned push: at its planned descent point, with the suction cup's side too), and translates along
-the push direction under force guard. Flats are pushed by suction at the visible centroid (rule 9): the cup
-seals on the flat and drags it along.
+the push direction under force guard. A planned roll comes down on a tube's back instead and rolls it.
+Flats are pushed by suction at the visible centroid (rule 9): the cup seals on the flat and drags it along.
 """
 
 from __future__ import annotations
@@ -179,6 +179,11 @@ def handlers(tool: str, edge_planned: bool = False) -> dict[str, Callable[[Actio
             return res
         if by_suction:
             return "ready" if res == "contact" else "blocked"
+        if ctx.request is not None and ctx.request.rolls:
+            # A roll lands on the tube's back on purpose; that touch is the contact (a rolling tube offers
+            # the blade little resistance). Without one the blade is beside it, and pushes it all the same.
+            ctx.plan["landed"] = 1.0 if res == "contact" else 0.0
+            return "ready"
         for _ in range(SETBACKS):
             tip = ctx.robot.wrist_pos()[2] - ctx.robot.tip_offset
             if res != "contact" or tip <= s[2] + 0.012:
@@ -246,7 +251,7 @@ def handlers(tool: str, edge_planned: bool = False) -> dict[str, Callable[[Actio
                 ctx.plan["touched"] = 1.0
         if res == "damaged":
             return res
-        if not by_suction and not ctx.plan["touched"]:
+        if not by_suction and not (ctx.plan["touched"] or ctx.plan.get("landed")):
             return "no_contact"
         if res == "moved":
             return "moved"

@@ -96,6 +96,8 @@ class ActionRequest:
     """A planned edge push: where the blade's centre comes down (z: its lower edge at the bottom)."""
     travel: float | None = None
     """A planned edge push: how far the blade translates from `descent` (to the object, then `distance`)."""
+    rolls: bool = False
+    """A planned roll (`control.planners.roll`): the pusher comes down on a tube's top, not behind it."""
     notes: tuple[str, ...] = ()
     """Which rules shaped the request, for the trace."""
     plan: Plan | None = field(default=None, compare=False, repr=False)
@@ -123,5 +125,7 @@ class ActionRequest:
             value = getattr(self, key)
             if value is not None:
                 out[key] = list(value) if isinstance(value, tuple) else value
+        if self.rolls:
+            out["rolls"] = True
         out["notes"] = list(self.notes)
         return out

@@ -132,7 +132,7 @@ def push(args: Args, sit: Situation, region: RegionInfo | None, notes: Sequence[
         heading = math.degrees(math.atan2(best.direction[1], best.direction[0]))
         clean = "clear of its neighbours" if best.clean else "shoving what is ahead"
         edge = edge_push(region, tool, sit)
-        how = "push" if edge else "drag, sealed"
+        how = ("roll" if best.rolls else "push") if edge else "drag, sealed"
         out.append(f"planned {how}: {heading:.0f} deg, {best.length * 100:.1f} cm, {clean}")
         return ActionRequest(
             sit.kind,
@@ -144,6 +144,7 @@ def push(args: Args, sit: Situation, region: RegionInfo | None, notes: Sequence[
             distance=best.length,
             descent=best.descent if edge else None,
             travel=best.travel if edge else None,
+            rolls=best.rolls and edge,
             notes=tuple(out),
             plan=plan,
         )

@@ -11,6 +11,8 @@ from hypothesis import strategies as st
 from heapseg.control.geometry import edge_point
 from heapseg.control.model import RegionInfo
 from heapseg.control.planners import DEFAULT_HAND, DEFAULT_PARAMS, Rejection, plan_push
+from heapseg.control.planners.roll import plan_roll, rollable
+from heapseg.vocabulary import Tool
 from perception.synthetic import Box, Cylinder, plate
 
 from ._staging import region_at, stage
@@ -140,3 +142,34 @@ def test_a_push_touches_the_object_and_keeps_it_in_the_tray(
 def wall_margin(points: np.ndarray) -> float:
     """The least distance of plan points (N, 2) to the workspace's sides."""
     return float(np.minimum(WS_X - np.abs(points[:, 0]), WS_Y - np.abs(points[:, 1])).min())
+
+
+def test_a_tube_against_the_wall_in_a_corner_is_rolled_away_from_the_wall() -> None:
+    """A tube lying along the -x wall, 4 mm from it, one end near the -y wall: no blade fits behind it any
+    way, so it is rolled: the pusher lands on its top, on the wall's side of the crown, and goes +x."""
+    radius = 0.0185
+    x = -WS_X + radius + 0.004
+    scene, look = stage([Cylinder.lying(x, -WS_Y + 0.01 + 0.0985, radius, 0.197, yaw_deg=90.0)])
+    tube = max(look.regions, key=lambda r: r.pixels)
+    edge = plan_push(scene, tube.id)
+    assert edge.best is None
+    plan = plan_roll(scene, tube.id, tool=Tool.PUSH_TOOL)
+    best = plan.best
+    assert best is not None and best.rolls
+    assert best.direction[0] > 0.99  # away from the wall, across the axis
+    assert x - radius < best.descent[0] < x  # on its top, on the wall's side of the crown
+    assert 2 * radius * 0.75 < best.descent[2] < 2 * radius  # on the tube, not on the floor behind it
+    assert best.length >= DEFAULT_PARAMS.min_push
+    assert best.length >= 0.04  # far enough for a finger to get behind it next
+    asked_outward = plan_roll(scene, tube.id, (-1.0, 0.0), Tool.PUSH_TOOL).best  # into the wall
+    assert asked_outward is not None and asked_outward.direction[0] > 0.99
+    # The closed fingers are 2.4 cm thick along the push: between the crown and the wall they do not fit.
+    fingers = plan_roll(scene, tube.id, tool=Tool.GRIPPER)
+    assert fingers.best is None and any(c.rejection is Rejection.NO_LANDING for c in fingers.candidates)
+    # The planner falls back to the roll only where no edge push exists, and says which it is.
+    assert plan_push(scene, tube.id, tool=Tool.PUSH_TOOL).best is None
+
+
+def test_a_box_is_never_rolled() -> None:
+    scene, look = stage([Box.resting(-WS_X + 0.03 + 0.004, 0.0, (0.06, 0.10, 0.05))])
+    assert not rollable(scene, look.regions[0].id)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from typing import TypeVar
 
 from heapseg.control.planners.drag import plan_drag
@@ -17,6 +18,7 @@ from heapseg.control.planners.hand import DEFAULT_HAND, HandGeometry
 from heapseg.control.planners.params import DEFAULT_PARAMS, PlannerParams
 from heapseg.control.planners.plans import GraspPlan, PlanningError, PushPlan, SuctionPlan, Vec2
 from heapseg.control.planners.push import plan_push
+from heapseg.control.planners.roll import plan_roll, rollable
 from heapseg.control.planners.scene import PlanningScene
 from heapseg.control.planners.suction import plan_suction
 from heapseg.perception.image import RangeImage
@@ -79,12 +81,23 @@ class Planner:
         return self._seals[region_id]
 
     def push(self, region_id: int, direction: Vec2 | None, tool: Tool = Tool.PUSH_TOOL) -> PushPlan | None:
-        """An edge push of `region_id` with `tool` along `direction` or near it (any way when None)."""
+        """An edge push of `region_id` with `tool` along `direction` or near it (any way when None); a tube
+        no edge push can move is rolled (`planners.roll`)."""
         asked = _rounded(direction)
         key = (region_id, asked, str(tool))
         if key not in self._pushes:
-            self._pushes[key] = self._made(lambda: plan_push(self.scene, region_id, asked, tool), region_id)
+            self._pushes[key] = self._made(lambda: self._edge_or_roll(region_id, asked, tool), region_id)
         return self._pushes[key]
+
+    def _edge_or_roll(self, region_id: int, asked: Vec2 | None, tool: Tool) -> PushPlan:
+        """The edge push; for a tube with none, the roll (its candidates after the edge push's rejected)."""
+        edge = plan_push(self.scene, region_id, asked, tool)
+        if edge.best is not None or not rollable(self.scene, region_id):
+            return edge
+        roll = plan_roll(self.scene, region_id, asked, tool)
+        if roll.best is None:
+            return replace(edge, candidates=edge.candidates + roll.candidates)
+        return replace(roll, candidates=roll.candidates + edge.candidates)
 
     def drag(self, region_id: int, direction: Vec2 | None) -> PushPlan | None:
         """A suction drag of `region_id` (a flat, rule 9) along `direction` or near it (any way when None)."""

@@ -50,6 +50,7 @@ class Rejection(StrEnum):
     BLADE_ON_WALL = "the blade would come down on or beyond the tray wall"
     HAND_BLOCKED = "the hand above the blade would hit a taller object"
     NO_ROOM = "no room to push it: the tray wall is right ahead"
+    NO_LANDING = "the pusher does not fit on the tube's back: a wall or an object is behind it"
 
 
 @dataclass(frozen=True)
@@ -129,6 +130,8 @@ class Push:
     """The object's outline (convex hull of its region) after the push."""
     score: float
     rejection: Rejection | None = None
+    rolls: bool = False
+    """A roll (`planners.roll`): the pusher comes down on a tube's top and rolls it, not behind an edge."""
 
     @property
     def feasible(self) -> bool:

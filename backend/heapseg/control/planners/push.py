@@ -48,6 +48,8 @@ SHOVE_FACTOR = 0.5
 """Score factor of a push that runs the object into something (it moves that too, or stops short)."""
 SUPPORT_SPACING = 0.01
 """The footprint is sampled this far apart inside its outline when it must come off what it lies on."""
+WALL_SLACK = 0.003
+"""m: a point of an object already nearer a wall than the margin may come this much nearer still."""
 JITTER_FRACTION = 40
 """The object's path ignores its closest 1/40 of outline points (rasterisation), at least one."""
 
@@ -204,12 +206,12 @@ def _setbacks(
     first = np.argmax(free, axis=1)
     rows = np.flatnonzero(free.any(axis=1))
     at = rows * s_count + first[rows]
-    retry = rows[~_hand_free(scene, pusher, hm, flat[at], u_k[at], tip_z)]
+    retry = rows[~hand_free(scene, pusher, hm, flat[at], u_k[at], tip_z)]
     usable[retry, first[retry]] = False
     rest = np.argwhere(usable[retry])  # the other free setbacks of those, all at once
     if len(rest):
         cand = retry[rest[:, 0]] * s_count + rest[:, 1]
-        usable[retry[rest[:, 0]], rest[:, 1]] = _hand_free(scene, pusher, hm, flat[cand], u_k[cand], tip_z)
+        usable[retry[rest[:, 0]], rest[:, 1]] = hand_free(scene, pusher, hm, flat[cand], u_k[cand], tip_z)
     chosen = np.argmax(usable, axis=1)
     shape = (d_count, o_count)
     return chosen.reshape(shape), free.any(axis=1).reshape(shape), usable.any(axis=1).reshape(shape)
@@ -247,10 +249,10 @@ def slide_path(
         target.body | target.shadow | target.support
     )
     free = distance_to(obstacles, hm.cell)
-    pts = _outline_points(target.edge, 2 * hm.cell)
+    pts = outline_points(target.edge, 2 * hm.cell)
     steps = np.arange(0.0, p.max_push + 1e-9, PATH_STEP)  # (L,)
     moved = pts[None, None, :, :] + steps[None, :, None, None] * u_ax[:, None, None, :]  # (D, L, P, 2)
-    room_walls = _wall_room(hm, pts, u_ax, p.wall_margin)  # (D,)
+    room_walls = wall_room(hm, pts, u_ax, p.wall_margin)  # (D,)
     # The k-th least distance, not the least: a border cell's rounding can land it on an obstacle cell
     # diagonal to it without any overlap; a real collision covers more of the border at once.
     k = max(1, len(pts) // JITTER_FRACTION)
@@ -273,8 +275,8 @@ def slide_path(
         best_free = np.argmax(np.where(allowed, -on + 1e-3 * clearance, -np.inf), axis=1)
     pick = np.where(enough.any(axis=1), np.argmax(enough, axis=1), best_free)
     rows = np.arange(len(u_ax))
-    wall_room = np.where(room, steps[np.maximum(within.sum(axis=1) - 1, 0)], 0.0)
-    length = np.where(clean, steps[pick], np.minimum(p.shove_length, wall_room))
+    room_left = np.where(room, steps[np.maximum(within.sum(axis=1) - 1, 0)], 0.0)
+    length = np.where(clean, steps[pick], np.minimum(p.shove_length, room_left))
     separation = np.where(clean, clearance[rows, pick], 0.0)
     return (
         np.asarray(np.where(room, length, 0.0), np.float64),
@@ -302,7 +304,7 @@ def _footprint_points(outline: F64, spacing: float) -> F64:
     return np.concatenate([outline, grid[inside]])
 
 
-def _outline_points(edge: F64, spacing: float) -> F64:
+def outline_points(edge: F64, spacing: float) -> F64:
     """Points along the convex hull of the object's border, `spacing` apart: the footprint a push slides
     (a concavity counts as the object's: whatever lies in it goes along)."""
     hull = np.asarray(cv2.convexHull(np.ascontiguousarray(edge, np.float32)).reshape(-1, 2), np.float64)
@@ -316,13 +318,14 @@ def _outline_points(edge: F64, spacing: float) -> F64:
     return np.asarray(hull[owner] + t[:, None] * side[owner], np.float64)
 
 
-def _wall_room(hm: HeightMap, pts: F64, u_ax: F64, margin: float) -> F64:
+def wall_room(hm: HeightMap, pts: F64, u_ax: F64, margin: float) -> F64:
     """Per direction (D,): how far the outline `pts` (P, 2) can travel before a point comes nearer a wall
-    than `margin`, or than it already is when nearer (0 when it would at once)."""
+    than `margin`, or, when nearer already, by more than `WALL_SLACK` (else any direction a hair off
+    parallel to a wall would have no room at all)."""
     ws = hm.workspace
     x, y = pts[:, 0], pts[:, 1]
     near = np.minimum(np.minimum(x - ws.x_min, ws.x_max - x), np.minimum(y - ws.y_min, ws.y_max - y))
-    keep = np.minimum(margin, near)  # (P,)
+    keep = np.minimum(margin, np.maximum(near - WALL_SLACK, 0.0))  # (P,)
     room = np.full(len(u_ax), np.inf)
     for axis, lo, hi in ((0, ws.x_min, ws.x_max), (1, ws.y_min, ws.y_max)):
         c, v = pts[:, axis][None, :], u_ax[:, axis][:, None]  # (1, P), (D, 1)
@@ -357,7 +360,7 @@ def _lane_free(
     return np.asarray(footprint_clearance(hm, dist, pts) >= margin)
 
 
-def _hand_free(
+def hand_free(
     scene: PlanningScene, pusher: Pusher, hm: HeightMap, starts: F64, u_k: F64, tip_z: float
 ) -> np.ndarray:
     """Per descent point: whether the parts riding above the pusher (fingers closed on a tool's handle, the
