@@ -14,7 +14,7 @@ from heapseg.control.planners import Rejection
 from heapseg.control.planners.heightmap import tray_points
 from heapseg.control.resolve import request_for
 from heapseg.vocabulary import ActionKind, Tool
-from perception.synthetic import Box
+from perception.synthetic import Box, Cylinder
 
 from ._staged import staged
 
@@ -124,3 +124,20 @@ def test_a_push_contact_lies_on_the_objects_pixels_and_the_blade_comes_down_wher
     assert req.direction is not None
     end = (req.descent[0] + req.direction[0] * req.travel, req.descent[1] + req.direction[1] * req.travel)
     assert abs(end[0]) < 0.30 and abs(end[1]) < 0.225
+
+
+def test_a_tube_against_the_wall_is_rolled_and_a_stop_would_name_it_with_each_tools_reason() -> None:
+    """Nothing can take the tube against the wall: rule 4 names it (its shape and place, each tool's
+    reason), so a stop says which object and why; the push that remains is a roll away from the wall."""
+    radius, ws_x = 0.0185, 0.295
+    x = -ws_x + radius + 0.004
+    obs, _ = staged([Cylinder.lying(x, -0.22 + 0.01 + 0.0985, radius, 0.197, yaw_deg=90.0)])
+    tube = nearest(obs.regions, x, -0.11)
+    engine = Engine(load_strategy(ROOT / "strategies/strategy-2.yaml"))
+    engine.state = "DISPERSED"
+    decision = engine.decide(obs)
+    picks = [a for a in decision.alternatives if a.label.startswith("pick")]
+    named = f"region {tube.id}, a tube at ({tube.centroid[0]:.2f}, {tube.centroid[1]:.2f}) m"
+    assert picks and all(named in a.reason and str(Rejection.FINGER_ON_WALL) in a.reason for a in picks)
+    assert decision.request.kind == ActionKind.PUSH and decision.request.rolls
+    assert decision.request.direction is not None and decision.request.direction[0] > 0.99

@@ -8,7 +8,7 @@ from collections.abc import Mapping
 from heapseg.control.geometry import outermost_first, topological_generations
 from heapseg.control.memory import nearest_first, same_target
 from heapseg.control.rules.spec import Regions, RuleConfig, RuleSpec, Situation
-from heapseg.control.rules.tools import best_pick_value, graspable
+from heapseg.control.rules.tools import best_pick_value, graspable, why_not_graspable
 from heapseg.vocabulary import Pathological, Role
 
 # ------------------------------------------------------------------ rule 1
@@ -89,9 +89,14 @@ def _graspable_only(cfg: RuleConfig, pool: Regions, sit: Situation, notes: list[
         return pool
     kept = [r for r in pool if graspable(r, sit)]
     if len(kept) < len(pool):
-        how = "no feasible grasp or seal" if sit.obs.planner is not None else "too wide for the tools"
-        dropped = ", ".join(str(r.id) for r in pool if r not in kept)
-        notes.append(f"rule 4: non-graspable regions are not picked ({how}: {dropped})")
+        if sit.obs.planner is not None:
+            dropped = "; ".join(why_not_graspable(r, sit) for r in pool if r not in kept)
+            notes.append(
+                f"rule 4: non-graspable regions are not picked (no feasible grasp or seal: {dropped})"
+            )
+        else:
+            dropped = ", ".join(str(r.id) for r in pool if r not in kept)
+            notes.append(f"rule 4: non-graspable regions are not picked (too wide for the tools: {dropped})")
     return kept
 
 

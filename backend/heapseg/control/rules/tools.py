@@ -136,6 +136,23 @@ def graspable(region: RegionInfo, sit: Situation) -> bool:
     return any(planned_pick(region, sit, tool) is not None for tool in acquisition_tools(region))
 
 
+def why_not_graspable(region: RegionInfo, sit: Situation) -> str:
+    """Region `region` named (id, shape, where) with each tool's reason it has no feasible plan."""
+    x, y, _ = region.centroid
+    reasons = []
+    for tool in acquisition_tools(region):
+        plan = None
+        if sit.obs.planner is not None:
+            plan = (
+                sit.obs.planner.suction(region.id)
+                if tool == Tool.SUCTION
+                else sit.obs.planner.grasp(region.id)
+            )
+        why = plan.why_not if plan is not None else "no plan"
+        reasons.append(f"{tool}: {why or 'wider than the strategy grips (rule 10)'}")
+    return f"region {region.id}, a {region.shape} at ({x:.2f}, {y:.2f}) m ({', '.join(reasons)})"
+
+
 def held_tool(sit: Situation) -> str:
     """The tool in the hand at this decision (the bare gripper before anything was observed)."""
     return sit.obs.tool if sit.obs.tool in (Tool.SUCTION, Tool.PUSH_TOOL) else Tool.GRIPPER
