@@ -11,6 +11,7 @@ import pytest
 from heapseg.cli import main
 from heapseg.control.loader import load_strategy
 from heapseg.episode import Episode
+from heapseg.episode.record import plan_shapes
 from heapseg.scene import load_scene
 from heapseg.vocabulary import ActionKind
 
@@ -136,3 +137,17 @@ def test_a_planned_action_records_its_plan_and_the_shapes_to_draw() -> None:
         assert plan is not None and plan["chosen"] is not None, j["why"]
         assert plan["tool"] == j["action"]["tool"]
         assert any(s["chosen"] for s in plan["shapes"])
+
+
+def test_the_plan_is_told_before_its_action_runs() -> None:
+    """The workbench draws the plan before the action: `on_decision` sees the request with its shapes while
+    the cell has not moved yet."""
+    seen: list[tuple[list[dict[str, Any]], float]] = []
+    with episode("dispersed", max_actions=3) as ep:
+        ep.step()  # the first look
+        ep.step(on_decision=lambda d: seen.append((plan_shapes(d.request), ep.cell.d.time)))
+        assert ep.history[-1].request.kind == ActionKind.PICK
+        after = ep.cell.d.time
+    ((shapes, when),) = seen
+    assert shapes and shapes == ep.history[-1].to_json()["plan"]["shapes"]
+    assert when < after

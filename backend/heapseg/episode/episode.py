@@ -10,7 +10,7 @@ from __future__ import annotations
 import copy
 import time
 from collections import Counter
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 from heapseg.actions.outcome import ActionOutcome
@@ -124,13 +124,16 @@ class Episode:
         self.last_look_ms = (time.perf_counter() - t0) * 1e3
         return self.look
 
-    def step(self) -> StepRecord:
-        """Fire one transition of the automaton."""
+    def step(self, on_decision: Callable[[Decision], None] | None = None) -> StepRecord:
+        """Fire one transition of the automaton. `on_decision` is told the decision before its action runs
+        (the workbench shows the plan: `heapseg.episode.record.plan_shapes(decision.request)`)."""
         if self.done:
             raise RuntimeError(f"the episode is over: {self.end_reason}")
         t0 = time.perf_counter()
         state_before = self.engine.state
         decision = self.engine.decide(self.obs)
+        if on_decision is not None:
+            on_decision(decision)
         record = self._execute(decision, state_before)
         self._wall += time.perf_counter() - t0
         return record

@@ -70,3 +70,10 @@ def _plain(v: object) -> object:
     if isinstance(v, float | int | str | bool) or v is None:
         return v
     return str(v)
+
+
+def plan_shapes(request: ActionRequest) -> list[dict[str, Any]]:
+    """What to draw of the plan `request` follows, before it runs: tray-frame shapes (metres) with a kind
+    (point, points, polygon, path), a label and whether they are the chosen plan's or a rejected
+    candidate's (its reason in the label); [] for an action with no plan (a look, a shake, no range image)."""
+    return [] if request.plan is None else [s.to_json() for s in request.plan.shapes()]
