@@ -31,7 +31,7 @@ from heapseg.control.vocabulary import (
     DEFAULT_SHAKE_FREQUENCY,
     OUTWARD,
 )
-from heapseg.vocabulary import Tool
+from heapseg.vocabulary import ActionKind, Tool
 
 Args = Mapping[str, object]
 RequestBuilder = Callable[[Args, Situation, RegionInfo | None, Sequence[str]], ActionRequest]
@@ -132,7 +132,7 @@ def push(args: Args, sit: Situation, region: RegionInfo | None, notes: Sequence[
         heading = math.degrees(math.atan2(best.direction[1], best.direction[0]))
         clean = "clear of its neighbours" if best.clean else "shoving what is ahead"
         edge = edge_push(region, tool, sit)
-        how = ("roll" if best.rolls else "push") if edge else "drag, sealed"
+        how = ("roll" if best.rolls else str(ActionKind.PUSH)) if edge else "drag, sealed"
         out.append(f"planned {how}: {heading:.0f} deg, {best.length * 100:.1f} cm, {clean}")
         return ActionRequest(
             sit.kind,
