@@ -11,7 +11,9 @@ import pytest
 from heapseg.cli import main
 from heapseg.control.loader import load_strategy
 from heapseg.episode import Episode
+from heapseg.episode.record import plan_shapes
 from heapseg.scene import load_scene
+from heapseg.vocabulary import ActionKind
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -122,3 +124,30 @@ def test_bad_strategy_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     bad.write_text("format: heapseg-strategy/1\nstates: [unclosed\n")
     assert main(["run", str(ROOT / "scenes" / "empty.yaml"), "--strategy", str(bad)]) == 2
     assert "line" in capsys.readouterr().err
+
+
+def test_a_planned_action_records_its_plan_and_the_shapes_to_draw() -> None:
+    """The workbench draws the plan before the action runs: the trace holds it, for the pick's tool."""
+    with episode("dispersed", max_actions=3) as ep:
+        ep.run()
+        picks = [r.to_json() for r in ep.history if r.request.kind == ActionKind.PICK]
+    assert picks
+    for j in picks:
+        plan = j["plan"]
+        assert plan is not None and plan["chosen"] is not None, j["why"]
+        assert plan["tool"] == j["action"]["tool"]
+        assert any(s["chosen"] for s in plan["shapes"])
+
+
+def test_the_plan_is_told_before_its_action_runs() -> None:
+    """The workbench draws the plan before the action: `on_decision` sees the request with its shapes while
+    the cell has not moved yet."""
+    seen: list[tuple[list[dict[str, Any]], float]] = []
+    with episode("dispersed", max_actions=3) as ep:
+        ep.step()  # the first look
+        ep.step(on_decision=lambda d: seen.append((plan_shapes(d.request), ep.cell.d.time)))
+        assert ep.history[-1].request.kind == ActionKind.PICK
+        after = ep.cell.d.time
+    ((shapes, when),) = seen
+    assert shapes and shapes == ep.history[-1].to_json()["plan"]["shapes"]
+    assert when < after

@@ -8,6 +8,7 @@ from collections.abc import Mapping
 from heapseg.control.geometry import outermost_first, topological_generations
 from heapseg.control.memory import nearest_first, same_target
 from heapseg.control.rules.spec import Regions, RuleConfig, RuleSpec, Situation
+from heapseg.control.rules.tools import best_pick_value, graspable, why_not_graspable
 from heapseg.vocabulary import Pathological, Role
 
 # ------------------------------------------------------------------ rule 1
@@ -23,7 +24,11 @@ def _no_repeat(cfg: RuleConfig, ordered: Regions, sit: Situation, notes: list[st
         return ordered, ""
     notes.append(f"rule 1: not a {x + 1}th {sit.kind} on region {last.target}")
     if not kept:
-        return kept, f"rule 1 (no_repeat): {sit.kind} already repeated {x} times on that target"
+        where = f" at ({last.centroid[0]:.3f}, {last.centroid[1]:.3f})" if last.centroid is not None else ""
+        return (
+            kept,
+            f"rule 1 (no_repeat): {sit.kind} already repeated {x} times on region {last.target}{where}",
+        )
     return kept, ""
 
 
@@ -55,7 +60,12 @@ def _topological(cfg: RuleConfig, pool: Regions, sit: Situation, notes: list[str
         return None
     gens = topological_generations(sit.obs)
     notes.append("rule 2: topological order")
-    return sorted(pool, key=lambda r: (gens.get(r.id, 0), -r.centroid[2], r.id))
+    if sit.obs.planner is None:
+        return sorted(pool, key=lambda r: (gens.get(r.id, 0), -r.centroid[2], r.id))
+    # Within a generation any order is topological: the likeliest pick first, with the tool in the hand.
+    top = min(gens.get(r.id, 0) for r in pool)
+    value = {r.id: round(best_pick_value(r, sit), 2) for r in pool if gens.get(r.id, 0) == top}
+    return sorted(pool, key=lambda r: (gens.get(r.id, 0), -value.get(r.id, 0.0), -r.centroid[2], r.id))
 
 
 TOPOLOGICAL_ACQUISITION = RuleSpec(
@@ -65,7 +75,9 @@ TOPOLOGICAL_ACQUISITION = RuleSpec(
     "Acquisition follows topological order.",
     "Pick candidates are ordered by the topological generations of the condensation of the on-top-of "
     "digraph (top-most first; inside a cycle, the whole strongly connected component counts as one); "
-    "ties: higher first, then by id.",
+    "ties: with a range image, in the top generation the likeliest pick first (the planners' best score "
+    "with the tools rules 9 and 10 allow, discounted for tool changes from the tool in the hand); then "
+    "higher first, then by id.",
     order=_topological,
 )
 
@@ -75,23 +87,39 @@ TOPOLOGICAL_ACQUISITION = RuleSpec(
 def _graspable_only(cfg: RuleConfig, pool: Regions, sit: Situation, notes: list[str]) -> Regions:
     if sit.role is not Role.ACQUISITION:
         return pool
-    graspable = [r for r in pool if r.graspable]
-    if len(graspable) < len(pool):
-        notes.append("rule 4: non-graspable regions are not picked")
-    return graspable
+    kept = [r for r in pool if graspable(r, sit)]
+    if len(kept) < len(pool):
+        if sit.obs.planner is not None:
+            dropped = "; ".join(why_not_graspable(r, sit) for r in pool if r not in kept)
+            notes.append(
+                f"rule 4: non-graspable regions are not picked (no feasible grasp or seal: {dropped})"
+            )
+        else:
+            dropped = ", ".join(str(r.id) for r in pool if r not in kept)
+            notes.append(f"rule 4: non-graspable regions are not picked (too wide for the tools: {dropped})")
+    return kept
 
 
 def _failed_pick_first(cfg: RuleConfig, ordered: Regions, sit: Situation, notes: list[str]) -> Regions:
+    """Displace first the region a pick just failed on, else (with a range image) the top-most regions no
+    tool has a feasible plan for: what blocks the acquisitions."""
+    if sit.role is not Role.LOCAL_DISPLACEMENT:
+        return ordered
     failed_pick = sit.memory.failed_pick
-    if sit.role is not Role.LOCAL_DISPLACEMENT or sit.memory.state != Pathological.UNABLE_TO_PICK:
+    if sit.memory.state == Pathological.UNABLE_TO_PICK and failed_pick is not None:
+        failed = nearest_first(
+            [r for r in ordered if same_target(r, failed_pick, sit.tolerance)], failed_pick
+        )
+        if failed:
+            notes.append("rule 4: displacing the region the pick failed on")
+            return failed + [r for r in ordered if r not in failed]
+    if sit.obs.planner is None:
         return ordered
-    if failed_pick is None:
+    stuck = [r for r in ordered if r.topmost and not graspable(r, sit)]
+    if not stuck or len(stuck) == len(ordered):
         return ordered
-    failed = nearest_first([r for r in ordered if same_target(r, failed_pick, sit.tolerance)], failed_pick)
-    if not failed:
-        return ordered
-    notes.append("rule 4: displacing the region the pick failed on")
-    return failed + [r for r in ordered if r not in failed]
+    notes.append("rule 4: displacing the top-most regions no tool can take first")
+    return stuck + [r for r in ordered if r not in stuck]
 
 
 DISPLACE_NON_GRASPABLE = RuleSpec(
@@ -99,8 +127,10 @@ DISPLACE_NON_GRASPABLE = RuleSpec(
     4,
     {},
     "Non-graspable objects are displaced.",
-    "Pick candidates exclude regions not judged graspable; a push is allowed from unable_to_pick "
-    "(the loader rejects it otherwise) and then pushes the region the failed pick aimed at first.",
+    "Pick candidates exclude regions not judged graspable (with a range image: no feasible plan for a tool "
+    "rules 9 and 10 allow; without: by the Look's size); a push is allowed from unable_to_pick "
+    "(the loader rejects it otherwise) and then pushes the region the failed pick aimed at first; "
+    "with a range image, pushes take the top-most regions no tool has a plan for first.",
     candidates=_graspable_only,
     prefer=_failed_pick_first,
     required_for=lambda source, role: (
