@@ -17,6 +17,7 @@ from heapseg.perception.image import CameraModel
 from heapseg.server import failures, intent, sampling
 from heapseg.server import messages as M
 from heapseg.server.intent3d import IntentDrawing, segments
+from heapseg.vocabulary import Tool
 
 CAMERA = CameraModel.overhead(320, 240, 45.0, 0.8)
 
@@ -159,3 +160,24 @@ def test_the_decisive_primitive_is_the_one_after_which_success_was_out_of_reach(
     assert failures.explain(None) == ""
     ok = ActionOutcome("pick", "picked", None, {}, {}, records[:1], 1.0, "gripper", "DONE")
     assert failures.explain(ok) == ""
+
+
+def test_a_planned_pick_shows_its_plan_and_one_rejected_candidate_of_each_reason() -> None:
+    """Issue 11 item 6: the chosen grasp's finger footprints and the rejected candidates (faint, labelled
+    with their reason) reach the range image and the 3D view before the action runs."""
+    from tests.control.test_requests import pick_request, row_of_three
+
+    req, _ = pick_request("strategy-1", Tool.GRIPPER, row_of_three())
+    assert req.plan is not None
+    now = intent.intent(2, req, Tool.GRIPPER, CAMERA)
+    planned = now.shapes[1:]  # after the target point
+    assert [(s.kind, s.label, s.chosen) for s in planned] == [
+        (p.kind, p.label, p.chosen) for p in req.plan.shapes()
+    ]
+    assert any(s.chosen for s in planned) and any(not s.chosen for s in planned)
+    assert all(s.label.startswith("rejected") for s in planned if not s.chosen)
+    assert all(len(s.pixels) == len(s.points) > 0 for s in planned)
+    server = FakeServer()
+    drawing = IntentDrawing(server)
+    drawing.show(now)
+    assert set(drawing.shown) >= {s.label for s in planned}

@@ -1,8 +1,10 @@
 """What the robot is doing now, as an `Intent`: the action, its tool, its target region and point, a push's
 direction and path, and the rule notes, with every shape also projected into the range image.
 
-Other planners add shapes of their own (a grasp's finger footprints, a seal point) through `extra`: a shape
-is a kind, a label and tray-frame points, so the page draws it without knowing what made it."""
+A request that follows a plan (`heapseg.control.planners`) adds the plan's shapes: the grasp's finger
+footprints, the seal point and the cup's rim, the pusher's way, and one rejected candidate of each reason,
+labelled with it. A shape is a kind, a label and tray-frame points, so the page draws it without knowing what
+made it; callers may add more through `extra`."""
 
 from __future__ import annotations
 
@@ -21,15 +23,20 @@ DEFAULT_PATH_M = 0.05
 
 
 def shape(
-    kind: str, label: str, points: Sequence[Sequence[float]], camera: CameraModel | None
+    kind: str,
+    label: str,
+    points: Sequence[Sequence[float]],
+    camera: CameraModel | None,
+    chosen: bool = True,
 ) -> M.IntentShape:
-    """A shape from tray-frame points (x, y, z), with their pixels in `camera`'s image (none without one)."""
+    """A shape from tray-frame points (x, y, z), with their pixels in `camera`'s image (none without one);
+    `chosen` False for a rejected candidate."""
     pts = [[float(v) for v in p] for p in points]
     pixels: list[list[float]] = []
     if camera is not None and pts:
         uv = camera.project(np.asarray(pts, dtype=np.float64))
         pixels = [[round(float(u), 2), round(float(v), 2)] for u, v in uv]
-    return M.IntentShape(kind, label, pts, pixels)  # type: ignore[arg-type]
+    return M.IntentShape(kind, label, pts, pixels, chosen)  # type: ignore[arg-type]
 
 
 def intent(
@@ -52,6 +59,10 @@ def intent(
         reach = request.distance if request.distance is not None else DEFAULT_PATH_M
         end = [point[0] + direction[0] * reach, point[1] + direction[1] * reach, point[2]]
         shapes.append(shape("path", f"push path {reach * 100:.0f} cm", [point, end], camera))
+    if (
+        request.plan is not None
+    ):  # the planner's drawing: the chosen grasp, seal or push, and what it rejected
+        shapes.extend(shape(s.kind, s.label, s.points, camera, s.chosen) for s in request.plan.shapes())
     shapes.extend(extra)
     return M.Intent(
         step=step,

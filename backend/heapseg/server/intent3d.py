@@ -12,6 +12,8 @@ import numpy as np
 from heapseg.server import messages as M
 
 INTENT_COLOUR = (20, 200, 120)
+REJECTED_COLOUR = (150, 150, 150)
+"""A planner's rejected candidate: grey, thinner, beside the chosen plan in green."""
 POINT_SIZE = 0.012
 LINE_THICKNESS = 0.004
 LIFT_M = 0.003
@@ -51,15 +53,17 @@ class IntentDrawing:
                 if len(pts) == 0:
                     continue
                 name = f"/intent/{i}"
-                colours = np.broadcast_to(np.array(INTENT_COLOUR, np.uint8), pts.shape).copy()
+                colour = INTENT_COLOUR if s.chosen else REJECTED_COLOUR
+                scale = 1.0 if s.chosen else 0.5
+                colours = np.broadcast_to(np.array(colour, np.uint8), pts.shape).copy()
                 if s.kind in ("point", "points"):
                     h = self.server.scene.add_point_cloud(
-                        name, pts, colours, point_size=POINT_SIZE, point_shape="circle"
+                        name, pts, colours, point_size=POINT_SIZE * scale, point_shape="circle"
                     )
                 else:
                     seg = segments(s) + lift
                     h = self.server.scene.add_line_segments(
-                        name, seg, INTENT_COLOUR, thickness=LINE_THICKNESS
+                        name, seg, colour, thickness=LINE_THICKNESS * scale
                     )
                 self._handles.append(h)
                 label = self.server.scene.add_label(f"{name}/label", s.label, position=tuple(pts[0] + lift))

@@ -77,6 +77,9 @@ class IntentShape:
     """Tray frame (origin at the centre of the tray surface, z up), metres."""
     pixels: list[list[float]]
     """The same points projected into the range image, (u, v)."""
+    chosen: bool = True
+    """Part of what the robot will do; False: a planner's rejected candidate (its reason in `label`), drawn
+    faintly."""
 
 
 @dataclass(frozen=True)

@@ -59,6 +59,7 @@ export interface IntentShape {
   label: string;
   points: number[][];
   pixels: number[][];
+  chosen: boolean;
 }
 
 /** Server -> client on connect. */

@@ -44,6 +44,7 @@ export function paint(px: Uint8ClampedArray, img: Image, s: Scale, selected: num
 }
 
 const INTENT = "#19d47c";
+const REJECTED = "#a8a8a8";
 
 /** The robot's intent over the image: points as rings, paths as arrows, polygons outlined, with labels. */
 export function drawIntent(g: OffscreenCanvasRenderingContext2D | CanvasRenderingContext2D, shapes: readonly IntentShape[]): void {
@@ -55,6 +56,11 @@ export function drawIntent(g: OffscreenCanvasRenderingContext2D | CanvasRenderin
   for (const s of shapes) {
     const p = s.pixels;
     if (!p.length) continue;
+    // A planner's rejected candidate: grey and dashed, beside the chosen plan in green.
+    const colour = s.chosen ? INTENT : REJECTED;
+    g.strokeStyle = colour;
+    g.fillStyle = colour;
+    g.setLineDash(s.chosen ? [] : [4, 3]);
     g.beginPath();
     if (s.kind === "point" || s.kind === "points") {
       for (const [u, v] of p) { g.moveTo(u! + 5, v!); g.arc(u!, v!, 5, 0, Math.PI * 2); }
@@ -71,11 +77,11 @@ export function drawIntent(g: OffscreenCanvasRenderingContext2D | CanvasRenderin
     const tw = g.measureText(s.label).width;
     const x = u! + 8 + tw > g.canvas.width ? u! - 8 - tw : u! + 8, y = v! - 6 < 10 ? v! + 16 : v! - 6;
     g.lineWidth = 3;
+    g.setLineDash([]);
     g.strokeStyle = "#000a";
     g.strokeText(s.label, x, y);
     g.fillText(s.label, x, y);
     g.lineWidth = 2;
-    g.strokeStyle = INTENT;
   }
   g.restore();
 }
