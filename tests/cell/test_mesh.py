@@ -53,3 +53,28 @@ def test_bad_mesh_object_is_refused(tmp_path: Path, fields: str, needle: str) ->
     path.write_text(f"format: heapseg-scene/1\nobjects:\n  - {{kind: mesh, {fields}, position: [0, 0]}}\n")
     with pytest.raises(SceneError, match=needle):
         load_scene(path)
+
+
+def test_a_mesh_coacd_never_finishes_is_a_scene_error_at_its_object(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A soup of 99 disconnected triangles kept CoACD busy for ever (the scene fuzzer's hang): the
+    decomposition runs in a child process under a budget and the scene is refused at the object."""
+    from heapseg.cell.build import convex
+
+    monkeypatch.setenv("HEAPSEG_CACHE", str(tmp_path / "cache"))
+    monkeypatch.setattr(convex, "DECOMPOSE_SECONDS", 3.0)
+    points = "".join(
+        f"v {i * 37 % 101 / 1000} {i * 53 % 97 / 1000} {i * 71 % 89 / 1000}\n" for i in range(300)
+    )
+    (tmp_path / "soup.obj").write_text(
+        points + "".join(f"f {i + 1} {i + 2} {i + 3}\n" for i in range(0, 297, 3))
+    )
+    (tmp_path / "soup.yaml").write_text(
+        "format: heapseg-scene/1\nname: soup\nobjects:\n"
+        "  - {kind: mesh, file: soup.obj, class: parcel, mass: 0.1, position: [0.0, 0.0], name: soup}\n"
+    )
+    with pytest.raises(SceneError) as info:
+        Cell(load_scene(tmp_path / "soup.yaml"), seed=0)
+    assert "line 4, objects[0] (soup)" in str(info.value)
+    assert "convex decomposition took longer than 3 s" in str(info.value)

@@ -13,10 +13,11 @@ import networkx as nx
 import numpy as np
 from numpy.typing import NDArray
 
+from heapseg.cell.build.convex import DecompositionError
 from heapseg.cell.build.objects import ObjectEntry
 from heapseg.cell.build.spec import build_spec
 from heapseg.cell.config import CellConfig
-from heapseg.cell.failures import compile_cell, heap_deadline, heap_failure
+from heapseg.cell.failures import compile_cell, heap_deadline, heap_failure, mesh_failure
 from heapseg.cell.heap import SettleReport, SimulationError, in_tray, place, pour, settle
 from heapseg.cell.objects import sample_objects
 from heapseg.cell.physics import PhysicsState, object_geoms
@@ -65,7 +66,10 @@ class Cell:
         objects = list(self.scene.objects)
         if self.scene.random is not None:
             objects += sample_objects(self.scene.random, self.scene.tray_size)
-        self.spec, self.objects = build_spec(self.config, objects)
+        try:
+            self.spec, self.objects = build_spec(self.config, objects)
+        except DecompositionError as exc:
+            raise mesh_failure(exc, self.scene) from None
         self.m = compile_cell(self.spec, self.scene, self.objects)
         self.d = mujoco.MjData(self.m)
         self.body_ids = [mujoco.mj_name2id(self.m, mujoco.mjtObj.mjOBJ_BODY, e.body) for e in self.objects]

@@ -11,9 +11,11 @@ from __future__ import annotations
 import re
 import time
 from collections.abc import Sequence
+from pathlib import Path
 
 import mujoco
 
+from heapseg.cell.build.convex import DecompositionError
 from heapseg.cell.build.objects import ObjectEntry
 from heapseg.cell.heap import HEAP_WALL_SECONDS, SimulationError
 from heapseg.errors import SceneError
@@ -40,6 +42,16 @@ def _source(scene: SceneSpec) -> str:
 
 def _entry(entries: Sequence[ObjectEntry], object_id: int) -> ObjectEntry | None:
     return entries[object_id - 1] if 1 <= object_id <= len(entries) else None
+
+
+def mesh_failure(exc: DecompositionError, scene: SceneSpec) -> SceneError:
+    """A mesh the cell could not split into convex parts, at the first object that names the file."""
+    for index, obj in enumerate(scene.objects):
+        if obj.mesh is not None and obj.mesh.path == exc.path:
+            name = obj.name or Path(obj.mesh.path).name
+            place = (f"line {obj.line}, " if obj.line else "") + f"objects[{index}] ({name})"
+            return SceneError(_source(scene), place, str(exc))
+    return SceneError(_source(scene), "", str(exc))
 
 
 def compile_cell(spec: mujoco.MjSpec, scene: SceneSpec, entries: Sequence[ObjectEntry]) -> mujoco.MjModel:
