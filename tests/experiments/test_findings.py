@@ -151,3 +151,14 @@ def test_every_claim_reports_on_an_empty_experiment_and_the_report_renders(tmp_p
     text = markdown(found, {}, trials, "test")
     assert text.startswith("# test") and text.count("\n|") > 11
     assert plot(found, {}, trials, tmp_path / "f.png").stat().st_size > 1000
+
+
+def test_a_claim_with_no_cases_or_too_few_says_so_not_a_canned_reason() -> None:
+    """A verdict 'not shown' once carried the reason written for 'not reproduced': 2 of 2 episodes with a
+    wrong Look converged, and the table said they mostly failed."""
+    assert shake_flats({}).verdict == "not shown: not measured, these episodes hold no such case"
+    shakes = [act("shake", "AMBIGUOUS", rings_before=1, flat_ring_before=True, rings_broken=1)]
+    found = shake_flats({(S1, "ring-3"): [episode(acts=shakes)]})
+    assert (
+        found.verdict.startswith("not shown: the 95 % interval reaches") and "come apart" not in found.verdict
+    )

@@ -3,7 +3,8 @@
 
 A verdict is "reproduced" when the claim holds at 95 % (its interval lies on the claim's side of the line),
 "not reproduced" when its opposite does, "not shown" when the interval straddles the line; a claim that is
-not reproduced or not shown says why, from measured figures, as "explained: ...".
+not reproduced says why, from measured figures, as "explained: ..."; one not shown says that its interval
+reaches the line, or that the episodes held no such case.
 """
 
 from __future__ import annotations
@@ -95,8 +96,16 @@ def more(a: Rate, b: Rate) -> tuple[str, str]:
     return (REPRODUCED if d[0] > 0 else NOT_REPRODUCED if d[1] < 0 else NOT_SHOWN), text
 
 
-def explained(verdict: str, why: str) -> str:
-    return verdict if verdict == REPRODUCED else f"{verdict}; explained: {why}"
+def explained(verdict: str, why: str, *evidence: Rate) -> str:
+    """The verdict with its reason: `why` (measured) explains a claim not reproduced; a claim not shown
+    says that its interval reaches the line, or that the episodes held no such case at all."""
+    if verdict == REPRODUCED:
+        return verdict
+    if verdict == NOT_SHOWN:
+        if evidence and all(r.n == 0 for r in evidence):
+            return f"{NOT_SHOWN}: not measured, these episodes hold no such case"
+        return f"{NOT_SHOWN}: the 95 % interval reaches the claim's line (too few cases to tell)"
+    return f"{verdict}; explained: {why}"
 
 
 def well(runs: Runs) -> Finding:
@@ -110,7 +119,7 @@ def well(runs: Runs) -> Finding:
         "of 4)",
         "converged: " + "; ".join(f"{s.removeprefix('paper-')} {rate}" for s, rate in per.items()),
         f"pooled {pooled}",
-        explained(verdict, f"the episodes that did not converge ended: {why}"),
+        explained(verdict, f"the episodes that did not converge ended: {why}", pooled),
         pooled,
         0.75,
     )
@@ -129,7 +138,9 @@ def ambiguous(runs: Runs) -> Finding:
         "heaps above)",
         f"converged: rings {a}, other heaps {e}; actions per object: rings {ma}, other heaps {me}",
         f"{diff} (other heaps minus rings)",
-        explained(verdict, "the rings converge as often, in as few actions per object, as the other heaps"),
+        explained(
+            verdict, "the rings converge as often, in as few actions per object, as the other heaps", a
+        ),
         a,
     )
 
@@ -142,7 +153,7 @@ def shake_ambiguity(runs: Runs) -> Finding:
         "after which the Look is no longer AMBIGUOUS: fewer than half)",
         f"{left.k} of {left.n} shakes from AMBIGUOUS left it",
         str(left),
-        explained(below(left, 0.5), "shakes remove the ambiguity more often than not"),
+        explained(below(left, 0.5), "shakes remove the ambiguity more often than not", left),
         left,
         0.5,
     )
@@ -156,7 +167,7 @@ def shake_flats(runs: Runs) -> Finding:
         "broke a true ring of flats: fewer than half)",
         f"{broke.k} of {broke.n} shakes of a heap holding a ring of flats broke it",
         str(broke),
-        explained(below(broke, 0.5), "the rings of flats come apart under the shake"),
+        explained(below(broke, 0.5), "the rings of flats come apart under the shake", broke),
         broke,
         0.5,
     )
@@ -172,7 +183,9 @@ def pick_losses(runs: Runs) -> Finding:
         "losses (losses per pick from AMBIGUOUS against from DISPERSED or OVERLAPPED)",
         f"losses per pick: through ambiguity {through}; clear heaps {clear}",
         diff,
-        explained(verdict, "picks from AMBIGUOUS lose tools and objects no more often than the others"),
+        explained(
+            verdict, "picks from AMBIGUOUS lose tools and objects no more often than the others", through
+        ),
         through,
         clear.value,
     )
@@ -190,7 +203,9 @@ def flexible_cycles(runs: Runs) -> Finding:
         "tool or object losses (losses per pick of a flexible flat in a true ring: under a quarter)",
         f"flexible flats in a ring {flexible}; rigid flats in a ring ({RIGID_RING}) {rigid}",
         f"{flexible}; rigid minus flexible: {diff}",
-        explained(below(flexible, 0.25), "picks of flexible flats out of a ring lose as many as others"),
+        explained(
+            below(flexible, 0.25), "picks of flexible flats out of a ring lose as many as others", flexible
+        ),
         flexible,
         0.25,
     )
@@ -203,7 +218,7 @@ def porous(runs: Runs) -> Finding:
         "Strategy 1 failed to converge when the heap contained porous objects (converged on fewer than half)",
         f"converged: {POROUS} {por}; the same heaps without porous objects ({PAPER}) {plain}",
         f"{por}; {diff}",
-        explained(below(por, 0.5), "strategy 1 converges on porous heaps more often than not"),
+        explained(below(por, 0.5), "strategy 1 converges on porous heaps more often than not", por),
         por,
         0.5,
     )
@@ -227,7 +242,7 @@ def five_states(runs: Runs) -> Finding:
         "the paper's heaps whose Looks saw all five: more than half)",
         "Looks: " + ", ".join(f"{s.value} {seen[s]}" for s in SceneState),
         str(every),
-        explained(above(every, 0.5), why),
+        explained(above(every, 0.5), why, every),
         every,
         0.5,
     )
@@ -245,7 +260,9 @@ def recover(runs: Runs) -> Finding:
         "more than half)",
         "; ".join(rows),
         f"pooled {pooled}",
-        explained(above(pooled, 0.5), "most episodes that entered a pathological state did not converge"),
+        explained(
+            above(pooled, 0.5), "most episodes that entered a pathological state did not converge", pooled
+        ),
         pooled,
         0.5,
     )
@@ -262,7 +279,7 @@ def tolerate(runs: Runs) -> Finding:
         "truth that still converged: more than half)",
         f"Looks that disagreed with the truth: {wrong}",
         str(rate),
-        explained(above(rate, 0.5), "episodes with a wrong Look mostly failed"),
+        explained(above(rate, 0.5), "episodes with a wrong Look mostly failed", rate),
         rate,
         0.5,
     )
@@ -275,7 +292,7 @@ def converge(runs: Runs) -> Finding:
         "The strategies converge (on the paper's heaps: more than 3 in 4)",
         "; ".join(rows),
         f"pooled {pooled}",
-        explained(above(pooled, 0.75), "fewer episodes converge"),
+        explained(above(pooled, 0.75), "fewer episodes converge", pooled),
         pooled,
         0.75,
     )
