@@ -31,12 +31,23 @@ def _automata() -> tuple[ActionAutomaton, ...]:
 
 
 def automaton_of(outcome: ActionOutcome) -> ActionAutomaton | None:
-    """The action automaton that produced `outcome`: it has its final state and every state it ran."""
+    """The action automaton that produced `outcome`: it has its final state and every state it ran, and
+    (where several do: a pick with the gripper and one with suction share their states) it takes most of
+    the results the primitives gave."""
     ran = {r.state for r in outcome.steps}
-    for a in _automata():
-        if outcome.final_state in a.finals and ran <= set(a.states):
-            return a
-    return None
+    candidates = [a for a in _automata() if outcome.final_state in a.finals and ran <= set(a.states)]
+    if not candidates:
+        return None
+    # A state that runs several primitives answers only its last result: count the results each takes.
+    return max(candidates, key=lambda a: sum(_takes(a, r) for r in outcome.steps))
+
+
+def _takes(a: ActionAutomaton, r: PrimitiveRecord) -> bool:
+    try:
+        a.next(r.state, r.result)
+    except ActionError:
+        return False
+    return True
 
 
 def can_succeed(a: ActionAutomaton) -> set[str]:
