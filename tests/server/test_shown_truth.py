@@ -7,6 +7,7 @@ import json
 from collections.abc import Iterator
 from typing import Any
 
+import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 from tests.server._client import LocalClient
@@ -18,11 +19,39 @@ H: dict[str, str] = {}
 """A program's controls: no client id, so they pass while no tab holds the control lease."""
 
 
+THROWN = "parcel-7"
+"""The object thrown out of the tray before step 7 (as a shake or a slipping grasp can throw one)."""
+
+
+def _throw_out_during_the_next_step(session: Any, name: str) -> None:
+    """As the next step's action begins (after the step has restored its starting point), put object `name`
+    on the floor beside the cell, as a throw would leave it."""
+    import mujoco
+
+    from heapseg.cell.physics import set_free_pose
+
+    def arm() -> None:
+        ep = session.ep
+        execute = ep.hands.execute
+
+        def throwing(*args: Any) -> Any:
+            ep.hands.execute = execute
+            cell = ep.cell
+            (body,) = [b for e, b in zip(cell.objects, cell.body_ids, strict=True) if e.spec.name == name]
+            set_free_pose(cell.m, cell.d, body, np.array([0.9, 0.9, 0.05]), np.array([1.0, 0.0, 0.0, 0.0]))
+            mujoco.mj_forward(cell.m, cell.d)
+            return execute(*args)
+
+        ep.hands.execute = throwing
+
+    session.call(arm)
+
+
 @pytest.fixture(scope="module")
 def paper(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[TestClient, list[dict[str, Any]]]]:
-    """paper-heap, seed 2, stepped to step 7 (a pick drops parcel-7 out of the tray at step 7: the robot
-    calls it lost above the workspace), with every frame the steps returned. (On seed 0 a shake threw a
-    parcel out until the shake was built at the stage's limits.)"""
+    """paper-heap, seed 2, stepped to step 7, with every frame the steps returned; parcel-7 is thrown out of
+    the tray between steps 6 and 7, unseen by the robot's sensors. (The hand no longer drops anything on
+    the shipped heaps' first steps, so the test throws it.)"""
     settings = Settings(
         scene=ROOT / "scenes" / "paper-heap.yaml",
         strategy=ROOT / "strategies" / "strategy-1.yaml",
@@ -33,7 +62,9 @@ def paper(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[TestClient
     )
     with LocalClient(create_app(settings)) as c:
         frames = [c.get("/api/session/frame").json()]
-        for _ in range(7):
+        for step in range(1, 8):
+            if step == 7:
+                _throw_out_during_the_next_step(c.app.state.session, THROWN)  # type: ignore[attr-defined]
             frames.append(c.post("/api/session/step", headers=H).json())
         yield c, frames
 
@@ -43,30 +74,39 @@ def test_an_object_that_left_the_tray_is_said_lost_as_simulation_truth(
 ) -> None:
     client, frames = paper
     f6, f7 = frames[6], frames[7]
-    assert f7["request"]["kind"] == "pick"
     where = {o["name"]: o["where"] for o in f7["objects"]}
-    assert where["parcel-7"] == "lost" and {o["where"] for o in f6["objects"]} <= {"tray", "bin", "held"}
+    assert where[THROWN] == "lost" and {o["where"] for o in f6["objects"]} <= {"tray", "bin", "held"}
     assert f6["truth_note"] == ""
-    assert "simulation truth" in f7["truth_note"] and "parcel-7" in f7["truth_note"]
+    assert "simulation truth" in f7["truth_note"] and THROWN in f7["truth_note"]
     assert "did not report" in f7["truth_note"], "the robot's own account is said apart"
     with client.websocket_connect("/ws") as ws:  # the log a page gets on connect
         log = _log(ws)
     lost = [e for e in log if e["kind"] == "lost"]
-    assert [(e["step"], "parcel-7" in e["text"]) for e in lost] == [(7, True)]
+    assert [(e["step"], THROWN in e["text"]) for e in lost] == [(7, True)]
     assert client.get("/api/session/summary").json()["objects_lost"] == 1
 
 
 def test_a_failed_pick_names_the_primitive_that_failed_and_its_readings(
-    paper: tuple[TestClient, list[dict[str, Any]]],
+    tmp_path_factory: pytest.TempPathFactory,
 ) -> None:
-    client, frames = paper
-    assert frames[7]["pathological"] == "lost_object_above_workspace"
-    with client.websocket_connect("/ws") as ws:
-        log = _log(ws)
-    (entry,) = [e for e in log if e["kind"] == "pathological" and e["step"] == 7]
-    # The parcel slipped out on the way to the bin: the move that noticed it, not the release after it.
-    assert "primitive move_to in state PLACE gave 'dropped'" in entry["detail"]
-    assert "jaw_force_left" in entry["detail"] and " N" in entry["detail"]
+    """porous, seed 0: after the first Look and two picks, the cup cannot seal on the porous parcel."""
+    settings = Settings(
+        scene=ROOT / "scenes" / "porous.yaml",
+        strategy=ROOT / "strategies" / "strategy-1.yaml",
+        scenes_dir=ROOT / "scenes",
+        strategies_dir=tmp_path_factory.mktemp("strategies"),
+        viser=False,
+        seed=0,
+    )
+    with LocalClient(create_app(settings)) as client:
+        frames = [client.post("/api/session/step", headers=H).json() for _ in range(4)]
+        assert [f["pathological"] for f in frames] == [None, None, None, "unable_to_pick"]
+        with client.websocket_connect("/ws") as ws:
+            log = _log(ws)
+    (entry,) = [e for e in log if e["kind"] == "pathological" and e["step"] == 4]
+    # The primitive that decided it and what it read, not only the outcome's name.
+    assert "primitive" in entry["detail"] and "gave 'leak'" in entry["detail"], entry["detail"]
+    assert "vacuum" in entry["detail"] and " kPa" in entry["detail"], entry["detail"]
 
 
 def test_each_step_carries_its_sensors_sampled_through_the_action(
@@ -98,7 +138,7 @@ def test_a_manipulation_step_says_what_the_robot_meant_to_do(
     intent = pick["intent"]
     assert intent["action"] == "pick" and intent["tool"] in ("gripper", "suction")
     assert intent["target_region"] == pick["request"]["target_region"]
-    (point,) = [s for s in intent["shapes"] if s["kind"] == "point"]
+    (point,) = [s for s in intent["shapes"] if s["kind"] == "point" and s["label"].endswith("target")]
     u, v = point["pixels"][0]
     assert 0 <= u < 320 and 0 <= v < 240, "the target projects into the range image"
     assert frames[0]["intent"] is None
