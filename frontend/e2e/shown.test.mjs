@@ -125,30 +125,25 @@ test("defect 5 and intent: sensors sampled through a suction pick, threshold lin
   await shot(page, "e2e-b2-sensors");
 });
 
-test("defect 5, 4 and failures: charts cleared by a reset; a parcel dropped out of the tray said as truth; a failed pick explained; the run summary", async () => {
-  await reset("paper-heap.yaml", 2);  // step 7: a pick drops parcel-7 out of the tray
+test("defect 5 and failures: charts cleared by a reset; a failed pick explained; the run summary", async () => {
+  // Defect 4 (an object lost said as simulation truth) is tested on the server (tests/server/test_shown_truth.py):
+  // the planned hand no longer drops anything on the shipped heaps' first steps, and a page cannot throw one.
+  await reset("porous.yaml", 0);  // step 4: the cup cannot seal on the porous parcel
   await waitFor(() => page.evaluate(() => window.heapseg.sensors.trace.times.length === 0 &&
     document.querySelectorAll("#charts .chart").length === 0), 10000, "the charts cleared by the reset");
   await tab("log");
-  await steps(7);
+  await steps(4);
   const f = await frame();
-  assert.equal(f.pathological, "lost_object_above_workspace");
-  const lost = await page.$$eval("#log li.lost", (li) => li.map((x) => ({ step: x.dataset.step, text: x.textContent })));
-  assert.equal(lost.length, 1);
-  assert.equal(lost[0].step, "7");
-  assert.match(lost[0].text, /parcel-7 left the tray and is lost \(the robot does not know\)/);
-  assert.match(await page.textContent("#truth-note"), /simulation truth: 1 object lost \(parcel-7\): the robot's sensors did not report it/);
-  assert.match(await page.textContent("#automaton-state"), /parcel-7/);
-  const detail = await page.textContent('#log li.pathological[data-step="7"] .detail');
-  assert.match(detail, /primitive move_to in state PLACE gave 'dropped'.*jaw_force_left [\d.]+ N/);
+  assert.equal(f.pathological, "unable_to_pick");
+  const detail = await page.textContent('#log li.pathological[data-step="4"] .detail');
+  assert.match(detail, /primitive vacuum_on in state GRASP gave 'leak'.*vacuum [\d.]+ kPa/);
   await tab("summary");
-  await waitFor(() => page.evaluate(() => window.heapseg.summary.summary?.steps === 7), 10000, "the summary");
+  await waitFor(() => page.evaluate(() => window.heapseg.summary.summary?.steps === 4), 10000, "the summary");
   const s = await page.evaluate(() => window.heapseg.summary.summary);
-  assert.equal(s.objects_lost, 1);
-  assert.equal(s.pathological.lost_object_above_workspace, 1);
-  assert.match(await page.textContent("#summary"), /objects lost\s*1/);
-  assert.match(await page.textContent("#summary"), /picks that succeeded\s*\d+ of \d+/);
-  await shot(page, "e2e-b3-lost-and-failed");
+  assert.equal(s.objects_lost, 0);
+  assert.equal(s.pathological.unable_to_pick, 1);
+  assert.match(await page.textContent("#summary"), /picks that succeeded\s*2 of 3/);
+  await shot(page, "e2e-b3-failed");
 });
 
 test("the truth beside the vision: on flat-over-box the page says vision is wrong", async () => {
