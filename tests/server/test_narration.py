@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from heapseg.actions.automaton import ActionAutomaton, FinalState
 from heapseg.actions.outcome import ActionOutcome, PrimitiveRecord
 from heapseg.control.model import ActionRequest
+from heapseg.control.planners.drawing import shapes_of
 from heapseg.perception.image import CameraModel
 from heapseg.server import failures, intent, sampling
 from heapseg.server import messages as M
@@ -172,7 +173,7 @@ def test_a_planned_pick_shows_its_plan_and_one_rejected_candidate_of_each_reason
     now = intent.intent(2, req, Tool.GRIPPER, CAMERA)
     planned = now.shapes[1:]  # after the target point
     assert [(s.kind, s.label, s.chosen) for s in planned] == [
-        (p.kind, p.label, p.chosen) for p in req.plan.shapes()
+        (p.kind, p.label, p.chosen) for p in shapes_of(req.plan)
     ]
     assert any(s.chosen for s in planned) and any(not s.chosen for s in planned)
     assert all(s.label.startswith("rejected") for s in planned if not s.chosen)

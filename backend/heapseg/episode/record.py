@@ -7,6 +7,7 @@ from typing import Any
 
 from heapseg.actions.outcome import ActionOutcome
 from heapseg.control.model import ActionRequest, Decision
+from heapseg.control.planners.drawing import plan_record, shapes_of
 from heapseg.perception.look import LookResult
 
 
@@ -47,7 +48,7 @@ class StepRecord:
                 for a in d.alternatives
             ],
             "action": self.request.to_dict(),
-            "plan": None if self.request.plan is None else self.request.plan.to_json(),
+            "plan": None if self.request.plan is None else plan_record(self.request.plan),
             "outcome": None if self.outcome is None else self.outcome.to_dict(),
             "pathological": self.pathological,
             "next_state": self.state_after,
@@ -76,4 +77,4 @@ def plan_shapes(request: ActionRequest) -> list[dict[str, Any]]:
     """What to draw of the plan `request` follows, before it runs: tray-frame shapes (metres) with a kind
     (point, points, polygon, path), a label and whether they are the chosen plan's or a rejected
     candidate's (its reason in the label); [] for an action with no plan (a look, a shake, no range image)."""
-    return [] if request.plan is None else [s.to_json() for s in request.plan.shapes()]
+    return [] if request.plan is None else [s.to_json() for s in shapes_of(request.plan)]

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from heapseg.control.model import ActionRequest
+from heapseg.control.planners.drawing import shapes_of
 from heapseg.perception.image import CameraModel
 from heapseg.server import messages as M
 from heapseg.vocabulary import ActionKind
@@ -62,7 +63,7 @@ def intent(
     if (
         request.plan is not None
     ):  # the planner's drawing: the chosen grasp, seal or push, and what it rejected
-        shapes.extend(shape(s.kind, s.label, s.points, camera, s.chosen) for s in request.plan.shapes())
+        shapes.extend(shape(s.kind, s.label, s.points, camera, s.chosen) for s in shapes_of(request.plan))
     shapes.extend(extra)
     return M.Intent(
         step=step,

@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from heapseg.control.planners import Rejection, plan_grasp, plan_push, plan_suction
-from heapseg.control.planners.drawing import CUP_RIM_POINTS, PlanShape
+from heapseg.control.planners.drawing import CUP_RIM_POINTS, PlanShape, plan_record, shapes_of
 from perception.synthetic import Box
 
 from ._staging import region_at, stage
@@ -31,7 +31,7 @@ def test_a_grasp_draws_two_finger_footprints_on_the_free_sides_and_the_rejected_
     scene, look = stage(row_of_three())
     plan = plan_grasp(scene, region_at(look, 0.0, 0.0).id)
     assert plan.best is not None
-    shapes = plan.shapes()
+    shapes = shapes_of(plan)
     fingers = [s for s in shapes if s.chosen and s.kind == "polygon"]
     assert len(fingers) == 2 and all(len(f.points) >= 4 for f in fingers)
     # The neighbours stand along x: the chosen fingers come down beside the block along y, not on them.
@@ -48,7 +48,7 @@ def test_a_seal_draws_its_point_and_the_cups_rim_around_it() -> None:
     scene, look = stage([Box.resting(0.0, 0.0, (0.08, 0.10, 0.04))])
     plan = plan_suction(scene, look.regions[0].id)
     assert plan.best is not None
-    point, rim = (s for s in plan.shapes() if s.chosen)
+    point, rim = (s for s in shapes_of(plan) if s.chosen)
     assert point.kind == "point" and point.points == (plan.best.point,)
     assert rim.kind == "polygon" and len(rim.points) == CUP_RIM_POINTS
     for p in rim.points:
@@ -60,10 +60,12 @@ def test_a_push_draws_the_pusher_down_and_stopped_along_its_path_from_its_contac
     scene, look = stage(row_of_three())
     plan = plan_push(scene, region_at(look, 0.0, 0.0).id, (0.0, 1.0))
     assert plan.best is not None
-    chosen = {s.label.split(" ")[0] if s.kind == "polygon" else s.kind: s for s in plan.shapes() if s.chosen}
+    chosen = {
+        s.label.split(" ")[0] if s.kind == "polygon" else s.kind: s for s in shapes_of(plan) if s.chosen
+    }
     path = chosen["path"]
     assert path.points == (plan.best.descent, plan.best.end)
-    down, stops = (s for s in plan.shapes() if s.chosen and s.label.startswith(str(plan.tool)))
+    down, stops = (s for s in shapes_of(plan) if s.chosen and s.label.startswith(str(plan.tool)))
     # The pusher stops further along the push direction than where it came down, by the path's length.
     travelled = centre_of(stops) - centre_of(down)
     assert travelled[1] > 0.0
@@ -76,7 +78,7 @@ def test_a_push_draws_the_pusher_down_and_stopped_along_its_path_from_its_contac
 def test_the_trace_record_of_a_plan_holds_its_shapes_as_plain_json() -> None:
     scene, look = stage(row_of_three())
     plan = plan_grasp(scene, region_at(look, 0.0, 0.0).id)
-    record = json.loads(json.dumps(plan.to_json()))
+    record = json.loads(json.dumps(plan_record(plan)))
     assert record["tool"] == str(plan.tool) and record["chosen"] is not None
-    assert record["shapes"] == [s.to_json() for s in plan.shapes()]
+    assert record["shapes"] == [s.to_json() for s in shapes_of(plan)]
     assert record["rejected"][str(Rejection.FINGER_ON_OBJECT)] >= 1

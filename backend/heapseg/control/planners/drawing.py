@@ -9,25 +9,24 @@ and one representative of each reason candidates were rejected for, labelled wit
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal, TypeVar
+from typing import Any, Literal, TypeVar
 
-if TYPE_CHECKING:
-    from heapseg.control.planners.plans import (
-        Grasp,
-        GraspPlan,
-        Polygon,
-        Push,
-        PushPlan,
-        Rejection,
-        Seal,
-        SuctionPlan,
-        Vec3,
-    )
+from heapseg.control.planners.plans import (
+    Grasp,
+    GraspPlan,
+    Polygon,
+    Push,
+    PushPlan,
+    Rejection,
+    Seal,
+    SuctionPlan,
+    Vec3,
+)
 
 ShapeKind = Literal["point", "points", "polygon", "path"]
-C = TypeVar("C", "Grasp", "Seal", "Push")
+C = TypeVar("C", Grasp, Seal, Push)
 CUP_RIM_POINTS = 16
 """Corners of the polygon that draws the cup's rim."""
 
@@ -113,10 +112,15 @@ def push_shapes(plan: PushPlan) -> tuple[PlanShape, ...]:
     return tuple(shapes)
 
 
-def rejected_counts(candidates: Sequence[Grasp | Seal | Push]) -> dict[str, int]:
-    """How many of `candidates` each reason rejected."""
-    out: dict[str, int] = {}
-    for c in candidates:
-        if c.rejection is not None:
-            out[str(c.rejection)] = out.get(str(c.rejection), 0) + 1
-    return out
+def shapes_of(plan: GraspPlan | SuctionPlan | PushPlan) -> tuple[PlanShape, ...]:
+    """What to draw of `plan`: the chosen candidate's parts and one rejected candidate of each reason."""
+    if isinstance(plan, GraspPlan):
+        return grasp_shapes(plan)
+    if isinstance(plan, SuctionPlan):
+        return seal_shapes(plan)
+    return push_shapes(plan)
+
+
+def plan_record(plan: GraspPlan | SuctionPlan | PushPlan) -> dict[str, Any]:
+    """`plan` for the trace: its JSON with the shapes to draw."""
+    return {**plan.to_json(), "shapes": [s.to_json() for s in shapes_of(plan)]}

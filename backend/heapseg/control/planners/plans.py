@@ -11,13 +11,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from enum import StrEnum
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from heapseg.errors import HeapsegError
 from heapseg.vocabulary import Tool
-
-if TYPE_CHECKING:
-    from heapseg.control.planners.drawing import PlanShape
 
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
@@ -160,18 +157,12 @@ class GraspPlan:
     def why_not(self) -> str:
         return why_not(self.best, self.candidates)
 
-    def shapes(self) -> tuple[PlanShape, ...]:
-        """The chosen grasp's finger footprints and centre, one rejected candidate of each reason."""
-        from heapseg.control.planners.drawing import grasp_shapes
-
-        return grasp_shapes(self)
-
     def to_json(self) -> dict[str, Any]:
         chosen = None
         if (g := self.best) is not None:
             keep = ("centre", "yaw_deg", "opening", "width", "depth", "tip_z", "clearance", "score")
             chosen = {k: _rounded(getattr(g, k)) for k in keep}
-        return _plan_json(self, chosen, self.candidates, self.shapes())
+        return _plan_json(self, chosen, self.candidates)
 
 
 @dataclass(frozen=True)
@@ -194,18 +185,12 @@ class SuctionPlan:
     def why_not(self) -> str:
         return why_not(self.best, self.candidates, dict(self.rejected_counts))
 
-    def shapes(self) -> tuple[PlanShape, ...]:
-        """The seal point and the cup's rim, one rejected seal point of each reason."""
-        from heapseg.control.planners.drawing import seal_shapes
-
-        return seal_shapes(self)
-
     def to_json(self) -> dict[str, Any]:
         chosen = None
         if (s := self.best) is not None:
             keep = ("point", "normal", "border_distance", "flatness", "tilt_deg", "seal", "score")
             chosen = {k: _rounded(getattr(s, k)) for k in keep}
-        out = _plan_json(self, chosen, self.candidates, self.shapes())
+        out = _plan_json(self, chosen, self.candidates)
         out["rejected"] = {str(why): n for why, n in self.rejected_counts}
         return out
 
@@ -228,19 +213,12 @@ class PushPlan:
     def why_not(self) -> str:
         return why_not(self.best, self.candidates)
 
-    def shapes(self) -> tuple[PlanShape, ...]:
-        """The pusher where it comes down and stops, the path, the contact, the object after the push; one
-        rejected descent of each reason."""
-        from heapseg.control.planners.drawing import push_shapes
-
-        return push_shapes(self)
-
     def to_json(self) -> dict[str, Any]:
         chosen = None
         if (p := self.best) is not None:
             keep = ("direction", "contact", "descent", "length", "travel", "separation", "clean", "score")
             chosen = {k: _rounded(getattr(p, k)) for k in keep}
-        return _plan_json(self, chosen, self.candidates, self.shapes())
+        return _plan_json(self, chosen, self.candidates)
 
 
 def _rounded(value: object) -> Any:
@@ -255,12 +233,9 @@ def _plan_json(
     plan: GraspPlan | SuctionPlan | PushPlan,
     chosen: dict[str, Any] | None,
     candidates: Sequence[Grasp | Seal | Push],
-    shapes: Sequence[PlanShape],
 ) -> dict[str, Any]:
-    """A plan for the trace: its tool, region, score, the chosen candidate, why none (when none), how many
-    candidates each reason rejected, and the shapes to draw."""
-    from heapseg.control.planners.drawing import rejected_counts
-
+    """A plan for the trace: its tool, region, score, the chosen candidate, why none (when none) and how
+    many candidates each reason rejected (`heapseg.control.planners.drawing.plan_record` adds its shapes)."""
     return {
         "tool": str(plan.tool),
         "region": plan.region,
@@ -269,8 +244,16 @@ def _plan_json(
         "why_not": plan.why_not,
         "candidates": len(candidates),
         "rejected": rejected_counts(candidates),
-        "shapes": [s.to_json() for s in shapes],
     }
+
+
+def rejected_counts(candidates: Sequence[Grasp | Seal | Push]) -> dict[str, int]:
+    """How many of `candidates` each reason rejected."""
+    out: dict[str, int] = {}
+    for c in candidates:
+        if c.rejection is not None:
+            out[str(c.rejection)] = out.get(str(c.rejection), 0) + 1
+    return out
 
 
 def why_not(
