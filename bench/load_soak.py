@@ -306,9 +306,28 @@ def main() -> int:
                 if server.poll() is None:
                     server.kill()
                     server.wait(10)
-        tracebacks = log.read_text().count("Traceback")
+        text = log.read_text()
+        tracebacks = text.count("Traceback")
+        raised = sorted(set(_raised(text)))
     report(args, out, stopped, tracebacks)
+    for line in raised:  # what the server's log tracebacks ended in (the log itself goes with the folder)
+        print(f"    raised: {line}")
     return 0
+
+
+def _raised(log: str) -> list[str]:
+    """The exception line that ends each traceback in `log`."""
+    out, inside = [], False
+    lines = log.splitlines()
+    for i, line in enumerate(lines):
+        if line.startswith("Traceback"):
+            inside = True
+        elif inside and line and not line.startswith((" ", "\t")) and not line.startswith("During handling"):
+            out.append(line[:200])
+            inside = False
+        elif inside and i + 1 == len(lines):
+            out.append("(cut off)")
+    return out
 
 
 def report(args: argparse.Namespace, out: dict[str, Any], stopped: float, tracebacks: int) -> None:
