@@ -39,14 +39,14 @@ import viser
 import zstandard
 from websockets.asyncio.client import ClientConnection, connect
 
+from servercpu import cpu_seconds
+
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = """format: heapseg-scene/1
 name: soak-30
 description: 30 objects for the load and soak benchmark.
 random: {count: 30, seed: 11}
 """
-SIM_THREADS = ("heapseg-session", "heapseg-live", "heapseg-noise", "llvmpipe")
-"""Threads (as /proc names them) whose CPU is the simulation's: the worker, the live pump, software GL."""
 POSES = b"batched_positions"
 WARM_UP = 30.0
 """Seconds after the watchers connect before RSS and rates count (caches fill, the first episode builds)."""
@@ -54,28 +54,6 @@ SAMPLE = 5.0
 """Seconds between RSS samples."""
 ACK_EVERY = 1 / 60
 """Seconds between a watcher's acknowledgements (the page acknowledges once an animation frame)."""
-
-
-def _ticks(stat: Path) -> tuple[str, int]:
-    text = stat.read_text()
-    name = text[text.index("(") + 1 : text.rindex(")")]
-    fields = text.rsplit(")", 1)[1].split()
-    return name, int(fields[11]) + int(fields[12])
-
-
-def cpu_seconds(pid: int) -> tuple[float, float]:
-    """(whole process, serving threads only) CPU seconds so far."""
-    hz = os.sysconf("SC_CLK_TCK")
-    _, total = _ticks(Path(f"/proc/{pid}/stat"))
-    sim = 0
-    for task in Path(f"/proc/{pid}/task").iterdir():
-        try:
-            name, ticks = _ticks(task / "stat")
-        except (FileNotFoundError, ProcessLookupError):
-            continue
-        if name.startswith(SIM_THREADS):
-            sim += ticks
-    return total / hz, (total - sim) / hz
 
 
 def rss_mb(pid: int) -> float:

@@ -34,37 +34,14 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from servercpu import cpu_seconds
+
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = """format: heapseg-scene/1
 name: bench-30
 description: 30 objects for the UI benchmark.
 random: {count: 30, seed: 7}
 """
-SIM_THREADS = ("heapseg-session", "heapseg-live", "heapseg-noise", "llvmpipe")
-"""Thread names (as /proc shows them) whose CPU is the simulation's, not the serving's: the session's
-worker, its live pump, and the software GL threads rendering their range images."""
-
-
-def _ticks(stat: Path) -> tuple[str, int]:
-    text = stat.read_text()
-    name = text[text.index("(") + 1 : text.rindex(")")]
-    fields = text.rsplit(")", 1)[1].split()
-    return name, int(fields[11]) + int(fields[12])
-
-
-def cpu_seconds(pid: int) -> tuple[float, float]:
-    """(whole process, serving threads only) CPU seconds so far."""
-    hz = os.sysconf("SC_CLK_TCK")
-    _, total = _ticks(Path(f"/proc/{pid}/stat"))
-    sim = 0
-    for task in Path(f"/proc/{pid}/task").iterdir():
-        try:
-            name, ticks = _ticks(task / "stat")
-        except (FileNotFoundError, ProcessLookupError):
-            continue
-        if name.startswith(SIM_THREADS):
-            sim += ticks
-    return total / hz, (total - sim) / hz
 
 
 class Window:
