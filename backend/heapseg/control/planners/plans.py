@@ -140,14 +140,11 @@ class Push:
         return (x + self.direction[0] * self.travel, y + self.direction[1] * self.travel, z)
 
 
-@dataclass(frozen=True)
-class GraspPlan:
-    """The gripper planner's answer for one region: the best grasp, or none ("no gripper grasp here")."""
+class _Chosen:
+    """What every plan says of itself: the best candidate's score (0 with none) and why there is none."""
 
-    region: int
-    best: Grasp | None
-    candidates: tuple[Grasp, ...]
-    tool: Tool = Tool.GRIPPER
+    best: Grasp | Seal | Push | None
+    candidates: Sequence[Grasp | Seal | Push]
 
     @property
     def score(self) -> float:
@@ -156,6 +153,16 @@ class GraspPlan:
     @property
     def why_not(self) -> str:
         return why_not(self.best, self.candidates)
+
+
+@dataclass(frozen=True)
+class GraspPlan(_Chosen):
+    """The gripper planner's answer for one region: the best grasp, or none ("no gripper grasp here")."""
+
+    region: int
+    best: Grasp | None
+    candidates: tuple[Grasp, ...]
+    tool: Tool = Tool.GRIPPER
 
     def to_json(self) -> dict[str, Any]:
         chosen = None
@@ -166,7 +173,7 @@ class GraspPlan:
 
 
 @dataclass(frozen=True)
-class SuctionPlan:
+class SuctionPlan(_Chosen):
     """The suction planner's answer: the best seal, and representative candidates (the centroid's, the best
     of each rejection reason, the runners-up)."""
 
@@ -178,11 +185,7 @@ class SuctionPlan:
     tool: Tool = Tool.SUCTION
 
     @property
-    def score(self) -> float:
-        return self.best.score if self.best is not None else 0.0
-
-    @property
-    def why_not(self) -> str:
+    def why_not(self) -> str:  # the sampled seal points' counts, not only the representatives kept
         return why_not(self.best, self.candidates, dict(self.rejected_counts))
 
     def to_json(self) -> dict[str, Any]:
@@ -196,7 +199,7 @@ class SuctionPlan:
 
 
 @dataclass(frozen=True)
-class PushPlan:
+class PushPlan(_Chosen):
     """The push planner's answer: the best edge push, or none."""
 
     region: int
@@ -204,14 +207,6 @@ class PushPlan:
     candidates: tuple[Push, ...]
     tool: Tool = Tool.PUSH_TOOL
     """What pushes: the push tool's blade, the suction cup's side, the gripper's closed fingers."""
-
-    @property
-    def score(self) -> float:
-        return self.best.score if self.best is not None else 0.0
-
-    @property
-    def why_not(self) -> str:
-        return why_not(self.best, self.candidates)
 
     def to_json(self) -> dict[str, Any]:
         chosen = None
