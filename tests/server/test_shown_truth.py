@@ -47,19 +47,24 @@ def _throw_out_during_the_next_step(session: Any, name: str) -> None:
     session.call(arm)
 
 
+def _settings(tmp_path_factory: pytest.TempPathFactory, scene: str, seed: int) -> Settings:
+    """A session on shipped scene `scene` with strategy 1, saving strategies into a temporary folder."""
+    return Settings(
+        scene=ROOT / "scenes" / f"{scene}.yaml",
+        strategy=ROOT / "strategies" / "strategy-1.yaml",
+        scenes_dir=ROOT / "scenes",
+        strategies_dir=tmp_path_factory.mktemp("strategies"),
+        viser=False,
+        seed=seed,
+    )
+
+
 @pytest.fixture(scope="module")
 def paper(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[TestClient, list[dict[str, Any]]]]:
     """paper-heap, seed 2, stepped to step 7, with every frame the steps returned; parcel-7 is thrown out of
     the tray between steps 6 and 7, unseen by the robot's sensors. (The hand no longer drops anything on
     the shipped heaps' first steps, so the test throws it.)"""
-    settings = Settings(
-        scene=ROOT / "scenes" / "paper-heap.yaml",
-        strategy=ROOT / "strategies" / "strategy-1.yaml",
-        scenes_dir=ROOT / "scenes",
-        strategies_dir=tmp_path_factory.mktemp("strategies"),
-        viser=False,
-        seed=2,
-    )
+    settings = _settings(tmp_path_factory, "paper-heap", 2)
     with LocalClient(create_app(settings)) as c:
         frames = [c.get("/api/session/frame").json()]
         for step in range(1, 8):
@@ -90,14 +95,7 @@ def test_a_failed_pick_names_the_primitive_that_failed_and_its_readings(
     tmp_path_factory: pytest.TempPathFactory,
 ) -> None:
     """porous, seed 0: after the first Look and two picks, the cup cannot seal on the porous parcel."""
-    settings = Settings(
-        scene=ROOT / "scenes" / "porous.yaml",
-        strategy=ROOT / "strategies" / "strategy-1.yaml",
-        scenes_dir=ROOT / "scenes",
-        strategies_dir=tmp_path_factory.mktemp("strategies"),
-        viser=False,
-        seed=0,
-    )
+    settings = _settings(tmp_path_factory, "porous", 0)
     with LocalClient(create_app(settings)) as client:
         frames = [client.post("/api/session/step", headers=H).json() for _ in range(4)]
         assert [f["pathological"] for f in frames] == [None, None, None, "unable_to_pick"]
