@@ -54,6 +54,11 @@ def runs_of(runs: Runs, strategy: str, scenes: Iterable[str]) -> list[Record]:
     return [r for s in scenes for r in ok(runs.get((strategy, s), ()))]
 
 
+def every_s1(runs: Runs) -> list[Record]:
+    """Strategy 1's episodes on every scene it ran."""
+    return runs_of(runs, S1, [s for st, s in runs if st == S1])
+
+
 def converged(records: Sequence[Record]) -> Rate:
     return Rate(sum(1 for r in records if r["converged"]), len(records))
 
@@ -146,7 +151,7 @@ def ambiguous(runs: Runs) -> Finding:
 
 
 def shake_ambiguity(runs: Runs) -> Finding:
-    shakes = acts(runs_of(runs, S1, [s for st, s in runs if st == S1]), ActionKind.SHAKE, _from_ambiguous)
+    shakes = acts(every_s1(runs), ActionKind.SHAKE, _from_ambiguous)
     left = rate_of(shakes, lambda a: a["look_after"] != SceneState.AMBIGUOUS)
     return Finding(
         "The shake action was not very effective in removing ambiguities (shakes from an AMBIGUOUS Look "
@@ -160,7 +165,7 @@ def shake_ambiguity(runs: Runs) -> Finding:
 
 
 def shake_flats(runs: Runs) -> Finding:
-    shakes = acts(runs_of(runs, S1, [s for st, s in runs if st == S1]), ActionKind.SHAKE, _flat_ring)
+    shakes = acts(every_s1(runs), ActionKind.SHAKE, _flat_ring)
     broke = rate_of(shakes, lambda a: a["rings_broken"] > 0)
     return Finding(
         "The shake action failed to eliminate the ambiguities caused by configurations of flats (shakes that "
@@ -174,7 +179,7 @@ def shake_flats(runs: Runs) -> Finding:
 
 
 def pick_losses(runs: Runs) -> Finding:
-    records = runs_of(runs, S1, [s for st, s in runs if st == S1])
+    records = every_s1(runs)
     through = rate_of(acts(records, ActionKind.PICK, _from_ambiguous), _loss)
     clear = rate_of(acts(records, ActionKind.PICK, _from_clear), _loss)
     verdict, diff = more(through, clear)
@@ -192,7 +197,7 @@ def pick_losses(runs: Runs) -> Finding:
 
 
 def flexible_cycles(runs: Runs) -> Finding:
-    records = runs_of(runs, S1, [s for st, s in runs if st == S1])
+    records = every_s1(runs)
     flexible = rate_of(
         acts(records, ActionKind.PICK, lambda a: _ringed(a) and a["target"]["flexible"]), _loss
     )
