@@ -19,8 +19,20 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from hypothesis import HealthCheck
 
 WORKER = Path(__file__).with_name("worker.py")
+SETTINGS: dict[str, Any] = {
+    "deadline": None,
+    "suppress_health_check": [
+        HealthCheck.too_slow,
+        HealthCheck.data_too_large,
+        HealthCheck.function_scoped_fixture,
+    ],
+    "database": None,
+}
+"""Hypothesis settings of the file fuzzers: a case runs a whole command, so no deadline and no health check
+on its speed or size; no example database (each run draws afresh)."""
 ADDRESS_SPACE = 4 << 30
 """Bytes of address space a worker may map: a Look maps about 1.5 GiB (EGL and MuJoCo reserve more than they
 touch), and a billion-laughs file or a runaway mesh would map far more."""

@@ -8,23 +8,14 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from hypothesis import HealthCheck, example, given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from .harness import Worker, check_case, worker  # noqa: F401  (the fixture)
+from .harness import SETTINGS, Worker, check_case, worker  # noqa: F401  (the fixture)
 from .scenes import SPLICES, document_text, mesh_folder, scene_bytes, scene_documents, scene_texts
 
 QUICK = {"documents": 40, "texts": 40, "bytes": 40}
 THOROUGH = {"documents": 1200, "texts": 600, "bytes": 400}
-SETTINGS: dict[str, Any] = {
-    "deadline": None,
-    "suppress_health_check": [
-        HealthCheck.too_slow,
-        HealthCheck.data_too_large,
-        HealthCheck.function_scoped_fixture,
-    ],
-    "database": None,
-}
 
 
 @pytest.fixture(scope="module")

@@ -8,9 +8,9 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 
-from .harness import Worker, check_case, worker  # noqa: F401  (the fixture)
+from .harness import SETTINGS, Worker, check_case, worker  # noqa: F401  (the fixture)
 from .scenes import SPLICES
 from .strategies import MINIMAL, dump, numeric_mutants, strategy_bytes, strategy_documents, strategy_texts
 
@@ -20,15 +20,6 @@ ONE_PARCEL = (
 )
 QUICK = {"documents": 50, "texts": 25, "bytes": 25, "runs": 3}
 THOROUGH = {"documents": 1000, "texts": 400, "bytes": 200, "runs": 60}
-SETTINGS: dict[str, Any] = {
-    "deadline": None,
-    "suppress_health_check": [
-        HealthCheck.too_slow,
-        HealthCheck.data_too_large,
-        HealthCheck.function_scoped_fixture,
-    ],
-    "database": None,
-}
 
 
 @pytest.fixture(scope="module")
