@@ -377,36 +377,3 @@ def parse_client(data: Any) -> Any:
     if extra:
         raise MessageError(f"{data['type']}: unknown fields {sorted(extra)}")
     return cls(**kwargs)
-
-
-__all__ = [
-    "BINARY",
-    "CLIENT_MESSAGES",
-    "PROTOCOL_VERSION",
-    "SERVER_MESSAGES",
-    "Ack",
-    "AlternativeView",
-    "ClientHello",
-    "DiagramMsg",
-    "ErrorMsg",
-    "Frame",
-    "Hello",
-    "Intent",
-    "IntentShape",
-    "Lease",
-    "LogEntry",
-    "LogReset",
-    "MessageError",
-    "ObjectView",
-    "Ping",
-    "Pong",
-    "RangeImageMsg",
-    "RegionView",
-    "Selection",
-    "SensorSamples",
-    "SensorTraceView",
-    "Threshold",
-    "message_type",
-    "parse_client",
-    "to_dict",
-]
