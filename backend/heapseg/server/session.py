@@ -4,8 +4,8 @@ The worker thread owns the simulation (`worker`); every recorded step is a point
 (`timeline`), frames are assembled from the episode's records (`frames`); the run loop steps between
 commands and stops at breakpoints (`runloop`); a second thread pumps poses and live range images while an
 action runs (`pump`); one client controls at a time (`lease`). "Step one primitive" holds the worker inside
-the action (`stepping.PrimitiveGate`); the controls then release or abandon it directly, since the worker
-cannot take commands while it is held.
+the action (`stepping.PrimitiveGate`, driven by `holding.Stepper`); the running strategy's message is
+`running`'s.
 """
 
 from __future__ import annotations
@@ -13,7 +13,6 @@ from __future__ import annotations
 import contextlib
 import time
 from collections.abc import Callable
-from concurrent.futures import Future
 from dataclasses import replace
 from pathlib import Path
 from typing import TypeVar
@@ -27,9 +26,10 @@ from heapseg.perception.image import RangeImage
 from heapseg.scene import load_scene
 from heapseg.scene.spec import SceneSpec
 from heapseg.scene.writer import scene_document
-from heapseg.server import files, frames, replay, views
+from heapseg.server import files, frames, replay, running, views
 from heapseg.server import messages as M
 from heapseg.server.errors import SessionError
+from heapseg.server.holding import Stepper
 from heapseg.server.hub import Hub
 from heapseg.server.lease import ControlLease
 from heapseg.server.manual import ManualAction, manual_request
@@ -71,12 +71,11 @@ class Session:
             lambda controller: self._publish("lease", M.Lease(controller)), hub.connected
         )
         self.gate = PrimitiveGate(self._on_hold)
-        self._held_step: Future[M.Frame] | None = None
-        """The command running the step whose action the gate holds."""
         self.pump = LivePump(hub, viewer, settings.live_hz, self._holding, self._live_message)
         self._mirror: StateMirror | None = None
         self.narrator = Narrator(self._publish, viewer)
         self.worker = Worker("heapseg-session", self._idle)
+        self.stepper = Stepper(self.gate, self.worker, self._ready_to_step, self._step, self.current_frame)
         self.worker.start()
         self.worker.call(lambda: self._new_episode(None))
         self.pump.start()
@@ -102,10 +101,7 @@ class Session:
     def call(self, fn: Callable[[], T], timeout: float = 120.0) -> T:
         """Run `fn` on the worker. A held action is abandoned first: the worker is inside it, and `fn` may
         change the state under it."""
-        fut = self._held_step
-        if fut is not None and self.gate.abort():
-            with contextlib.suppress(Exception):
-                fut.result(30)
+        self.stepper.abandon()
         return self.worker.call(fn, timeout)
 
     def _idle(self) -> None:
@@ -201,27 +197,7 @@ class Session:
         return replace(frame, held=held, overlays=dict(self.overlays))
 
     def diagram_msg(self) -> M.DiagramMsg:
-        """The running strategy (its automaton and text) and the one applied to take over, if any."""
-        running = self.ep.engine.strategy
-        pending = self.strategy if self.strategy is not running else None
-        return M.DiagramMsg(
-            self.ep.engine.diagram().to_dict(),
-            text=running.source,
-            path=running.path,
-            saved=self._on_disk(running),
-            pending=pending.name if pending is not None else "",
-            pending_text=pending.source if pending is not None else "",
-        )
-
-    def _on_disk(self, strategy: Strategy) -> bool:
-        """Whether `strategy`'s text is its file's as the file is now (an edit applied unsaved is not)."""
-        path = Path(strategy.path)
-        if not path.is_absolute():  # applied from the editor as strategies/NAME.yaml
-            path = self.settings.strategies_dir / path.name
-        try:
-            return path.read_text(encoding="utf-8") == strategy.source
-        except OSError:
-            return False
+        return running.diagram_message(self.ep, self.strategy, self.settings.strategies_dir)
 
     def _publish(self, key: str, msg: object) -> None:
         self.hub.publish(key, views.encode(msg))
@@ -291,47 +267,10 @@ class Session:
             raise SessionError(OVER)
 
     def step(self) -> M.Frame:
-        """One transition; when an action is held, the rest of it."""
-        fut = self._held_step
-        if fut is not None and self.gate.held is not None:
-            self.gate.release(hold_again=False)
-            fut.result(120)
-            return self.current_frame()
-
-        def one() -> M.Frame:
-            self._ready_to_step()
-            self._step()
-            return self.current_frame()
-
-        return self.call(one)
+        return self.stepper.step()
 
     def step_primitive(self) -> M.Frame:
-        """Run the current (or next) action up to the end of its next primitive and hold it there; the
-        frame's `held` says where. When the action ends first, the step is complete as with `step`."""
-        fut = self._held_step
-        if fut is not None and self.gate.held is not None:
-            count = self.gate.release(hold_again=True)
-        else:
-            count = self.gate.count
-
-            def one() -> M.Frame:
-                self._ready_to_step()
-                self.gate.arm()
-                try:
-                    self._step()
-                except ActionAborted:
-                    pass
-                finally:
-                    self.gate.arm(False)
-                    self._held_step = None
-                return self.current_frame()
-
-            fut = self._held_step = self.worker.submit(one)
-            fut.add_done_callback(lambda _: self.gate.wake())
-        self.gate.wait_hold(count, fut.done, 120)
-        if fut.done():
-            fut.result()  # raises what the step raised
-        return self.current_frame()
+        return self.stepper.step_primitive()
 
     def seek(self, step: int) -> M.Frame:
         """Show `step` and return the simulation to it; run or step resumes from there."""
