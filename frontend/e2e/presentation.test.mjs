@@ -353,6 +353,20 @@ test("presentation mode, maximised panel, full screen, the help and the shortcut
   await page.fill("#seed", "0");
 });
 
+/** The 3D view once it has drawn and holds still: two screenshots 0.5 s apart alike (and `wanted` of it),
+ * after at least 2.5 s. A loaded page on a busy machine may take far longer to draw its first scene. */
+async function settledView(wanted = () => true) {
+  await page.waitForTimeout(2500);
+  let last = await page.locator("#viser").screenshot();
+  const until = Date.now() + 60000;
+  for (;;) {
+    await page.waitForTimeout(500);
+    const now = await page.locator("#viser").screenshot();
+    if ((now.equals(last) && wanted(now)) || Date.now() > until) return now;
+    last = now;
+  }
+}
+
 test("the 3D view: camera presets, and a switch that turns it off", async () => {
   await page.locator("#panel-digraph h2").click();  // the keys go to the page, not to an input
   assert.equal(await page.isHidden("#viser"), true, "off (as the test started it)");
@@ -361,13 +375,11 @@ test("the 3D view: camera presets, and a switch that turns it off", async () => 
   await waitFor(async () => (await page.getAttribute("#viser", "src")).startsWith("/viser/"), 5000, "on");
   const canvas = page.frameLocator("#viser").locator("canvas").first();
   await canvas.waitFor({ timeout: 60000 });
-  await page.waitForTimeout(2500);
-  const oblique = await page.locator("#viser").screenshot();
+  const oblique = await settledView();
   await page.selectOption("#camera-preset", "top");
   await waitFor(async () => (await page.getAttribute("#viser", "src")).includes("initialCameraPosition=0%2C-0.02%2C0.95"), 5000, "the preset's camera");
   await page.frameLocator("#viser").locator("canvas").first().waitFor({ timeout: 60000 });
-  await page.waitForTimeout(2500);
-  const top = await page.locator("#viser").screenshot();
+  const top = await settledView((shot) => !shot.equals(oblique));
   assert.notDeepEqual(top, oblique, "the view changed");
   await shot(page, "e2e-a-camera-top");
   await page.keyboard.press("c");
