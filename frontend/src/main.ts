@@ -4,7 +4,7 @@ import "./style.css";
 import { api, ApiError, clientId, setClientId } from "./api";
 import { authorize } from "./auth";
 import { mountAll } from "./layout";
-import type { Diagram, Page, Panel, Stats } from "./panel";
+import type { Page, Panel, Stats } from "./panel";
 import { PANELS } from "./panels";
 import { PROTOCOL_VERSION, type Frame, type LogEntry, type ServerMessage } from "./generated/messages";
 
@@ -124,7 +124,7 @@ function dispatch(m: ServerMessage): void {
       renderLease();
       break;
     case "frame": pending.frame = m; state.stats.frames += 1; break;
-    case "diagram": each((p) => p.diagram?.(m.diagram as unknown as Diagram, m)); break;
+    case "diagram": each((p) => p.diagram?.(m.diagram, m)); break;
     case "log":
       state.log.push(m);
       if (m.kind === "breakpoint") say(m.text);  // the run stopped: say why where the user looks

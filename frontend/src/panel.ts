@@ -2,7 +2,7 @@
 // A panel is a file `panels/<name>.ts` whose default export is its `PanelModule`; its line in ORDER
 // (`panels/index.ts`) puts it on the page: the layout makes its root where `place` says, `mount` builds its
 // DOM (and imports its CSS) there, and the page calls the hooks it defines.
-import type { DiagramMsg, Frame, Intent, LogEntry, SensorSamples } from "./generated/messages";
+import type { Diagram, DiagramMsg, Frame, Intent, LogEntry, SensorSamples } from "./generated/messages";
 
 /** Where a panel's root goes. Within a slot, panels follow the registry's order. */
 export type Place =
@@ -15,17 +15,8 @@ export type Place =
   /** Inline in the footer under the grid. */
   | { readonly slot: "footer" };
 
-interface DiagramState { name: string; kind: string; note: string }
-interface DiagramEdge {
-  transition: number; source: string; target: string; action: string; label: string;
-  /** What the page calls the transition: the file's name, else its note, else its label. */
-  name: string;
-  /** The file entry it was expanded from (`transitions[3]`), shared by every copy of an `@any` entry. */
-  entry: string;
-  line: number | null;
-}
 /** The automaton of the session's strategy, as the server's `diagram` message carries it. */
-export interface Diagram { name: string; initial: string; goal: string; states: DiagramState[]; edges: DiagramEdge[] }
+export type { Diagram };
 
 export interface Stats {
   /** Messages handled (acknowledged to the server for flow control). */

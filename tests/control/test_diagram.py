@@ -28,4 +28,4 @@ def test_edges_carry_the_transitions_name_and_the_entry_every_copy_shares() -> N
     assert len({e.transition for e in budget}) == len({e.source for e in budget}) == 4
     assert {e.name for e in budget} == {"budget spent"}
     assert {e.name for e in d.edges if e.source == "EMPTY"} == {"stop"}
-    assert d.to_dict()["edges"][0]["name"] == "first look"
+    assert d.edges[0].name == "first look"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -337,7 +338,7 @@ def test_diagram_marks_the_active_state() -> None:
         ("START", "EMPTY", "look"),
         ("EMPTY", "STOPPED", "stop"),
     }
-    json.dumps(dia.to_dict())
+    json.dumps(dataclasses.asdict(dia))  # what the server sends
 
 
 @pytest.mark.parametrize("name", [f"strategy-{i}" for i in range(1, 5)])

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 from heapseg.control.model import Strategy
 
 
 @dataclass(frozen=True)
 class DiagramState:
+    """A state of the automaton (`declared`: in the file's `states`, not one the loader adds)."""
+
     name: str
     kind: str
     active: bool
@@ -38,20 +39,13 @@ class DiagramEdge:
 
 @dataclass(frozen=True)
 class Diagram:
+    """A strategy's automaton: its states and one edge per (transition, outcome)."""
+
     name: str
     initial: str
     goal: str
     states: tuple[DiagramState, ...]
     edges: tuple[DiagramEdge, ...]
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "name": self.name,
-            "initial": self.initial,
-            "goal": self.goal,
-            "states": [vars(s) for s in self.states],
-            "edges": [vars(e) for e in self.edges],
-        }
 
 
 def diagram(strategy: Strategy, active: str | None = None) -> Diagram:

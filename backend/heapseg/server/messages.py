@@ -11,6 +11,8 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any, Literal
 
+from heapseg.control.diagram import Diagram, DiagramEdge, DiagramState
+
 PROTOCOL_VERSION = 4
 """Bumped whenever a message changes; the client sends its version in `client_hello`."""
 
@@ -202,7 +204,7 @@ class Frame:
 class DiagramMsg:
     """Server -> client: the automaton (states with kinds, transitions) of the session's strategy."""
 
-    diagram: dict[str, Any]
+    diagram: Diagram
     text: str = ""
     """The running strategy's text: what a page's editor opens (not the file on disk, which may differ)."""
     path: str = ""
@@ -330,6 +332,9 @@ SERVER_MESSAGES: tuple[type, ...] = (
 )
 CLIENT_MESSAGES: tuple[type, ...] = (ClientHello, Selection, Ping, Ack)
 PARTS: tuple[type, ...] = (
+    DiagramState,
+    DiagramEdge,
+    Diagram,
     RegionView,
     AlternativeView,
     ObjectView,

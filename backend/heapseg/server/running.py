@@ -15,7 +15,7 @@ def diagram_message(ep: Episode, applied: Strategy, strategies_dir: Path) -> M.D
     running = ep.engine.strategy
     pending = applied if applied is not running else None
     return M.DiagramMsg(
-        ep.engine.diagram().to_dict(),
+        ep.engine.diagram(),
         text=running.source,
         path=running.path,
         saved=on_disk(running, strategies_dir),

@@ -2,6 +2,38 @@
 
 export const PROTOCOL_VERSION = 4;
 
+/** A state of the automaton (`declared`: in the file's `states`, not one the loader adds). */
+export interface DiagramState {
+  name: string;
+  kind: string;
+  active: boolean;
+  declared: boolean;
+  note: string;
+}
+
+/** One (transition, outcome) pair; `transition` is the index shared by a transition's edges. */
+export interface DiagramEdge {
+  transition: number;
+  source: string;
+  target: string;
+  action: string;
+  label: string;
+  guard: string;
+  priority: number;
+  name: string;
+  entry: string;
+  line: number | null;
+}
+
+/** A strategy's automaton: its states and one edge per (transition, outcome). */
+export interface Diagram {
+  name: string;
+  initial: string;
+  goal: string;
+  states: DiagramState[];
+  edges: DiagramEdge[];
+}
+
 export interface RegionView {
   id: number;
   shape: string;
@@ -113,7 +145,7 @@ export interface Frame {
 
 /** Server -> client: the automaton (states with kinds, transitions) of the session's strategy. */
 export interface DiagramMsg {
-  diagram: Record<string, unknown>;
+  diagram: Diagram;
   text: string;
   path: string;
   saved: boolean;
