@@ -101,8 +101,9 @@ def main() -> None:
     a = p.parse_args()
     seeds = parse_seeds(a.seeds)
     scenes = [str(ROOT / f) for f in FAMILIES]
-    jobs = plan([STRATEGY_1], scenes, seeds, a.max_actions)
-    jobs += plan(OTHERS, [str(ROOT / FAMILIES[0])], seeds, a.max_actions)
+    # the four strategies on the paper's heaps first: a run cut short still compares them
+    jobs = plan([STRATEGY_1, *OTHERS], scenes[:1], seeds, a.max_actions)
+    jobs += plan([STRATEGY_1], scenes[1:], seeds, a.max_actions)
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(a.out) if a.out else Path(tmp)
         result = evaluate(jobs, out, make_backend("local", a.workers), fn=episode_trail, reports=False)
