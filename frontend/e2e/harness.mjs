@@ -62,6 +62,17 @@ export async function waitFor(fn, timeout = 20000, what = "condition") {
   }
 }
 
+/** `fn()` once `ok` holds of it, or its last value after `timeout` ms (for the caller's assert to show):
+ * for what a busy page draws a frame or a layout later than a fixed wait expects. */
+export async function settled(fn, ok, timeout = 5000) {
+  const t0 = Date.now();
+  for (;;) {
+    const v = await fn();
+    if (ok(v) || Date.now() - t0 > timeout) return v;
+    await new Promise((r) => setTimeout(r, 100));
+  }
+}
+
 export function shot(page, name) {
   return page.screenshot({ path: join(ARTIFACTS, `${name}.png`) });
 }

@@ -4,7 +4,7 @@
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
 import { after, before, test } from "node:test";
-import { launch, shot, startServer, waitFor } from "./harness.mjs";
+import { launch, settled, shot, startServer, waitFor } from "./harness.mjs";
 
 let server, browser, page;
 const warnings = [], errors = [];
@@ -101,7 +101,7 @@ test("defect 7: every label reads at >= 10 px, and at >= 12 px in the presentati
 test("defect 8: every edge between failure states is drawn, none over another", async () => {
   await page.check("#show-patho");
   await page.waitForTimeout(300);
-  const drawn = await page.evaluate(() => {
+  const drawn = await settled(() => page.evaluate(() => {
     const cy = window.heapseg.automaton.cy;
     const nodes = cy.nodes(":visible");
     const overlapping = [];
@@ -113,7 +113,7 @@ test("defect 8: every edge between failure states is drawn, none over another", 
     const undrawable = edges.filter((e) => ![e.sourceEndpoint(), e.targetEndpoint()].every((p) => Number.isFinite(p.x) && Number.isFinite(p.y)))
       .map((e) => e.id());
     return { patho: nodes.filter((n) => n.data("kind") === "pathological").length, edges: edges.length, overlapping, undrawable };
-  });
+  }), (d) => d.patho >= 8 && !d.overlapping.length && !d.undrawable.length);
   await page.uncheck("#show-patho");
   assert.ok(drawn.patho >= 8 && drawn.edges > 40, JSON.stringify(drawn));
   assert.deepEqual(drawn.overlapping, []);
@@ -217,7 +217,7 @@ test("defect 13: one header row that does not jump, headings not cut, at 1280x72
       for (const mode of ["false", "true"]) {
         if ((await body("presenting")) !== mode) await page.keyboard.press("p");
         await page.waitForTimeout(300);
-        const { out, bar } = await layoutProblems();
+        const { out, bar } = await settled(layoutProblems, (p) => !p.out.length);
         assert.deepEqual(out, [], `${width}x${height}, presenting ${mode}`);
         // The bar keeps its height whatever its items say: the speed, a strategy applied for the next Look.
         const speed = mode === "true" ? 20 : 0.3;
@@ -308,10 +308,10 @@ test("presentation mode, maximised panel, full screen, the help and the shortcut
   const big = await page.locator("#panel-automaton").boundingBox();
   assert.ok(big.width > 1200 && (await page.isHidden("#panel-digraph")), `maximised: ${big.width}px wide`);
   await page.waitForTimeout(300);
-  const fit = await page.evaluate(() => {
+  const fit = await settled(() => page.evaluate(() => {
     const cy = window.heapseg.automaton.cy, bb = cy.elements(":visible").renderedBoundingBox();
     return bb.x1 >= 0 && bb.y1 >= 0 && bb.x2 <= cy.width() && bb.y2 <= cy.height();
-  });
+  }), Boolean);
   assert.ok(fit, "the maximised automaton shows all of itself");
   assert.deepEqual(await small(12), [], "maximised, presenting: labels of 12 px and more");
   await shot(page, "e2e-a-maximised");
