@@ -399,3 +399,28 @@ def test_manual_requests_are_made_as_the_strategy_makes_its_own() -> None:
     assert all("manual" in r.notes for r in (pick_flat, pick_box, push_box, shake))
     with pytest.raises(ValueError, match="target region"):
         e.manual_request("pick", world, None)
+
+
+def test_rule_1_does_not_count_picks_that_removed_their_object() -> None:
+    # A stack seen from above: each pick takes the top block, and the next one lies at the same place. The
+    # paper's rule 1 is about the same object; a removed object is not picked again.
+    s = strategy(
+        """
+        rules: {no_repeat: {x: 3}}
+        transitions:
+          - {from: START, action: look}
+          - {from: OVERLAPPED, action: pick, args: {target: any}, priority: 1}
+          - {from: OVERLAPPED, action: stop}
+          - {from: unable_to_pick, action: look}
+        """
+    )
+    e = Engine(s)
+    stack = obs("OVERLAPPED", [box(1, 0.1)])
+    run(e, [("OVERLAPPED", stack)] * 5)
+    d = e.decide(stack)
+    assert d.request.kind == "pick" and d.request.target_region == 1
+    assert e.counters["repeats"] == 0  # the last pick removed its object
+    e2 = Engine(s)
+    run(e2, [("OVERLAPPED", stack)] + [("unable_to_pick", stack), ("OVERLAPPED", stack)] * 3)
+    assert e2.counters["repeats"] == 3  # three failed picks on the same block still count
+    assert e2.decide(stack).request.kind == "stop"

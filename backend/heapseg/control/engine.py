@@ -254,6 +254,8 @@ class Engine:
             failed = next_state in spec.failures
             if spec.role is Role.ACQUISITION:
                 self._failed_picks = [*self._failed_picks, current] if failed else []
+                if not failed:  # the object is gone: a pick where it lay is on the one beneath (rule 1)
+                    c["repeats"] = 0
             elif spec.role is Role.LOCAL_DISPLACEMENT:
                 self._failed_pushes = [*self._failed_pushes, current] if failed else []
             if spec.role is Role.LOCAL_DISPLACEMENT and not failed and current.centroid is not None:

@@ -82,7 +82,10 @@ OUTWARD, INWARD = PUSH_DIRECTIONS
 
 COUNTERS: Final = {
     "shakes": "consecutive shakes (reset by any other manipulation: pick, push, get_tool, release_tool)",
-    "repeats": "consecutive runs of the same action on the same target (looks and stops don't break it)",
+    "repeats": (
+        "consecutive runs of the same action on the same target (looks and stops don't break it; "
+        "0 after a pick that removed its object)"
+    ),
     "failures": "consecutive actions that ended in a pathological state (reset on reaching a scene state)",
     "actions": "actions executed so far (every advanced decision, looks included)",
     "picks": "pick actions executed",

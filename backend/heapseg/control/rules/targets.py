@@ -39,8 +39,9 @@ NO_REPEAT = RuleSpec(
     "No action is allowed to be repeated on the same object, consecutively, more than x number of times.",
     "A pick or push that would be the (x+1)-th consecutive one on the same target moves to the next "
     "candidate target, or is disabled when there is none. Two targets are the same when their "
-    "centroids lie within `tolerance` m (or, without centroids, when their ids match). Exposes "
-    "counters.repeats. The verifier counts every pick and push as bounded by it.",
+    "centroids lie within `tolerance` m (or, without centroids, when their ids match). A pick that "
+    "removed its object ends the chain (the next object at that place is another one): counters.repeats "
+    "is 0 after it. Exposes counters.repeats. The verifier counts every pick and push as bounded by it.",
     exclude=_no_repeat,
     bounds=lambda source, role, targeted: targeted,
 )
