@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+import itertools
+import tracemalloc
+from dataclasses import replace
+from typing import cast
+
 import pytest
 from tests.server._points import point
 
+from heapseg.episode.episode import Snapshot
 from heapseg.server import frames
 from heapseg.server.errors import SessionError
-from heapseg.server.timeline import Timeline
+from heapseg.server.timeline import OLDER, RECENT, Point, Timeline
 
 
 def _timeline(n: int) -> Timeline:
@@ -56,3 +62,42 @@ def test_notes_go_to_the_shown_point_and_the_log_reads_in_order() -> None:
     assert [e.text for e in t.entries()] == ["here", "later"]
     assert [e.text for e in t.points[1].log] == ["here"]
     Timeline().note(frames.info(0, "nowhere"))  # an empty timeline keeps nothing, and does not fail
+
+
+def _heavy(step: int, size: int) -> Point:
+    """A point whose snapshot weighs `size` bytes, as a real one weighs megabytes."""
+    return replace(point(step), snapshot=cast(Snapshot, bytes(size)))
+
+
+def test_the_snapshots_kept_stay_bounded_however_long_the_episode() -> None:
+    """It kept every snapshot: 400 steps of a 30-object heap held 2 GB."""
+    size = 256 * 1024
+    t = Timeline()
+    tracemalloc.start()
+    try:
+        for i in range(400):
+            t.append(_heavy(i, size))
+        held, _ = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    kept = [p.step for p in t.points if p.snapshot is not None]
+    assert len(t) == 400 and len(kept) <= RECENT + OLDER
+    assert held < (RECENT + OLDER + 8) * size, f"{held / 1e6:.1f} MB held"
+    assert kept[0] == 0 and kept[-RECENT:] == list(range(400 - RECENT, 400))
+    gaps = [b - a for a, b in itertools.pairwise(kept[:-RECENT])]
+    assert len(set(gaps)) == 1, kept  # the older ones evenly spread
+    assert all(p.image == b"" and p.frame.step == p.step for p in t.points)  # every step still shown
+
+
+def test_a_step_without_its_snapshot_is_refused_with_the_nearest_that_can() -> None:
+    t = Timeline()
+    for i in range(40):
+        t.append(_heavy(i, 8))
+    kept = [p.step for p in t.points if p.snapshot is not None]
+    dropped = next(s for s in range(40) if s not in kept)
+    with pytest.raises(SessionError, match=rf"step {dropped} .* cannot be resumed from.*step {kept[0]}"):
+        t.restorable(dropped)
+    assert t.restorable(39) is t.points[39].snapshot
+    t.cursor = kept[1]
+    t.fork()  # resuming from a kept step: the snapshots kept before it stay
+    assert [p.step for p in t.points if p.snapshot is not None] == kept[:2]

@@ -31,11 +31,11 @@ def replay(
     point = timeline.current
     if point.step == 0:
         raise SessionError("step 0 has no action to replay: step first, or scrub to a later step")
+    shown, before = timeline.restorable(point.step), timeline.restorable(point.step - 1)
     if point.step > len(ep.history):
-        ep.restore(point.snapshot)
+        ep.restore(shown)
     record = ep.history[point.step - 1]
-    before = timeline.points[point.step - 1]
-    ep.restore(before.snapshot)
+    ep.restore(before)
     narrator.begin(point.step)
     narrator.pacer = Pacer(rate, float(ep.cell.d.time))
     try:
@@ -49,6 +49,6 @@ def replay(
         with contextlib.suppress(Exception):
             narrator.finish()
         narrator.idle(point.step)
-        ep.restore(point.snapshot)
+        ep.restore(shown)
         timeline.restored = point.step
     return point

@@ -159,7 +159,7 @@ class Session:
                 rec = ep.manual(manual) if manual is not None else ep.step()
         except ActionAborted:
             self.narrator.idle(timeline.cursor)
-            ep.restore(timeline.current.snapshot)  # back to the point before the action
+            ep.restore(timeline.restorable(timeline.cursor))  # back to the point before the action
             timeline.restored = timeline.cursor
             self._note(frames.info(timeline.cursor, "action abandoned mid-way: back to this step"))
             self._show(timeline.current)
@@ -182,7 +182,7 @@ class Session:
     def _restore_cursor(self) -> None:
         """Make the episode's state the one the timeline shows (a fork happens at the next step)."""
         if self.timeline.needs_restore():
-            self.ep.restore(self.timeline.current.snapshot)
+            self.ep.restore(self.timeline.restorable(self.timeline.cursor))
             self.timeline.restored = self.timeline.cursor
 
     # ------------------------------------------------------------ what the page is shown
@@ -334,14 +334,16 @@ class Session:
         return self.current_frame()
 
     def seek(self, step: int) -> M.Frame:
-        """Show `step` and return the simulation to it; run or step resumes from there."""
+        """Show `step` and return the simulation to it; run or step resumes from there (refused when the
+        timeline no longer keeps its snapshot: the simulation stays where it was)."""
 
         def go() -> M.Frame:
             point = self.timeline.checked(step)
             self.loop.running = False
             self.timeline.cursor = step
-            self.ep.restore(point.snapshot)
-            self.timeline.restored = step
+            if point.snapshot is not None:  # else shown only: resuming from it is refused
+                self.ep.restore(point.snapshot)
+                self.timeline.restored = step
             self._show(point)
             return self.current_frame()
 
