@@ -232,12 +232,29 @@ async def soak(args: argparse.Namespace, base: str, address: str, pid: int) -> d
     t_signal = time.monotonic()
     os.kill(pid, signal.SIGTERM)
     out["t_signal"] = t_signal
+    exited = asyncio.create_task(asyncio.to_thread(exit_time, pid))
     stop.set()
     stop_run.set()
     await asyncio.gather(*tasks, return_exceptions=True)
     runner.cancel()
     out["episodes"] = await asyncio.gather(runner, return_exceptions=True)
+    out["t_exit"] = await exited
     return out
+
+
+def exit_time(pid: int, limit: float = 60.0) -> float:
+    """When the child `pid` exited (it is a zombie until waited for): timed here, not after the watchers'
+    and the control loop's own teardown, which took seconds more and was counted as the server's."""
+    deadline = time.monotonic() + limit
+    while time.monotonic() < deadline:
+        try:
+            state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+        except OSError:
+            break
+        if state in ("Z", "X"):
+            break
+        time.sleep(0.01)
+    return time.monotonic()
 
 
 def main() -> int:
@@ -279,7 +296,7 @@ def main() -> int:
                 post(base, "/api/session/speed", {"speed": 1000})
                 out = asyncio.run(soak(args, base, address, server.pid))
                 server.wait(30)
-                stopped = time.monotonic() - out["t_signal"]
+                stopped = out["t_exit"] - out["t_signal"]
             finally:
                 if server.poll() is None:
                     server.kill()

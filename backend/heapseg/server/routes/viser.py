@@ -24,6 +24,13 @@ MAX_UP = 1024 * 1024
 GONE = (WebSocketDisconnect, ConnectionClosed, OSError, RuntimeError)
 """How a side that went away shows (uvicorn's ClientDisconnected is an OSError; Starlette raises
 RuntimeError when the socket is used after it closed)."""
+UPSTREAM_CLOSE = 0.3
+"""Seconds closing the upstream connection waits for viser's side of the handshake before dropping it.
+
+websockets waits 10 s by default, and the handshake cannot complete while the browser stalls: the
+forwarding stops reading viser (its send to the browser blocks), so the client library's queue fills, it
+stops reading the socket and never sees viser's close frame. At a SIGTERM uvicorn then cancelled that
+proxy after its 1 s grace (a CancelledError traceback), and viser's stop waited ~9 s for the connection."""
 
 
 @router.get("/viser/{path:path}")
@@ -51,6 +58,7 @@ async def viser_proxy(ws: WebSocket, viser: ViserDep) -> None:
             additional_headers=viser.headers,
             max_size=None,
             compression=None,
+            close_timeout=UPSTREAM_CLOSE,
         )
     except (TimeoutError, OSError, ConnectionClosed):
         await ws.close(code=1011)
