@@ -2,13 +2,27 @@
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
+import gc
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
 
 def rss_mb() -> float:
-    """This process's resident memory (the app under test runs in it), in MB."""
+    """This process's resident memory (the app under test runs in it), in MB, once what is garbage was
+    collected and freed memory handed back to the system.
+
+    Read raw, it counted memory already freed: an earlier test's sessions (their MuJoCo data, renderers)
+    freed while a half ran, into glibc's arenas, which keep it resident; the second half once "grew" 95 MB
+    run after other server tests. A leak is live memory, which neither collecting nor trimming returns."""
+    gc.collect()
+    libc = ctypes.util.find_library("c")
+    if libc is not None:
+        trim = getattr(ctypes.CDLL(libc), "malloc_trim", None)
+        if trim is not None:
+            trim(0)
     for line in Path("/proc/self/status").read_text().splitlines():
         if line.startswith("VmRSS:"):
             return int(line.split()[1]) / 1024
