@@ -3,6 +3,7 @@ drawing, and the decisive primitive of a failed action (issue 14)."""
 
 from __future__ import annotations
 
+import warnings
 from typing import Any
 
 import numpy as np
@@ -88,6 +89,9 @@ def test_an_idle_intent_clears_and_a_look_has_no_shapes() -> None:
 
 
 class FakeScene:
+    """viser's scene as far as drawing goes: removing a node removes its children, and removing one
+    already removed warns (the soak's log had a warning for each label of each intent)."""
+
     def __init__(self) -> None:
         self.nodes: dict[str, Any] = {}
 
@@ -96,7 +100,10 @@ class FakeScene:
 
         class Handle:
             def remove(self) -> None:
-                scene.nodes.pop(name)
+                if name not in scene.nodes:
+                    warnings.warn(f"Attempted to remove already removed node: {name}", stacklevel=2)
+                for node in [n for n in scene.nodes if n == name or n.startswith(name + "/")]:
+                    scene.nodes.pop(node)
 
         self.nodes[name] = kw
         return Handle()

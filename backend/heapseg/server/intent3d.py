@@ -42,7 +42,8 @@ class IntentDrawing:
 
     def show(self, intent: M.Intent) -> None:
         with self._lock:
-            for h in self._handles:
+            # Labels before their shapes: removing a shape removes its label too (viser warned of each).
+            for h in reversed(self._handles):
                 h.remove()
             self._handles, self.shown = [], []
             if not intent.action:
