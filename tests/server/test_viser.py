@@ -4,6 +4,9 @@ uvicorn, in a thread: the disconnects TestClient cannot make."""
 
 from __future__ import annotations
 
+import asyncio
+import base64
+import hashlib
 import logging
 import socket
 import threading
@@ -20,6 +23,7 @@ from websockets.exceptions import InvalidStatus
 from websockets.sync.client import connect
 
 from heapseg.server.app import create_app
+from heapseg.server.routes.viser import UPSTREAM_CLOSE, open_upstream
 from heapseg.server.settings import Settings
 from heapseg.server.viserhost import SECRET_HEADER, ViserLink
 
@@ -106,3 +110,41 @@ def test_the_page_of_the_3d_view_is_served_with_its_embedding(served: tuple[str,
         urllib.request.urlopen(f"http://{address}/viser/{'a' * 300}", timeout=10)
     assert missing.value.code == 404
     missing.value.close()
+
+
+async def _deaf_viser(reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
+    """Accepts the websocket handshake, then never reads again: as viser's side looks to a proxy whose
+    client library stopped reading (its queue full behind a browser that stalled)."""
+    request = await reader.readuntil(b"\r\n\r\n")
+    key = next(
+        line.split(b":", 1)[1].strip()
+        for line in request.split(b"\r\n")
+        if line.lower().startswith(b"sec-websocket-key:")
+    )
+    accept = base64.b64encode(hashlib.sha1(key + b"258EAFA5-E914-47DA-95CA-C5AB0DC85B11").digest())
+    writer.write(
+        b"HTTP/1.1 101 Switching Protocols\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+        b"Sec-WebSocket-Accept: " + accept + b"\r\n\r\n"
+    )
+    await writer.drain()
+    try:
+        await asyncio.sleep(30)  # cancelled when the test's loop ends
+    finally:
+        writer.close()
+
+
+def test_closing_the_upstream_does_not_wait_for_a_handshake_that_never_comes() -> None:
+    """It waited websockets' default 10 s: at a SIGTERM uvicorn cancelled the proxy after its 1 s grace
+    (a CancelledError traceback in the log) and viser's stop waited ~9 s more."""
+
+    async def close_time() -> float:
+        deaf = await asyncio.start_server(_deaf_viser, "127.0.0.1", 0)
+        async with deaf:
+            link = ViserLink(deaf.sockets[0].getsockname()[1], "secret")
+            upstream = await open_upstream(link, [])
+            t0 = time.monotonic()
+            await upstream.close()
+            return time.monotonic() - t0
+
+    took = asyncio.run(close_time())
+    assert took < UPSTREAM_CLOSE + 0.5, f"closing took {took:.1f} s"

@@ -52,14 +52,7 @@ async def viser_proxy(ws: WebSocket, viser: ViserDep) -> None:
         return
     protocols = [p.strip() for p in ws.headers.get("sec-websocket-protocol", "").split(",") if p.strip()]
     try:
-        upstream = await connect(
-            f"ws://127.0.0.1:{viser.port}",
-            subprotocols=protocols or None,  # type: ignore[arg-type]
-            additional_headers=viser.headers,
-            max_size=None,
-            compression=None,
-            close_timeout=UPSTREAM_CLOSE,
-        )
+        upstream = await open_upstream(viser, protocols)
     except (TimeoutError, OSError, ConnectionClosed):
         await ws.close(code=1011)
         return
@@ -72,6 +65,18 @@ async def viser_proxy(ws: WebSocket, viser: ViserDep) -> None:
         await upstream.close()
         with contextlib.suppress(*GONE):
             await ws.close()
+
+
+async def open_upstream(viser: ViserLink, protocols: list[str]) -> ClientConnection:
+    """The forwarding's connection to viser on loopback, whose closing waits at most `UPSTREAM_CLOSE`."""
+    return await connect(
+        f"ws://127.0.0.1:{viser.port}",
+        subprotocols=protocols or None,  # type: ignore[arg-type]
+        additional_headers=viser.headers,
+        max_size=None,
+        compression=None,
+        close_timeout=UPSTREAM_CLOSE,
+    )
 
 
 async def _forward(ws: WebSocket, upstream: ClientConnection, viser: ViserLink) -> None:
