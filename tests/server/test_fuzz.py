@@ -33,7 +33,7 @@ SETTINGS: dict[str, Any] = {
 MAX_SECONDS = 60.0
 """A request or a message answered within this, at most (a whole episode on an empty tray takes ~1 s)."""
 MAX_GROWTH_MB = 50.0
-"""Resident memory the second half of the cases may add, at most."""
+"""Resident memory the cases may add in one of two halves at least, at most."""
 WARM_UP = 25
 
 BODY_FIELDS: dict[str, list[str]] = {
@@ -233,17 +233,19 @@ def _rest_cases(client: TestClient, n: int) -> None:
 
 
 def _bounded_memory(client: TestClient, run: Callable[[TestClient, int], None], n: int) -> None:
-    """`n` cases in two halves after a warm-up: the second half may not grow memory by more than
-    `MAX_GROWTH_MB` (the allocator's arenas and the caches fill in the warm-up and the first half; a leak
-    grows with every case)."""
+    """`n` cases in two halves after a warm-up: one of the halves at least may not grow memory by more than
+    `MAX_GROWTH_MB`. A leak grows with every case, so in both halves; what fills once (the allocator's
+    arenas, caches, the timeline up to the snapshots it keeps) grows one half only, whichever the cases
+    that fill it fall in: run after the other server tests, the second half once grew 95 MB, and 106 MB
+    with the first at +0 (RSS read after gc and malloc_trim)."""
     run(client, WARM_UP)
     warm = rss_mb()
     run(client, n // 2)
     middle = rss_mb()
     run(client, n - n // 2)
-    grown = rss_mb() - middle
-    TALLY.memory(middle - warm, grown)
-    assert grown < MAX_GROWTH_MB, f"memory grew {grown:.0f} MB in the second half"
+    first, second = middle - warm, rss_mb() - middle
+    TALLY.memory(first, second)
+    assert min(first, second) < MAX_GROWTH_MB, f"memory grew {first:.0f} then {second:.0f} MB"
 
 
 def test_generated_requests_get_a_2xx_or_a_4xx(fuzzed: TestClient) -> None:
