@@ -24,6 +24,13 @@ MAX_UP = 1024 * 1024
 GONE = (WebSocketDisconnect, ConnectionClosed, OSError, RuntimeError)
 """How a side that went away shows (uvicorn's ClientDisconnected is an OSError; Starlette raises
 RuntimeError when the socket is used after it closed)."""
+UPSTREAM_CLOSE = 0.3
+"""Seconds closing the upstream connection waits for viser's side of the handshake before dropping it.
+
+websockets waits 10 s by default, and the handshake cannot complete while the browser stalls: the
+forwarding stops reading viser (its send to the browser blocks), so the client library's queue fills, it
+stops reading the socket and never sees viser's close frame. At a SIGTERM uvicorn then cancelled that
+proxy after its 1 s grace (a CancelledError traceback), and viser's stop waited ~9 s for the connection."""
 
 
 @router.get("/viser/{path:path}")
@@ -45,13 +52,7 @@ async def viser_proxy(ws: WebSocket, viser: ViserDep) -> None:
         return
     protocols = [p.strip() for p in ws.headers.get("sec-websocket-protocol", "").split(",") if p.strip()]
     try:
-        upstream = await connect(
-            f"ws://127.0.0.1:{viser.port}",
-            subprotocols=protocols or None,  # type: ignore[arg-type]
-            additional_headers=viser.headers,
-            max_size=None,
-            compression=None,
-        )
+        upstream = await open_upstream(viser, protocols)
     except (TimeoutError, OSError, ConnectionClosed):
         await ws.close(code=1011)
         return
@@ -64,6 +65,18 @@ async def viser_proxy(ws: WebSocket, viser: ViserDep) -> None:
         await upstream.close()
         with contextlib.suppress(*GONE):
             await ws.close()
+
+
+async def open_upstream(viser: ViserLink, protocols: list[str]) -> ClientConnection:
+    """The forwarding's connection to viser on loopback, whose closing waits at most `UPSTREAM_CLOSE`."""
+    return await connect(
+        f"ws://127.0.0.1:{viser.port}",
+        subprotocols=protocols or None,  # type: ignore[arg-type]
+        additional_headers=viser.headers,
+        max_size=None,
+        compression=None,
+        close_timeout=UPSTREAM_CLOSE,
+    )
 
 
 async def _forward(ws: WebSocket, upstream: ClientConnection, viser: ViserLink) -> None:
