@@ -8,7 +8,9 @@
 3. After failures the recovery tries another target first: a region on which a pick with the tool it would
    get again, or a push, failed since the last pick (push) that did not goes after the others.
 4. A push needs room inside the tray's walls (`heapseg.control.geometry.push_plan`); with the Look's range
-   image, an edge push needs a feasible plan (`heapseg.control.rules.tools.planned_push`).
+   image, an edge push needs a feasible plan (`heapseg.control.rules.tools.planned_push`). Regions are
+   tested in order only up to the first one the ``exclude`` hooks keep: what comes after the target is
+   not planned for.
 5. The rules' ``exclude`` hooks drop what they forbid (rule 1). The first remaining region is the target.
 """
 
@@ -103,8 +105,17 @@ def _recovery(ordered: Regions, args: Mapping[str, object], sit: Situation, note
     )
 
 
-def _roomy(ordered: Regions, args: Mapping[str, object], sit: Situation, notes: list[str]) -> Regions:
-    """The regions with room to be pushed inside the walls (with a range image, with a feasible edge push)."""
+def _roomy(
+    ordered: Regions,
+    args: Mapping[str, object],
+    sit: Situation,
+    notes: list[str],
+    wanted: Callable[[RegionInfo], bool],
+) -> Regions:
+    """The regions of `ordered` with room to be pushed inside the walls (with a range image, with a feasible
+    edge push), tested in order up to the first roomy one `wanted` accepts (all when none is): a push plan
+    costs milliseconds and three tools may be weighed per region, so the regions after the target are not
+    planned for (nor named in the notes)."""
     how = str(args.get("direction", OUTWARD))
     distance = push_distance(args, sit)
     unplanned: list[str] = []
@@ -118,12 +129,29 @@ def _roomy(ordered: Regions, args: Mapping[str, object], sit: Situation, notes: 
             return plan.best is not None
         return push_plan(r, sit.obs, how, distance, at_edge(tool, sit)) is not None
 
-    roomy = [r for r in ordered if room(r)]
+    roomy: list[RegionInfo] = []
+    tested = 0
+    for r in ordered:
+        tested += 1
+        if room(r):
+            roomy.append(r)
+            if wanted(r):
+                break
     if unplanned:
         notes.append("no feasible push of " + "; ".join(unplanned))
-    if len(roomy) + len(unplanned) < len(ordered):
+    if len(roomy) + len(unplanned) < tested:
         notes.append("no room to push a region against the tray walls")
     return roomy
+
+
+def _excluded(ordered: Regions, sit: Situation) -> set[int]:
+    """Ids of the regions of `ordered` the rules' ``exclude`` hooks drop (rule 1), notes discarded."""
+    kept = list(ordered)
+    for spec, cfg in sit.active:
+        if spec.exclude is not None:
+            kept, _ = spec.exclude(cfg, kept, sit, [])
+    ids = {r.id for r in kept}
+    return {r.id for r in ordered if r.id not in ids}
 
 
 def choose_target(args: Mapping[str, object], sit: Situation) -> tuple[RegionInfo | None, list[str], str]:
@@ -149,7 +177,8 @@ def choose_target(args: Mapping[str, object], sit: Situation) -> tuple[RegionInf
             ordered = spec.prefer(cfg, ordered, sit, notes)
     ordered = _recovery(ordered, args, sit, notes)
     if sit.role is Role.LOCAL_DISPLACEMENT and sit.obs.workspace is not None:
-        ordered = _roomy(ordered, args, sit, notes)
+        dropped = _excluded(ordered, sit)  # no planning: the first target they keep ends the search
+        ordered = _roomy(ordered, args, sit, notes, lambda r: r.id not in dropped)
         if not ordered:
             return None, notes, f"no {what} region has room to be pushed"
     for spec, cfg in sit.active:
