@@ -2,7 +2,7 @@
 
 The cup seals where the suction planner would (`plan_suction`); the flat then slides along a direction near
 the asked one for as long as it takes to come off what it lies on and leave `separation` free around it,
-short of running into anything and inside the walls: the push planner's path (`push.slide_path`), without a
+short of running into anything and inside the walls: the push planner's path (`slide.slide_path`), without a
 blade (nothing comes down beside the flat). Score: the seal's, times the push's separation, clean path and
 turn factors.
 """
@@ -14,8 +14,9 @@ import numpy as np
 from heapseg.control.planners.clearance import unit_axes
 from heapseg.control.planners.params import PlannerParams
 from heapseg.control.planners.plans import Push, PushPlan, Rejection, SuctionPlan, Vec2
-from heapseg.control.planners.push import SHOVE_FACTOR, directions_around, slide_path
+from heapseg.control.planners.push import SHOVE_FACTOR, directions_around
 from heapseg.control.planners.scene import PlanningScene
+from heapseg.control.planners.slide import slide_path
 from heapseg.control.planners.suction import plan_suction
 from heapseg.vocabulary import Tool
 

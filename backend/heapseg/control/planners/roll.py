@@ -23,14 +23,9 @@ from heapseg.control.planners.clearance import (
     rectangle,
 )
 from heapseg.control.planners.plans import Push, PushPlan, Rejection, Vec2
-from heapseg.control.planners.push import (
-    directions_around,
-    hand_free,
-    outline_points,
-    slide_path,
-    wall_room,
-)
+from heapseg.control.planners.push import directions_around, hand_free
 from heapseg.control.planners.scene import PlanningScene
+from heapseg.control.planners.slide import outline_points, slide_path, wall_room
 from heapseg.vocabulary import Shape, Tool
 
 CONTACT_DEGS = (40.0, 30.0, 20.0)

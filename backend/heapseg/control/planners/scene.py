@@ -91,6 +91,9 @@ class PlanningScene:
     params: PlannerParams
     supports: Mapping[int, frozenset[int]] = field(default_factory=lambda: MappingProxyType({}))
     """Region id -> the regions it lies on (the Look's On-Top-Of edges from it)."""
+    memo: dict[tuple[object, ...], object] = field(default_factory=dict, compare=False, repr=False)
+    """What the planners work out once per Look and share (targets, push paths), by what it depends on;
+    its arrays are read-only."""
 
     @staticmethod
     def from_look(
@@ -135,7 +138,15 @@ class PlanningScene:
             raise PlanningError(f"region {region_id} is not in this Look (its regions: {known})") from None
 
     def target(self, region_id: int, reach: float) -> Target:
-        """Region `region_id` as a plan's target, with the height map `reach` metres around it."""
+        """Region `region_id` as a plan's target, with the height map `reach` metres around it (made once
+        per region and reach: the planners of the tools that reach as far share it)."""
+        key = ("target", region_id, reach)
+        if (known := self.memo.get(key)) is None:
+            known = self.memo[key] = self._target(region_id, reach)
+        assert isinstance(known, Target)
+        return known
+
+    def _target(self, region_id: int, reach: float) -> Target:
         region = self.region(region_id)
         c, r, w, h = region.bbox
         crop = (slice(r, r + h), slice(c, c + w))
@@ -180,6 +191,8 @@ class PlanningScene:
             grow = 2 * max(1, round(SUPPORT_GROWTH / window.cell)) + 1
             seen = np.isin(window.labels, under).view(np.uint8)
             support = cv2.dilate(seen, np.ones((grow, grow), np.uint8)).view(bool) & ~full[1]
+        for a in (*full, edge, support):
+            a.setflags(write=False)
         return Target(region, window, full[0], full[1], full[2], edge, float(bottom), support)
 
 
