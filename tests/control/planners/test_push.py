@@ -173,3 +173,18 @@ def test_a_tube_against_the_wall_in_a_corner_is_rolled_away_from_the_wall() -> N
 def test_a_box_is_never_rolled() -> None:
     scene, look = stage([Box.resting(-WS_X + 0.03 + 0.004, 0.0, (0.06, 0.10, 0.05))])
     assert not rollable(scene, look.regions[0].id)
+
+
+def test_a_tube_is_pushed_below_its_axis_on_the_tray_and_on_a_box() -> None:
+    """A 4 cm tube seen from above shows an H of about 2.4 cm: the blade's edge goes under its axis (its
+    height is its diameter, which its width shows), not over it where the blade rides up its barrel."""
+    radius = 0.02
+    for support in (None, Box.resting(0.0, 0.0, (0.20, 0.20, 0.03))):
+        z0 = 0.0 if support is None else 0.03
+        tube_shape = Cylinder.lying(0.0, 0.0, radius, 0.16, z0=z0)
+        scene, look = stage([tube_shape] if support is None else [support, tube_shape])
+        tube = next(r for r in look.regions if r.shape == "tube")
+        best = plan_push(scene, tube.id, (0.0, 1.0)).best
+        assert best is not None
+        assert best.descent[2] < z0 + radius  # the blade's edge under the axis
+        assert abs(best.contact[2] - (z0 + radius)) < 0.006  # it meets the barrel about its equator

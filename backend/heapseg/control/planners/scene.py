@@ -29,6 +29,7 @@ from heapseg.perception.features import Region
 from heapseg.perception.image import RangeImage
 from heapseg.perception.look import LookResult
 from heapseg.perception.regions import Labels
+from heapseg.vocabulary import Shape
 
 MAX_EDGE_POINTS = 500
 """An object's border cells are thinned to about this many for the planners' per-candidate projections."""
@@ -63,7 +64,9 @@ class Target:
     """(N, 2) plan positions of the body's border cells (thinned): every extreme of the object along a line
     or within a band lies on its border."""
     bottom_z: float
-    """Height of what the object stands on: its top less the Look's H, no lower than the tray."""
+    """Height of what the object stands on: its top less its height, no lower than the tray. A tube's height
+    is its diameter, which its width shows better than the Look's H (the H of a barrel seen from above falls
+    short of it by a third and more; the grasp planner's depth reads a tube's width too)."""
     support: Mask
     """Cells of `window` of what the object lies on: the regions it lies on (the Look's On-Top-Of edges from
     it) as seen, grown by `SUPPORT_GROWTH` (their edges the Look leaves unlabelled), less the object's own
@@ -181,7 +184,8 @@ class PlanningScene:
         step = max(1, len(br) // MAX_EDGE_POINTS)
         edge = window.centres(br[::step] + near[0].start, bc[::step] + near[1].start)
         surface_z = self.heightmap.workspace.surface_z
-        bottom = max(surface_z, region.top_z - region.size[2])
+        height = max(region.size[2], region.size[1]) if region.shape == Shape.TUBE else region.size[2]
+        bottom = max(surface_z, region.top_z - height)
         full = [np.zeros(window.shape, bool) for _ in range(3)]
         for out, part in zip(full, (cells, body, shadow), strict=True):
             out[near] = part
