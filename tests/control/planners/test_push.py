@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from heapseg.control.geometry import edge_point
 from heapseg.control.model import RegionInfo
 from heapseg.control.planners import DEFAULT_HAND, DEFAULT_PARAMS, Rejection, plan_push
+from heapseg.control.planners.drag import plan_drag
 from heapseg.control.planners.roll import plan_roll, rollable
 from heapseg.vocabulary import Tool
 from perception.synthetic import Box, Cylinder, plate
@@ -188,3 +189,18 @@ def test_a_tube_is_pushed_below_its_axis_on_the_tray_and_on_a_box() -> None:
         assert best is not None
         assert best.descent[2] < z0 + radius  # the blade's edge under the axis
         assert abs(best.contact[2] - (z0 + radius)) < 0.006  # it meets the barrel about its equator
+
+
+def test_a_flat_across_two_boxes_is_dragged_off_them_not_onto_more_of_them() -> None:
+    """A 14 x 10 cm flat lying across two boxes (20 x 12 cm together), dragged with +x asked: along x no
+    length within reach takes it off (the seen part of the boxes alone made any slide look like one), so
+    the drag turns and takes it off across them."""
+    boxes = [Box.resting(-0.05, 0.0, (0.10, 0.12, 0.04)), Box.resting(0.051, 0.0, (0.10, 0.12, 0.04))]
+    scene, look = stage([*boxes, plate(0.0, 0.0, (0.14, 0.10, 0.004), z0=0.04)])
+    flat = region_at(look, 0.0, 0.0)
+    best = plan_drag(scene, flat.id, (1.0, 0.0)).best
+    assert best is not None
+    dx, dy = best.length * best.direction[0], best.length * best.direction[1]
+    off_x = abs(dx) - 0.07 >= 0.101
+    off_y = abs(dy) - 0.05 >= 0.06
+    assert off_x or off_y

@@ -68,10 +68,12 @@ class Target:
     is its diameter, which its width shows better than the Look's H (the H of a barrel seen from above falls
     short of it by a third and more; the grasp planner's depth reads a tube's width too)."""
     support: Mask
-    """Cells of `window` of what the object lies on: the regions it lies on (the Look's On-Top-Of edges from
-    it) as seen, grown by `SUPPORT_GROWTH` (their edges the Look leaves unlabelled), less the object's own
-    body. Empty when it lies on the tray: a push that moves every part of it off these has undone the edges
-    (what the object hides of them is not known: this is the least it must go)."""
+    """Cells of `window` of what the object lies on: each region it lies on (the Look's On-Top-Of edges from
+    it) as the convex hull of its seen cells, grown by `SUPPORT_GROWTH` (their edges the Look leaves
+    unlabelled), the object's own cells included: what lies under the object is hidden, and the seen part
+    alone made the least push the one that looked most "off" (it only slid the object onto more of what
+    it lay on). Empty when it lies on the tray: a push that moves every part of it off these has undone the
+    edges."""
 
     @property
     def centroid_xy(self) -> F64:
@@ -193,8 +195,13 @@ class PlanningScene:
         support = np.zeros(window.shape, bool)
         if under:
             grow = 2 * max(1, round(SUPPORT_GROWTH / window.cell)) + 1
-            seen = np.isin(window.labels, under).view(np.uint8)
-            support = cv2.dilate(seen, np.ones((grow, grow), np.uint8)).view(bool) & ~full[1]
+            hulls = np.zeros(window.shape, np.uint8)
+            for u in under:  # what the object hides of each is taken to lie within its seen outline's hull
+                rc = np.argwhere(window.labels == u)
+                if len(rc):
+                    hull = cv2.convexHull(np.ascontiguousarray(rc[:, ::-1], np.int32))
+                    cv2.fillConvexPoly(hulls, hull, 1)
+            support = cv2.dilate(hulls, np.ones((grow, grow), np.uint8)).view(bool)
         for a in (*full, edge, support):
             a.setflags(write=False)
         return Target(region, window, full[0], full[1], full[2], edge, float(bottom), support)

@@ -51,7 +51,8 @@ def _slide_path(
     takes to leave `separation` free around the object, or to the freest place before it would touch
     something. An object lying on others (`Target.support`) must also come off them, every part of its
     footprint: that is what undoes its On-Top-Of edges (a push that only slides it across its support
-    leaves the heap as it was); when no length within reach does that, the push goes as far off as it can.
+    leaves the heap as it was); when no length within reach does that, the push goes as far off as it can
+    and promises no separation (the object still touches what it lies on).
     Where something is right ahead (in a heap, most ways), the push shoves it along: `shove_length`, within
     the walls, and no separation is promised."""
     p, hm = scene.params, target.window
@@ -77,6 +78,7 @@ def _slide_path(
     clean = allowed.any(axis=1)
     enough = allowed & (clearance >= p.separation)
     best_free = np.argmax(np.where(allowed, clearance, -1.0), axis=1)
+    on = None
     if target.support.any():  # on others: off them first, then free; else the farthest off it gets
         inside = _footprint_points(pts, SUPPORT_SPACING)
         over = inside[None, None] + steps[None, :, None, None] * u_ax[:, None, None, :]
@@ -88,6 +90,8 @@ def _slide_path(
     room_left = np.where(room, steps[np.maximum(within.sum(axis=1) - 1, 0)], 0.0)
     length = np.where(clean, steps[pick], np.minimum(p.shove_length, room_left))
     separation = np.where(clean, clearance[rows, pick], 0.0)
+    if on is not None:  # still partly on what it lay on: touching it, whatever is free around
+        separation = np.where(on[rows, pick] > 0.0, 0.0, separation)
     return (
         np.asarray(np.where(room, length, 0.0), np.float64),
         np.asarray(separation, np.float64),
