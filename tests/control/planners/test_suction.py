@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import math
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -122,3 +125,28 @@ def test_the_seal_lies_on_the_region_with_the_whole_cup(x: float, y: float, yaw:
     assert best.border_distance >= CUP
     assert 0.0 < best.seal <= 1.0 and 0.0 < best.score <= best.seal + 1e-12
     assert np.isclose(np.linalg.norm(best.normal), 1.0) and best.normal[2] > 0.99
+
+
+def test_the_rejected_representatives_come_in_the_same_order_in_every_process() -> None:
+    """One rejected seal per reason, reasons in the order they first occur: a set of the reasons came out in
+    the hash seed's order, so the trace of an episode differed from one process to the next."""
+    script = (
+        "import numpy as np\n"
+        "from heapseg.control.planners.suction import _representatives\n"
+        "from heapseg.control.planners.plans import Rejection\n"
+        "why = np.array([r.value for r in Rejection] + [''], dtype=object)\n"
+        "score = np.zeros(len(why)); score[-1] = 1.0\n"
+        "print(_representatives(score, why == '', why))\n"
+    )
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    seen = {
+        subprocess.run(
+            [sys.executable, "-c", script],
+            env={**env, "PYTHONHASHSEED": str(seed)},
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        for seed in range(4)
+    }
+    assert len(seen) == 1

@@ -114,14 +114,14 @@ def plan_suction(scene: PlanningScene, region_id: int) -> SuctionPlan:
 
 
 def _representatives(score: F64, feasible: Mask, rejection: np.ndarray) -> list[int]:
-    """Indices: the best feasible and runners-up, the centroid's candidate (the last), the best-placed
-    rejected candidate of each reason."""
+    """Indices: the best feasible and runners-up, the centroid's candidate (the last), the first rejected
+    candidate of each reason, reasons in the order they first occur (the same in every process)."""
     order = np.argsort(-score, kind="stable")
     keep = [int(k) for k in order[: RUNNERS_UP + 1] if feasible[k]]
     centroid = len(score) - 1
     if centroid not in keep:
         keep.append(centroid)
-    for why in set(rejection[~feasible].tolist()):
+    for why in dict.fromkeys(rejection[~feasible].tolist()):  # first seen first, not a set's hash order
         k = int(np.flatnonzero(rejection == why)[0])
         if k not in keep:
             keep.append(k)
