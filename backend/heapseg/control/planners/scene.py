@@ -29,6 +29,7 @@ from heapseg.perception.features import Region
 from heapseg.perception.image import RangeImage
 from heapseg.perception.look import LookResult
 from heapseg.perception.regions import Labels
+from heapseg.vocabulary import Shape
 
 MAX_EDGE_POINTS = 500
 """An object's border cells are thinned to about this many for the planners' per-candidate projections."""
@@ -63,12 +64,16 @@ class Target:
     """(N, 2) plan positions of the body's border cells (thinned): every extreme of the object along a line
     or within a band lies on its border."""
     bottom_z: float
-    """Height of what the object stands on: its top less the Look's H, no lower than the tray."""
+    """Height of what the object stands on: its top less its height, no lower than the tray. A tube's height
+    is its diameter, which its width shows better than the Look's H (the H of a barrel seen from above falls
+    short of it by a third and more; the grasp planner's depth reads a tube's width too)."""
     support: Mask
-    """Cells of `window` of what the object lies on: the regions it lies on (the Look's On-Top-Of edges from
-    it) as seen, grown by `SUPPORT_GROWTH` (their edges the Look leaves unlabelled), less the object's own
-    body. Empty when it lies on the tray: a push that moves every part of it off these has undone the edges
-    (what the object hides of them is not known: this is the least it must go)."""
+    """Cells of `window` of what the object lies on: each region it lies on (the Look's On-Top-Of edges from
+    it) as the convex hull of its seen cells, grown by `SUPPORT_GROWTH` (their edges the Look leaves
+    unlabelled), the object's own cells included: what lies under the object is hidden, and the seen part
+    alone made the least push the one that looked most "off" (it only slid the object onto more of what
+    it lay on). Empty when it lies on the tray: a push that moves every part of it off these has undone the
+    edges."""
 
     @property
     def centroid_xy(self) -> F64:
@@ -91,6 +96,9 @@ class PlanningScene:
     params: PlannerParams
     supports: Mapping[int, frozenset[int]] = field(default_factory=lambda: MappingProxyType({}))
     """Region id -> the regions it lies on (the Look's On-Top-Of edges from it)."""
+    memo: dict[tuple[object, ...], object] = field(default_factory=dict, compare=False, repr=False)
+    """What the planners work out once per Look and share (targets, push paths), by what it depends on;
+    its arrays are read-only."""
 
     @staticmethod
     def from_look(
@@ -135,7 +143,15 @@ class PlanningScene:
             raise PlanningError(f"region {region_id} is not in this Look (its regions: {known})") from None
 
     def target(self, region_id: int, reach: float) -> Target:
-        """Region `region_id` as a plan's target, with the height map `reach` metres around it."""
+        """Region `region_id` as a plan's target, with the height map `reach` metres around it (made once
+        per region and reach: the planners of the tools that reach as far share it)."""
+        key = ("target", region_id, reach)
+        if (known := self.memo.get(key)) is None:
+            known = self.memo[key] = self._target(region_id, reach)
+        assert isinstance(known, Target)
+        return known
+
+    def _target(self, region_id: int, reach: float) -> Target:
         region = self.region(region_id)
         c, r, w, h = region.bbox
         crop = (slice(r, r + h), slice(c, c + w))
@@ -170,7 +186,8 @@ class PlanningScene:
         step = max(1, len(br) // MAX_EDGE_POINTS)
         edge = window.centres(br[::step] + near[0].start, bc[::step] + near[1].start)
         surface_z = self.heightmap.workspace.surface_z
-        bottom = max(surface_z, region.top_z - region.size[2])
+        height = max(region.size[2], region.size[1]) if region.shape == Shape.TUBE else region.size[2]
+        bottom = max(surface_z, region.top_z - height)
         full = [np.zeros(window.shape, bool) for _ in range(3)]
         for out, part in zip(full, (cells, body, shadow), strict=True):
             out[near] = part
@@ -178,8 +195,15 @@ class PlanningScene:
         support = np.zeros(window.shape, bool)
         if under:
             grow = 2 * max(1, round(SUPPORT_GROWTH / window.cell)) + 1
-            seen = np.isin(window.labels, under).view(np.uint8)
-            support = cv2.dilate(seen, np.ones((grow, grow), np.uint8)).view(bool) & ~full[1]
+            hulls = np.zeros(window.shape, np.uint8)
+            for u in under:  # what the object hides of each is taken to lie within its seen outline's hull
+                rc = np.argwhere(window.labels == u)
+                if len(rc):
+                    hull = cv2.convexHull(np.ascontiguousarray(rc[:, ::-1], np.int32))
+                    cv2.fillConvexPoly(hulls, hull, 1)
+            support = cv2.dilate(hulls, np.ones((grow, grow), np.uint8)).view(bool)
+        for a in (*full, edge, support):
+            a.setflags(write=False)
         return Target(region, window, full[0], full[1], full[2], edge, float(bottom), support)
 
 
