@@ -44,6 +44,21 @@ def test_restore_returns_the_tool_rack_to_the_snapshot() -> None:
         assert not rack.vacuum_on
 
 
+def test_a_snapshot_keeps_the_look_but_not_what_its_planners_built() -> None:
+    """The soak's server grew by megabytes a step: each snapshot held its Look's height map, point arrays
+    and plans. It keeps a planner on the same Look that builds them again when asked."""
+    with episode("overlapped") as ep:
+        ep.step()  # the first Look
+        ep.engine.decide(ep.obs)  # what to do on it: plans made
+        planner = ep.obs.planner
+        assert planner is not None and planner.plans > 0
+        snap = ep.snapshot()
+        kept = snap.obs.planner
+        assert kept is not None and kept is not planner and kept.plans == 0
+        assert kept.look is planner.look and kept.image is planner.image
+        assert snap.obs.regions == ep.obs.regions
+
+
 # ------------------------------------------------------------------ restore and replay
 
 AUTO = "auto"

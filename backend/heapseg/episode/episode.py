@@ -11,7 +11,7 @@ import copy
 import time
 from collections import Counter
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from heapseg.actions.outcome import ActionOutcome
 from heapseg.actions.pick import PICKED
@@ -336,12 +336,17 @@ class Episode:
             self.hands.snapshot(),
             self.look,
             self.image,
-            self.obs,
+            self._light(self.obs),
             copy.deepcopy(self.tally),
             self.done,
             self.end_reason,
             self.cell.d.time,
         )
+
+    @staticmethod
+    def _light(obs: Observation) -> Observation:
+        """`obs` with a planner that has built nothing yet (a snapshot kept per step must stay small)."""
+        return obs if obs.planner is None else replace(obs, planner=obs.planner.forgetful())
 
     def restore(self, snap: Snapshot) -> None:
         """Return to `snap`: its history replaces the episode's (the steps after it are dropped, those

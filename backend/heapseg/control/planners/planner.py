@@ -56,6 +56,11 @@ class Planner:
         self.plans = 0
         """Plans made (not those answered from memory)."""
 
+    def forgetful(self) -> Planner:
+        """A planner on the same Look that remembers nothing yet: what a snapshot keeps (the height map,
+        the point arrays and the plans are megabytes a Look, and made again, the same, when asked)."""
+        return Planner(self.image, self.look, self.hand, self.params)
+
     @property
     def scene(self) -> PlanningScene:
         if self._scene is None:

@@ -36,7 +36,7 @@ def slide_path(
         for a in path:
             a.setflags(write=False)
         entry = scene.memo[key] = (target, path)  # the target kept with it: its id stays its own
-    return entry[1]  # type: ignore[index,no-any-return]
+    return entry[1]  # type: ignore[index]
 
 
 def _slide_path(
