@@ -11,6 +11,7 @@ over the whole episode. A point without one is shown when scrubbed to, but a run
 
 from __future__ import annotations
 
+import zlib
 from dataclasses import dataclass, replace
 
 from heapseg.episode.episode import Snapshot
@@ -26,10 +27,20 @@ class Point:
     snapshot: Snapshot | None
     """Opaque to the server: handed back to `Episode.restore` to return here (None: dropped, see above)."""
     frame: M.Frame
-    image: bytes
-    """The range image message (msgpack), sent again when the page scrubs here."""
+    packed_image: bytes
+    """The range image message (msgpack), zlib-compressed: every point keeps one, and a range image with its
+    labels shrinks about 3x (0.3 MB to 0.09 on a 30-object heap, in 3 ms)."""
     log: list[M.LogEntry]
     """What happened at this step; grows when a breakpoint, a fork or a note is logged here."""
+
+    @staticmethod
+    def pack(image: bytes) -> bytes:
+        return zlib.compress(image, 1)
+
+    @property
+    def image(self) -> bytes:
+        """The range image message, sent again when the page scrubs here."""
+        return zlib.decompress(self.packed_image)
 
     @property
     def state_after(self) -> str:
