@@ -69,14 +69,7 @@ def test_a_signal_stops_the_server_while_an_endless_action_runs(tmp_path: Path, 
     )
     base = f"http://127.0.0.1:{port}"
     try:
-        deadline = time.monotonic() + 120
-        while True:
-            assert server.poll() is None and time.monotonic() < deadline, "the server did not start"
-            try:
-                urllib.request.urlopen(base + "/api/config", timeout=2)
-                break
-            except OSError:
-                time.sleep(0.2)
+        _wait_started(server, base)
         with connect(f"ws://127.0.0.1:{port}/ws") as ws:
             ws.recv(10)
             assert _post(base, "/api/session/step", {}) == 200  # the first Look
@@ -95,6 +88,17 @@ def test_a_signal_stops_the_server_while_an_endless_action_runs(tmp_path: Path, 
     assert stopped < 15, f"stopped after {stopped:.1f} s"
     assert "Traceback" not in out, out
     assert server.returncode in (0, -signal.SIGTERM), out
+
+
+def _wait_started(server: subprocess.Popen[bytes], base: str) -> None:
+    deadline = time.monotonic() + 120
+    while True:
+        assert server.poll() is None and time.monotonic() < deadline, "the server did not start"
+        try:
+            urllib.request.urlopen(base + "/api/config", timeout=2)
+            return
+        except OSError:
+            time.sleep(0.2)
 
 
 def _read_until(ws: ClientConnection, stop: threading.Event) -> None:
@@ -123,14 +127,7 @@ def test_sigterm_with_watchers_and_a_stalled_3d_view_stops_at_once_and_quietly(t
     proto = [f"viser-v{viser.__version__}"]
     stop, sockets, readers = threading.Event(), [], []
     try:
-        deadline = time.monotonic() + 120
-        while True:
-            assert server.poll() is None and time.monotonic() < deadline, "the server did not start"
-            try:
-                urllib.request.urlopen(base + "/api/config", timeout=2)
-                break
-            except OSError:
-                time.sleep(0.2)
+        _wait_started(server, base)
         assert _post(base, "/api/session/speed", {"speed": 1000}) == 200
         assert _post(base, "/api/session/run", {}) == 200
         for _ in range(3):
