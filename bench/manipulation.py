@@ -85,20 +85,13 @@ def _gap(ep: Any, object_id: int) -> float:
 
 def episode_with_pushes(job: Job) -> dict[str, Any]:
     """The episode's summary, plus each push judged by truth (moved, separated) and the planners' cost."""
-    from heapseg.control.loader import load_strategy
-    from heapseg.episode import Episode
-    from heapseg.scene import load_scene
+    from heapseg.experiments.jobs import job_episode
     from heapseg.vocabulary import ActionKind
 
     pushes: list[dict[str, Any]] = []
     planner_ms: list[float] = []
     plans = 0
-    with Episode(
-        load_scene(job.scene_file),
-        load_strategy(job.strategy_file),
-        seed=job.seed,
-        max_actions=job.max_actions,
-    ) as ep:
+    with job_episode(job) as ep:
         while not ep.done:
             planner = ep.obs.planner
             spent, made = (planner.seconds, planner.plans) if planner is not None else (0.0, 0)

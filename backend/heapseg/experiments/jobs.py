@@ -13,9 +13,12 @@ import traceback
 from collections.abc import Callable
 from functools import cache
 from importlib import metadata
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from heapseg.experiments.plan import Job, scene_class
+
+if TYPE_CHECKING:
+    from heapseg.episode import Episode
 
 JobFn = Callable[[Job], dict[str, Any]]
 """Runs one episode and returns its summary as a dict (`EpisodeSummary.to_dict()`)."""
@@ -44,19 +47,24 @@ def init_worker() -> None:
         import heapseg.episode  # noqa: F401
 
 
-def episode_summary(job: Job) -> dict[str, Any]:
-    """The real job: load the files, run the MuJoCo episode to its end, return its summary."""
+def job_episode(job: Job) -> Episode:
+    """The episode `job` names: its files loaded, its seed and action budget."""
     from heapseg.control.loader import load_strategy
     from heapseg.episode import Episode
     from heapseg.scene import load_scene
 
-    scene = load_scene(job.scene_file)
-    strategy = load_strategy(job.strategy_file)
-    ep = Episode(scene, strategy, seed=job.seed, max_actions=job.max_actions)
-    try:
+    return Episode(
+        load_scene(job.scene_file),
+        load_strategy(job.strategy_file),
+        seed=job.seed,
+        max_actions=job.max_actions,
+    )
+
+
+def episode_summary(job: Job) -> dict[str, Any]:
+    """The real job: load the files, run the MuJoCo episode to its end, return its summary."""
+    with job_episode(job) as ep:
         return ep.run().to_dict()
-    finally:
-        ep.close()
 
 
 @cache

@@ -67,18 +67,11 @@ def in_ring(view: dict[str, Any], obj: int) -> bool:
 def episode_trail(job: Job) -> dict[str, Any]:
     """The episode's summary and its trail (``looks``: [perceived, true] per Look; ``acts``: one record per
     manipulation)."""
-    from heapseg.control.loader import load_strategy
-    from heapseg.episode import Episode
-    from heapseg.scene import load_scene
+    from heapseg.experiments.jobs import job_episode
 
     looks: list[list[str]] = []
     acts: list[dict[str, Any]] = []
-    with Episode(
-        load_scene(job.scene_file),
-        load_strategy(job.strategy_file),
-        seed=job.seed,
-        max_actions=job.max_actions,
-    ) as ep:
+    with job_episode(job) as ep:
         cell = ep.cell
         while not ep.done:
             before_look = ep.look
