@@ -12,8 +12,10 @@ speed:
 
 Targets: one tab: poses >= 30 Hz, range images >= 10 Hz, highlight delay median <= 100 ms; three tabs: range
 images >= 5 Hz and highlight median <= 300 ms in each. `--busy` measures with another process keeping one core
-busy the whole time (a machine that is not idle). Needs the built frontend and Chromium (`make bench` sees to
-both). Usage: .venv/bin/python bench/ui_rates.py [--seconds 20] [--busy] [--root DIR] [--baseline DIR]:
+busy the whole time (a machine that is not idle); `--view3d-off` with every tab's 3D view switched off. The
+highlight delay is also split: "arriving after" is when the frame reached the page (the server's share).
+Needs the built frontend and Chromium (`make bench` sees to both). Usage:
+.venv/bin/python bench/ui_rates.py [--seconds 20] [--busy] [--view3d-off] [--root DIR] [--baseline DIR]:
 `--root DIR` runs another tree's server and page (a copy of backend/, scenes/, strategies/ and
 frontend/dist/), measured by this tree's bench; `--baseline DIR` measures DIR and then this tree in the same
 run and prints the ratios (the machine's load changes less within one run than between runs).
@@ -191,7 +193,9 @@ def report(phases: dict[int, dict[str, Any]], label: str, seconds: float) -> dic
     print(f"  range images painted per second:   {image:.1f} Hz (target >= 10)")
     print(
         f"  transition fired -> highlight painted: median {hl['median']:.0f} ms, p95 {hl['p95']:.0f} ms over "
-        f"{hl['n']} steps, {hl['superseded']} superseded (target median <= 100; clock offset "
+        f"{hl['n']} steps, {hl['superseded']} superseded, arriving after "
+        f"{hl.get('arrival_median', float('nan')):.0f} ms "
+        f"(target median <= 100; clock offset "
         f"{hl['offset_ms']:.1f} ms, ping rtt {hl['rtt_ms']:.1f} ms)"
     )
     for mode in ("cpu_idle", "cpu_running"):
@@ -207,7 +211,8 @@ def report(phases: dict[int, dict[str, Any]], label: str, seconds: float) -> dic
     print(
         f"  three tabs: poses {[round(x, 1) for x in three['pose_hz']]} Hz, "
         f"images {[round(x, 1) for x in three['image_hz']]} Hz (target >= 5), "
-        f"highlight medians {[round(x) for x in hl3]} ms (target <= 300)"
+        f"highlight medians {[round(x) for x in hl3]} ms (target <= 300), arriving after "
+        f"{[round(h.get('arrival_median', float('nan'))) for h in three['highlight_ms']]} ms"
     )
     fps = one.get("view3d_fps")
     if fps:
@@ -238,7 +243,10 @@ def main() -> int:
     ap.add_argument("--root", type=Path, default=None, help="another tree's server and page to measure")
     ap.add_argument("--baseline", type=Path, default=None, help="a tree to measure first, for ratios")
     ap.add_argument("--busy", action="store_true", help="another process keeps one core busy throughout")
+    ap.add_argument("--view3d-off", action="store_true", help="the tabs with their 3D view switched off")
     args = ap.parse_args()
+    if args.view3d_off:
+        os.environ["RATES_VIEW3D"] = "off"  # read by rates.mjs
     load = "one core kept busy by another process" if args.busy else "no other load started"
     with busy_core(args.busy):
         before = None

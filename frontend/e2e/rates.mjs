@@ -1,4 +1,5 @@
 // Used by bench/ui_rates.py: open N tabs, signal READY, then on "go" measure for D s and print DONE + JSON.
+// RATES_VIEW3D=off opens them with the 3D view switched off (what the other panels get without it).
 //
 // What is measured, the same way for any version of the page (nothing here reads the page's own counters
 // except the range view's painted-image count and the step it shows):
@@ -32,7 +33,7 @@ function probe() {
     };
     return;
   }
-  const hl = { samples: [], superseded: 0, offset: 0, rtt: Infinity, measuring: false, newest: 0 };
+  const hl = { samples: [], arrivals: [], superseded: 0, offset: 0, rtt: Infinity, measuring: false, newest: 0 };
   window.__rates = hl;
   const Native = window.WebSocket;
   class Probed extends Native {
@@ -53,6 +54,7 @@ function probe() {
         const fired = m.fired_at ?? m.server_time;
         if (!(fired > hl.newest) || (m.fired_at !== undefined && m.fired_at === 0)) return;
         hl.newest = fired;
+        if (hl.measuring) hl.arrivals.push(Date.now() / 1000 + hl.offset - fired);
         const step = String(m.step);
         const check = () => requestAnimationFrame(() => setTimeout(() => {
           if (hl.newest !== fired) { if (hl.measuring) hl.superseded += 1; return; }
@@ -72,9 +74,10 @@ const pages = [];
 for (let i = 0; i < n; i++) {
   const page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
   await page.addInitScript(probe);
+  if (process.env.RATES_VIEW3D === "off") await page.addInitScript(() => localStorage.setItem("heapseg.view3d.on", "off"));
   await page.goto(base + "/");
   await page.waitForSelector("#conn.ok");
-  await page.frameLocator("#viser").locator("canvas").first().waitFor({ timeout: 30000 });
+  if (process.env.RATES_VIEW3D !== "off") await page.frameLocator("#viser").locator("canvas").first().waitFor({ timeout: 30000 });
   pages.push(page);
 }
 const poses = () => Promise.all(pages.map((p) => p.frames().find((f) => new URL(f.url()).pathname.startsWith("/viser"))
@@ -93,8 +96,8 @@ const v1 = await poses();
 const i1 = await images();
 const hl = await Promise.all(pages.map((p) => p.evaluate(() => {
   window.__rates.measuring = false;
-  const { samples, superseded, offset, rtt } = window.__rates;
-  return { samples, superseded, offset, rtt };
+  const { samples, arrivals, superseded, offset, rtt } = window.__rates;
+  return { samples, arrivals, superseded, offset, rtt };
 })));
 const q = (xs, p) => {
   const s = [...xs].sort((a, b) => a - b);
@@ -111,6 +114,7 @@ console.log("DONE " + JSON.stringify({
   pose_hz: v1.map((v, i) => (v - v0[i]) / dt),
   image_hz: i1.map((v, i) => (v - i0[i]) / dt),
   highlight_ms: hl.map((h) => ({ median: q(h.samples, 0.5), p95: q(h.samples, 0.95), n: h.samples.length,
+    arrival_median: q(h.arrivals, 0.5),
     superseded: h.superseded, offset_ms: h.offset * 1000, rtt_ms: h.rtt * 1000 })),
 }));
 await browser.close();

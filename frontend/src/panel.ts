@@ -61,8 +61,8 @@ export interface Panel {
   start?(): void;
   /** A new frame; `previous` is the one shown before (null: this is the first). */
   frame?(frame: Frame, previous: Frame | null): void;
-  /** A range_image message as it arrived (msgpack, undecoded: the range panel's worker decodes it off the
-   * main thread). The buffer is the panel's: it may transfer it. */
+  /** A range_image message as it arrived (zlib-compressed msgpack, undecoded: the range panel's worker
+   * inflates and decodes it off the main thread). The buffer is the panel's: it may transfer it. */
   rangeBuffer?(data: ArrayBuffer): void;
   /** What the robot is doing now (`action` "": nothing). */
   intent?(intent: Intent): void;

@@ -15,8 +15,10 @@ import threading
 import time
 import urllib.error
 import urllib.request
+import zlib
 from pathlib import Path
 
+import msgpack
 import pytest
 import viser
 from tests._slowshake import LONGEST, SLOW_HEAPSEG
@@ -159,3 +161,30 @@ def test_sigterm_with_watchers_and_a_stalled_3d_view_stops_at_once_and_quietly(t
             ws.socket.close()
     assert "Traceback" not in out, out
     assert stopped < 4, f"stopped after {stopped:.1f} s"  # 2 s is the target (bench/load_soak.py)
+
+
+def test_the_served_websocket_is_not_deflated_and_its_range_images_come_compressed() -> None:
+    """Per-message deflate compressed every message once per tab on the event loop's thread; the range
+    image, the only large message, comes compressed once by the server instead (zlib around msgpack)."""
+    port = _free_port()
+    server = subprocess.Popen(
+        [sys.executable, "-m", "heapseg.cli", "serve", "--port", str(port), "--no-viser"],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+    )
+    try:
+        _wait_started(server, f"http://127.0.0.1:{port}")
+        with connect(f"ws://127.0.0.1:{port}/ws", max_size=None) as ws:  # the client offers deflate
+            assert "Sec-WebSocket-Extensions" not in ws.response.headers
+            deadline = time.monotonic() + 60
+            while True:
+                assert time.monotonic() < deadline, "no range image within 60 s"
+                message = ws.recv(60)
+                if isinstance(message, bytes):
+                    break
+    finally:
+        server.terminate()
+        server.communicate(timeout=30)
+    image = msgpack.unpackb(zlib.decompress(message))
+    assert image["type"] == "range_image" and image["width"] * image["height"] * 2 == len(image["depth"])

@@ -44,4 +44,4 @@ def frame(step: int, state: str = "LOOK", scene_state: str = "none", transition:
 
 def point(step: int, state: str = "LOOK", scene_state: str = "none", transition: int = -1) -> Point:
     snapshot = cast(Snapshot, f"snapshot {step}")
-    return Point(step, snapshot, frame(step, state, scene_state, transition), Point.pack(b""), [])
+    return Point(step, snapshot, frame(step, state, scene_state, transition), b"", [])

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import time
+import zlib
 
 import msgpack
 import numpy as np
@@ -96,7 +97,7 @@ def test_websocket_hello_frame_image_and_errors(client: TestClient) -> None:
         while "range_image" not in seen or "frame" not in seen:
             m = ws.receive()
             if m.get("bytes") is not None:
-                img = msgpack.unpackb(m["bytes"])
+                img = msgpack.unpackb(zlib.decompress(m["bytes"]))
                 seen[img["type"]] = img
             else:
                 j = json.loads(m["text"])

@@ -101,11 +101,3 @@ def test_a_step_without_its_snapshot_is_refused_with_the_nearest_that_can() -> N
     t.cursor = kept[1]
     t.fork()  # resuming from a kept step: the snapshots kept before it stay
     assert [p.step for p in t.points if p.snapshot is not None] == kept[:2]
-
-
-def test_a_point_keeps_its_range_image_compressed_and_gives_it_back_whole() -> None:
-    # A range image message is mostly runs (a label image, a tray floor at one depth): every point keeps one.
-    message = bytes(range(256)) + b"\x00\x01" * 50_000 + b"\x07" * 50_000
-    p = replace(point(3), packed_image=Point.pack(message))
-    assert p.image == message
-    assert len(p.packed_image) < len(message) / 10

@@ -23,6 +23,12 @@ if TYPE_CHECKING:
 
 SHUTDOWN_WAIT = 1
 """Seconds uvicorn lets open connections (websockets, requests) finish after a signal."""
+WS_DEFLATE = False
+"""Websockets are not compressed. Per-message deflate compressed every message once per tab on the event
+loop's thread (py-spy: half of its samples over a run of the bench), and the 3D view's frames are
+zstd-compressed already. Range images, the only large messages, are compressed once by the server
+(`views.encode_binary`). Measured with `bench/ui_rates.py --busy`: serving CPU per tab 0.15 -> 0.05 cores,
+three tabs' range images 3.6 -> 7.0-7.4 /s."""
 WS_MAX_SIZE = 4 * 1024 * 1024
 """Bytes of a websocket message, at most, before the connection is closed (1009): /ws answers anything
 above its own 64 KiB with an error and lives; viser's client sends far less."""
@@ -89,6 +95,7 @@ def run(args: argparse.Namespace) -> int:
         port=settings.port,
         log_level="warning",
         ws_max_size=WS_MAX_SIZE,
+        ws_per_message_deflate=WS_DEFLATE,
         timeout_graceful_shutdown=SHUTDOWN_WAIT,
         ssl_certfile=settings.ssl_certfile,
         ssl_keyfile=settings.ssl_keyfile,

@@ -214,4 +214,4 @@ def point(
     log = [log_entry(rec)] if rec is not None else []
     if step > 0:
         log += lost_entries(step, before, where)
-    return Point(step, ep.snapshot(), shown_frame, Point.pack(image), log)
+    return Point(step, ep.snapshot(), shown_frame, image, log)

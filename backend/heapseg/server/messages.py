@@ -1,6 +1,7 @@
 """Every websocket message, defined once. `heapseg.server.tsgen` writes the TypeScript side from these.
 
-Text frames carry JSON objects; frames marked binary carry one msgpack map (numpy arrays as raw bytes).
+Text frames carry JSON objects; frames marked binary carry one msgpack map (numpy arrays as raw bytes),
+zlib-compressed (RFC 1950).
 Each message has a literal `type`. Messages that supersede each other (frames, range images, selection)
 are coalesced per client: a slow client gets the newest, not a backlog.
 """
@@ -268,9 +269,9 @@ class ErrorMsg:
 
 @dataclass(frozen=True)
 class RangeImageMsg:
-    """Server -> client, binary (msgpack): the range image, depth in 0.1 mm (uint16, 0 = no return) and
-    the region label image (uint16), row-major, little-endian. `live` images come mid-action and carry the
-    labels of the last Look."""
+    """Server -> client, binary (zlib-compressed msgpack): the range image, depth in 0.1 mm (uint16, 0 = no
+    return) and the region label image (uint16), row-major, little-endian. `live` images come mid-action and
+    carry the labels of the last Look."""
 
     step: int
     width: int

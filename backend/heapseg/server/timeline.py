@@ -11,7 +11,6 @@ over the whole episode. A point without one is shown when scrubbed to, but a run
 
 from __future__ import annotations
 
-import zlib
 from dataclasses import dataclass, replace
 
 from heapseg.episode.episode import Snapshot
@@ -27,20 +26,11 @@ class Point:
     snapshot: Snapshot | None
     """Opaque to the server: handed back to `Episode.restore` to return here (None: dropped, see above)."""
     frame: M.Frame
-    packed_image: bytes
-    """The range image message (msgpack), zlib-compressed: every point keeps one, and a range image with its
-    labels shrinks about 3x (0.3 MB to 0.09 on a 30-object heap, in 3 ms)."""
+    image: bytes
+    """The range image message as sent (compressed: `views.encode_binary`), sent again when the page
+    scrubs here."""
     log: list[M.LogEntry]
     """What happened at this step; grows when a breakpoint, a fork or a note is logged here."""
-
-    @staticmethod
-    def pack(image: bytes) -> bytes:
-        return zlib.compress(image, 1)
-
-    @property
-    def image(self) -> bytes:
-        """The range image message, sent again when the page scrubs here."""
-        return zlib.decompress(self.packed_image)
 
     @property
     def state_after(self) -> str:

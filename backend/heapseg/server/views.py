@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import time
+import zlib
 from typing import Any
 
 import msgpack
@@ -24,8 +25,15 @@ def encode(msg: Any) -> str:
     return strictjson.dumps(M.to_dict(msg))
 
 
+BINARY_LEVEL = 1
+"""zlib level of binary messages: a range image with its labels shrinks about 3x (0.3 MB to 0.09 on a
+30-object heap) in about 3 ms; higher levels cost more and gain little on it."""
+
+
 def encode_binary(msg: Any) -> bytes:
-    return msgpack.packb(M.to_dict(msg), use_bin_type=True)
+    """A binary message: its msgpack map, zlib-compressed. Compressed here, once for every tab (the
+    websocket itself does not compress: see `heapseg.commands.serve`), and kept as sent by the timeline."""
+    return zlib.compress(msgpack.packb(M.to_dict(msg), use_bin_type=True), BINARY_LEVEL)
 
 
 def region_objects(look: LookResult, truth: np.ndarray | None) -> dict[int, int]:

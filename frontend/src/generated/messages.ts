@@ -191,7 +191,7 @@ export interface ErrorMsg {
   type: "error";
 }
 
-/** Server -> client, binary (msgpack): the range image, depth in 0.1 mm (uint16, 0 = no return) and */
+/** Server -> client, binary (zlib-compressed msgpack): the range image, depth in 0.1 mm (uint16, 0 = no */
 export interface RangeImageMsg {
   step: number;
   width: number;

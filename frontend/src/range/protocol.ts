@@ -7,7 +7,7 @@ export interface ImageData16 { step: number; width: number; height: number; dept
 
 export type ToWorker =
   | { kind: "canvas"; canvas: OffscreenCanvas }
-  /** A range_image message as it came off the websocket (msgpack). */
+  /** A range_image message as it came off the websocket (zlib-compressed msgpack). */
   | { kind: "buffer"; buffer: ArrayBuffer }
   /** A decoded image (the tests paint made-up ones). */
   | { kind: "image"; image: ImageData16 }

@@ -1,4 +1,5 @@
-// The range image's worker: decodes each range_image message (msgpack) and paints it into the panel's
+// The range image's worker: inflates and decodes each range_image message (zlib-compressed msgpack: the
+// server compresses it once for every tab, the websocket does not) and paints it into the panel's
 // canvas, transferred here as an OffscreenCanvas, so neither waits on the page's main thread. It answers
 // each image with its scale and pixels (the panel's hover and click read them).
 import { decode } from "@msgpack/msgpack";
@@ -63,12 +64,17 @@ function probe(points: [number, number][]): [number, number, number][] {
   });
 }
 
-self.onmessage = async (ev: MessageEvent<ToWorker>) => {
-  const m = ev.data;
+/** A binary message's msgpack bytes: it travels zlib-compressed (RFC 1950, DecompressionStream's "deflate"). */
+async function inflate(buffer: ArrayBuffer): Promise<Uint8Array> {
+  const stream = new Blob([buffer]).stream().pipeThrough(new DecompressionStream("deflate"));
+  return new Uint8Array(await new Response(stream).arrayBuffer());
+}
+
+async function handle(m: ToWorker): Promise<void> {
   try {
     switch (m.kind) {
       case "canvas": canvas = m.canvas; g = canvas.getContext("2d"); break;
-      case "buffer": show(decode(new Uint8Array(m.buffer)) as ImageData16); break;
+      case "buffer": show(decode(await inflate(m.buffer)) as ImageData16); break;
       case "image": show(m.image); break;
       case "selected": selected = m.region; draw(); break;
       case "intent": intent = m.shapes; draw(); break;
@@ -79,4 +85,9 @@ self.onmessage = async (ev: MessageEvent<ToWorker>) => {
   } catch (e) {
     post({ kind: "error", message: String(e) });
   }
-};
+}
+
+// One message at a time, in the order they came: an image still inflating must not be overtaken by the
+// next one, nor by the selection, intent or rewind that followed it.
+let queue: Promise<void> = Promise.resolve();
+self.onmessage = (ev: MessageEvent<ToWorker>) => { queue = queue.then(() => handle(ev.data)); };
