@@ -1,6 +1,8 @@
-"""The live pump: while an action runs, a second thread sends the 3D view its poses and the page live range
-images, from the copy of the state the worker makes between physics steps (`StateMirror`), never from the
-MjData being stepped. Its range images come from its own sensor (own GL context, own noise generator)."""
+"""The live pump: while an action runs, a second thread sends the 3D view its poses and a third the page live
+range images, from the copy of the state the worker makes between physics steps (`StateMirror`), never from
+the MjData being stepped. The images come from their own sensor (own GL context, own noise generator), on
+their own thread so that poses keep flowing while one renders (a capture releases the GIL: about 12 ms of
+each 67 on a 30-object heap, which the poses waited for when one thread did both)."""
 
 from __future__ import annotations
 
@@ -27,6 +29,8 @@ from heapseg.threads import name_os_thread
 
 POSE_HZ = 60.0
 """Rate at which the mirror copies the state for the pump (poses to the 3D view) while an action runs."""
+HELD_IMAGE_WAIT = 2.0
+"""Seconds the pose thread waits, at most, for the image thread to be free when an action is held."""
 NOISE_SEED = 12345
 """The live images' noise generator: the pump's own, so the episode's random stream never changes."""
 
@@ -84,6 +88,12 @@ class LivePump:
         self._image_lock = threading.Lock()
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, name="heapseg-live", daemon=True)
+        self._imager = threading.Thread(target=self._image_loop, name="heapseg-liveimg", daemon=True)
+        self._shot: tuple[mujoco.MjModel, CellConfig, mujoco.MjData] | None = None
+        """The state the image thread renders next: the pose thread's copy, made when the thread is free."""
+        self._shot_ready = threading.Event()
+        self._shot_free = threading.Event()
+        self._shot_free.set()
         self._sensor: RangeSensor | None = None
         self._sensor_model: mujoco.MjModel | None = None
         self._rng = np.random.default_rng(NOISE_SEED)
@@ -107,10 +117,12 @@ class LivePump:
 
     def start(self) -> None:
         self._thread.start()
+        self._imager.start()
 
     def stop(self, timeout: float = 5.0) -> None:
         self._stop.set()
         self._thread.join(timeout)
+        self._imager.join(timeout)
 
     def _loop(self) -> None:
         name_os_thread("heapseg-live")
@@ -127,10 +139,36 @@ class LivePump:
             if self.viewer is not None:
                 with contextlib.suppress(Exception):
                     self.viewer.update(d)  # sends nothing when nothing moved
-            t = time.monotonic()
-            if t >= next_image or self._held():
-                next_image = t + self._image_period
-                self._live_image(mirror.m, config, d)
+            t, held = time.monotonic(), self._held()
+            if t >= next_image or held:
+                if held:  # every state of a held action gets its image: wait for the one rendering
+                    self._shot_free.wait(HELD_IMAGE_WAIT)
+                if self._shot_free.is_set():
+                    next_image = t + self._image_period
+                    self._hand_over(mirror.m, config, d)
+
+    def _hand_over(self, m: mujoco.MjModel, config: CellConfig, d: mujoco.MjData) -> None:
+        """Give the image thread a copy of `d` (it is free: it renders nothing now)."""
+        shot = self._shot
+        if shot is None or shot[0] is not m:
+            shot = (m, config, mujoco.MjData(m))
+        mujoco.mj_copyData(shot[2], m, d)
+        self._shot = shot
+        self._shot_free.clear()
+        self._shot_ready.set()
+
+    def _image_loop(self) -> None:
+        name_os_thread("heapseg-liveimg")
+        while not self._stop.is_set():
+            if not self._shot_ready.wait(0.1):
+                continue
+            self._shot_ready.clear()
+            shot = self._shot
+            try:
+                if shot is not None:
+                    self._live_image(*shot)
+            finally:
+                self._shot_free.set()
         if self._sensor is not None:
             self._sensor.close()
 
