@@ -214,9 +214,14 @@ def report(phases: dict[int, dict[str, Any]], label: str, seconds: float) -> dic
         f"highlight medians {[round(x) for x in hl3]} ms (target <= 300), arriving after "
         f"{[round(h.get('arrival_median', float('nan'))) for h in three['highlight_ms']]} ms"
     )
-    fps = one.get("view3d_fps")
-    if fps:
-        print(f"  3D view rendered {fps:.1f} frames/s (one tab; it adapts to the frame time in light mode)")
+    fps, fps3 = one.get("view3d_fps"), three.get("view3d_fps")
+    if fps:  # a list per tab (a number from an older rates.mjs)
+        one_fps = fps[0] if isinstance(fps, list) else fps
+        print(
+            f"  3D view rendered {one_fps:.1f} frames/s with one tab, "
+            f"{[round(x, 1) for x in fps3] if isinstance(fps3, list) else fps3} with three "
+            "(light mode adapts to the frame time)"
+        )
     return {
         "pose_hz": pose,
         "image_hz": image,

@@ -70,6 +70,8 @@ function probe() {
 }
 
 const browser = await launch();
+// Each tab in a context of its own: all are visible, as in windows side by side. (Pages of one context are
+// tabs of one window, and Chromium throttles all but the front one: 1.5 range images/s behind it.)
 const pages = [];
 for (let i = 0; i < n; i++) {
   const page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
@@ -104,9 +106,9 @@ const q = (xs, p) => {
   return s.length ? s[Math.min(s.length - 1, Math.floor(p * s.length))] * 1000 : NaN;
 };
 const view3d = await pages[0].evaluate(() => document.getElementById("view3d-mode")?.textContent?.trim() || "");
-// What the 3D view rendered (frames/s), where its page measures it (an adaptive view does).
-const view3dFps = await pages[0].frames().find((f) => new URL(f.url()).pathname.startsWith("/viser"))
-  ?.evaluate(() => window.__view3d?.fps ?? 0) ?? 0;
+// What each tab's 3D view rendered (frames/s), where its page measures it (an adaptive view does).
+const view3dFps = await Promise.all(pages.map((p) => p.frames().find((f) => new URL(f.url()).pathname.startsWith("/viser"))
+  ?.evaluate(() => window.__view3d?.fps ?? 0) ?? 0));
 console.log("DONE " + JSON.stringify({
   seconds: dt,
   view3d,
