@@ -193,8 +193,7 @@ def report(phases: dict[int, dict[str, Any]], label: str, seconds: float) -> dic
     print(f"  range images painted per second:   {image:.1f} Hz (target >= 10)")
     print(
         f"  transition fired -> highlight painted: median {hl['median']:.0f} ms, p95 {hl['p95']:.0f} ms over "
-        f"{hl['n']} steps, {hl['superseded']} superseded, arriving after "
-        f"{hl.get('arrival_median', float('nan')):.0f} ms "
+        f"{hl['n']} steps, {hl['superseded']} superseded, arriving after {hl['arrival_median']:.0f} ms "
         f"(target median <= 100; clock offset "
         f"{hl['offset_ms']:.1f} ms, ping rtt {hl['rtt_ms']:.1f} ms)"
     )
@@ -212,15 +211,12 @@ def report(phases: dict[int, dict[str, Any]], label: str, seconds: float) -> dic
         f"  three tabs: poses {[round(x, 1) for x in three['pose_hz']]} Hz, "
         f"images {[round(x, 1) for x in three['image_hz']]} Hz (target >= 5), "
         f"highlight medians {[round(x) for x in hl3]} ms (target <= 300), arriving after "
-        f"{[round(h.get('arrival_median', float('nan'))) for h in three['highlight_ms']]} ms"
+        f"{[round(h['arrival_median']) for h in three['highlight_ms']]} ms"
     )
-    fps, fps3 = one.get("view3d_fps"), three.get("view3d_fps")
-    if fps:  # a list per tab (a number from an older rates.mjs)
-        one_fps = fps[0] if isinstance(fps, list) else fps
+    if any(one["view3d_fps"]):  # measured where the page adapts its 3D view (light mode)
         print(
-            f"  3D view rendered {one_fps:.1f} frames/s with one tab, "
-            f"{[round(x, 1) for x in fps3] if isinstance(fps3, list) else fps3} with three "
-            "(light mode adapts to the frame time)"
+            f"  3D view rendered {one['view3d_fps'][0]:.1f} frames/s with one tab, "
+            f"{[round(x, 1) for x in three['view3d_fps']]} with three (light mode adapts to the frame time)"
         )
     return {
         "pose_hz": pose,

@@ -13,6 +13,7 @@ import { launch } from "./harness.mjs";
 import readline from "node:readline";
 
 const [base, nStr, dStr] = process.argv.slice(2);
+const view3dOff = process.env.RATES_VIEW3D === "off";
 const n = Number(nStr), seconds = Number(dStr);
 
 function probe() {
@@ -76,10 +77,10 @@ const pages = [];
 for (let i = 0; i < n; i++) {
   const page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
   await page.addInitScript(probe);
-  if (process.env.RATES_VIEW3D === "off") await page.addInitScript(() => localStorage.setItem("heapseg.view3d.on", "off"));
+  if (view3dOff) await page.addInitScript(() => localStorage.setItem("heapseg.view3d.on", "off"));
   await page.goto(base + "/");
   await page.waitForSelector("#conn.ok");
-  if (process.env.RATES_VIEW3D !== "off") await page.frameLocator("#viser").locator("canvas").first().waitFor({ timeout: 30000 });
+  if (!view3dOff) await page.frameLocator("#viser").locator("canvas").first().waitFor({ timeout: 30000 });
   pages.push(page);
 }
 const poses = () => Promise.all(pages.map((p) => p.frames().find((f) => new URL(f.url()).pathname.startsWith("/viser"))

@@ -27,8 +27,8 @@ WS_DEFLATE = False
 """Websockets are not compressed. Per-message deflate compressed every message once per tab on the event
 loop's thread (py-spy: half of its samples over a run of the bench), and the 3D view's frames are
 zstd-compressed already. Range images, the only large messages, are compressed once by the server
-(`views.encode_binary`). Measured with `bench/ui_rates.py --busy`: serving CPU per tab 0.15 -> 0.05 cores,
-three tabs' range images 3.6 -> 7.0-7.4 /s."""
+(`views.encode_binary`). Measured with `bench/ui_rates.py --busy --baseline` (one run): the serving threads'
+CPU per tab 0.16 -> 0.05 cores."""
 WS_MAX_SIZE = 4 * 1024 * 1024
 """Bytes of a websocket message, at most, before the connection is closed (1009): /ws answers anything
 above its own 64 KiB with an error and lives; viser's client sends far less."""

@@ -27,7 +27,7 @@ def encode(msg: Any) -> str:
 
 BINARY_LEVEL = 1
 """zlib level of binary messages: a range image with its labels shrinks about 3x (0.3 MB to 0.09 on a
-30-object heap) in about 3 ms; higher levels cost more and gain little on it."""
+30-object heap) in about 3 ms."""
 
 
 def encode_binary(msg: Any) -> bytes:
