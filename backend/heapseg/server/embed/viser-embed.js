@@ -12,7 +12,9 @@
   const maxFps = Number(params.get("maxFps"));
   const share = Number(params.get("share"));
   if (!(maxFps > 0) && !(share > 0)) return;
-  const MIN_FPS = 4;
+  // The floor of the adapted rate. At 4 frames/s three tabs on a busy 2-core machine sat on the floor, their
+  // views taking more than their share, and the other panels waited (bench/ui_rates.py --busy).
+  const MIN_FPS = 2;
   const minGap = maxFps > 0 ? 1000 / maxFps : 0;
   const ema = (old, v) => (old === null ? v : old * 0.9 + v * 0.1);
   const stats = { fps: 0, cost: 0, gap: minGap, rendered: 0 };
