@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from heapseg.control.geometry import edge_point
@@ -111,6 +111,7 @@ def test_without_a_direction_every_way_is_weighed() -> None:
     yaw=st.floats(-90.0, 90.0),
     heading=st.floats(-180.0, 180.0),
 )
+@example(x=0.0, y=-0.16796875, yaw=-40.0, heading=0.0)  # a contact 4.08 mm off a 40-degree side
 def test_a_push_touches_the_object_and_keeps_it_in_the_tray(
     x: float, y: float, yaw: float, heading: float
 ) -> None:
@@ -122,7 +123,7 @@ def test_a_push_touches_the_object_and_keeps_it_in_the_tray(
     region = max(look.regions, key=lambda r: r.pixels)
     u = (math.cos(math.radians(heading)), math.sin(math.radians(heading)))
     plan = plan_push(scene, region.id, u)
-    slack = 0.004  # a height-map cell and a half
+    slack = scene.heightmap.cell * (1 + math.sqrt(0.5))  # a cell of blur, half a cell's diagonal of raster
     for c in plan.candidates:
         along, across = box_frame(x, y, yaw, c.contact)
         assert abs(along) <= size[0] / 2 + slack and abs(across) <= size[1] / 2 + slack
