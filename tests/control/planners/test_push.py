@@ -205,3 +205,44 @@ def test_a_flat_across_two_boxes_is_dragged_off_them_not_onto_more_of_them() -> 
     off_x = abs(dx) - 0.07 >= 0.101
     off_y = abs(dy) - 0.05 >= 0.06
     assert off_x or off_y
+
+
+def test_a_box_pushed_off_another_is_promised_free_only_clear_of_what_it_lay_on() -> None:
+    """A box on a wider, low one near its +x side, pushed +x: it comes off and lands on the tray, so the room
+    the plan promises round it there counts the box it lay on (lower than its underside while it lay on it,
+    level with it once down). The plan stopped it just off the edge, against the lower box, as free."""
+    under = Box.resting(0.0, 0.0, (0.12, 0.12, 0.03))
+    scene, look = stage([under, Box.resting(0.03, 0.0, (0.05, 0.05, 0.04), z0=0.03)])
+    top = region_at(look, 0.03, 0.0)
+    plan = plan_push(scene, top.id, (1.0, 0.0))
+    frees = [c for c in plan.candidates if c.feasible and c.frees]
+    assert frees, "some push sets it apart (the tray is free all round)"
+    slack = scene.heightmap.cell * (1 + math.sqrt(0.5))
+    for c in frees:
+        outline = np.array(c.moved)
+        gap = np.hypot(
+            np.maximum(np.abs(outline[:, 0]) - 0.06, 0), np.maximum(np.abs(outline[:, 1]) - 0.06, 0)
+        )
+        assert gap.min() >= DEFAULT_PARAMS.separation - slack, (c.direction, c.length, gap.min())
+    separating = plan.separating()
+    assert separating.best is not None and separating.best.frees
+    assert separating.best.score == max(c.score for c in frees)
+
+
+def test_a_plan_kept_to_separating_pushes_rejects_the_shoves() -> None:
+    """A box with another 1 cm ahead: pushed that way it only shoves its neighbour, so kept to the pushes
+    that set it apart the plan has none that way, each feasible shove rejected as NOT_FREED."""
+    row = [Box.resting(x, 0.0, (0.06, 0.06, 0.05)) for x in (0.0, 0.07)]
+    scene, look = stage(row)
+    middle = region_at(look, 0.0, 0.0)
+    plan = plan_push(scene, middle.id, (1.0, 0.0))
+    along = [c for c in plan.candidates if c.direction == (1.0, 0.0) and c.feasible]
+    assert along and not any(c.frees for c in along), "along the row every push shoves the next box"
+    kept = plan.separating()
+    assert len(kept.candidates) == len(plan.candidates)
+    for before, after in zip(plan.candidates, kept.candidates, strict=True):
+        if before.feasible and not before.frees:
+            assert after.rejection is Rejection.NOT_FREED
+        else:
+            assert after == before
+    assert kept.best is None or kept.best.frees

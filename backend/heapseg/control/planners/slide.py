@@ -83,7 +83,14 @@ def _slide_path(
         inside = _footprint_points(pts, SUPPORT_SPACING)
         over = inside[None, None] + steps[None, :, None, None] * u_ax[:, None, None, :]
         on = np.asarray(lookup(hm, target.support, over), bool).mean(axis=-1)  # (D, L) share still on
-        enough &= on == 0.0
+        # Off its supports it lands on the tray: free there means free of everything standing on the tray,
+        # what it lay on included (measured against only what stood higher than its underside, a push
+        # "left it free" that dropped it against its neighbours).
+        landed = (hm.top > hm.workspace.surface_z + p.object_tolerance) & ~(target.body | target.shadow)
+        clearance = np.partition(
+            np.asarray(lookup(hm, distance_to(landed, hm.cell), moved), np.float64), k, axis=-1
+        )[..., k]
+        enough = allowed & (clearance >= p.separation) & (on == 0.0)
         best_free = np.argmax(np.where(allowed, -on + 1e-3 * clearance, -np.inf), axis=1)
     pick = np.where(enough.any(axis=1), np.argmax(enough, axis=1), best_free)
     rows = np.arange(len(u_ax))
