@@ -27,7 +27,7 @@ from heapseg.control.rules.targets import (
     TOPOLOGICAL_ACQUISITION,
 )
 from heapseg.control.rules.tools import BOXES_TUBES_GRIPPER_EDGES, FLATS_BY_SUCTION
-from heapseg.control.vocabulary import SCENE_STATES
+from heapseg.control.vocabulary import SCENE_STATES, SEPARATES
 from heapseg.vocabulary import ActionKind, Pathological, Role
 
 P = Pathological
@@ -159,7 +159,7 @@ register(
     ActionSpec(
         ActionKind.PUSH,
         Role.LOCAL_DISPLACEMENT,
-        ("tool", "target", "distance", "direction"),
+        ("tool", "target", "distance", "direction", SEPARATES),
         (P.SENSOR_DAMAGED, P.LOST_TOOL, P.UNABLE_TO_REACH_OBJECT, P.UNABLE_TO_PUSH),
         True,
         True,

@@ -28,6 +28,7 @@ from heapseg.control.vocabulary import (
     REGION_FUNCTIONS,
     SCALAR_INPUTS,
     SENSORS,
+    SEPARATES,
     TARGETS,
     TOOL_ARGS,
     TOOLS,
@@ -49,6 +50,10 @@ _ARG_SCHEMAS: dict[str, dict[str, Any]] = {
     "tool": {"enum": list(TOOL_ARGS)},
     "target": {"enum": list(TARGETS)},
     "direction": {"enum": list(PUSH_DIRECTIONS)},
+    SEPARATES: {
+        "type": "boolean",
+        "description": "only pushes the planner expects to leave the object apart from everything",
+    },
     **{name: r.schema(what) for name, (r, what) in ranges.ARGS.items()},
 }
 MAX_TRANSITIONS = 1000

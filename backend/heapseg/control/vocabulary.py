@@ -79,6 +79,10 @@ SHAPES: Final = tuple(s.value for s in Shape)
 PUSH_DIRECTIONS: Final = ("outward", "inward")
 """``outward``: radially away from the heap centroid; ``inward``: toward the tray centre (back into reach)."""
 OUTWARD, INWARD = PUSH_DIRECTIONS
+SEPARATES: Final = "separates"
+"""A push argument: ``true`` makes only the pushes the planner expects to leave the object apart (a clean
+path to free space, off what it lies on); a region with none is not a target. Needs the Look's range image
+(without one it has no effect)."""
 
 COUNTERS: Final = {
     "shakes": "consecutive shakes (reset by any other manipulation: pick, push, get_tool, release_tool)",

@@ -9,7 +9,7 @@ that aspect is as good as it gets), so a tool choice can compare a grasp, a seal
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import StrEnum
 from typing import Any
 
@@ -48,6 +48,7 @@ class Rejection(StrEnum):
     HAND_BLOCKED = "the hand above the blade would hit a taller object"
     NO_ROOM = "no room to push it: the tray wall is right ahead"
     NO_LANDING = "the pusher does not fit on the tube's back: a wall or an object is behind it"
+    NOT_FREED = "the push would not leave it apart: it shoves what is ahead or stays on what it lies on"
 
 
 @dataclass(frozen=True)
@@ -135,6 +136,11 @@ class Push:
         return self.rejection is None
 
     @property
+    def frees(self) -> bool:
+        """Whether the object gets clear of everything: a clean path to a place with free space round it."""
+        return self.clean and self.separation > 0.0
+
+    @property
     def end(self) -> Vec3:
         x, y, z = self.descent
         return (x + self.direction[0] * self.travel, y + self.direction[1] * self.travel, z)
@@ -207,6 +213,16 @@ class PushPlan(_Chosen):
     candidates: tuple[Push, ...]
     tool: Tool = Tool.PUSH_TOOL
     """What pushes: the push tool's blade, the suction cup's side, the gripper's closed fingers."""
+
+    def separating(self) -> PushPlan:
+        """This plan kept to the pushes that leave the object apart (a clean path to free space, off what it
+        lies on): the best of those, or none; the other feasible candidates are rejected as `NOT_FREED`."""
+        kept = tuple(
+            replace(c, rejection=Rejection.NOT_FREED) if c.feasible and not c.frees else c
+            for c in self.candidates
+        )
+        best = max((c for c in kept if c.feasible), key=lambda c: c.score, default=None)
+        return PushPlan(self.region, best, kept, self.tool)
 
     def to_json(self) -> dict[str, Any]:
         chosen = None

@@ -20,7 +20,7 @@ from heapseg.control.memory import LastAction, same_target
 from heapseg.control.observation import RegionInfo
 from heapseg.control.planners.plans import Grasp, PushPlan, Seal
 from heapseg.control.rules.spec import RuleConfig, RuleSpec, Situation
-from heapseg.control.vocabulary import AUTO, OUTWARD
+from heapseg.control.vocabulary import AUTO, OUTWARD, SEPARATES
 from heapseg.vocabulary import Role, Shape, Tool
 
 CHANGE_FACTOR = 0.7
@@ -111,16 +111,20 @@ def edge_push(region: RegionInfo, tool: str, sit: Situation) -> bool:
 
 def planned_push(region: RegionInfo, sit: Situation, tool: str) -> PushPlan | None:
     """The planners' answer for a push of `region` with `tool` in the direction the arguments ask: an edge
-    push, or a suction drag of a flat (None: no range image, or neither)."""
+    push, or a suction drag of a flat (None: no range image, or neither); with ``separates: true``, kept to
+    the pushes that leave the object apart."""
     planner = sit.obs.planner
     if planner is None or tool not in EDGE_PUSHERS:
         return None
     asked = push_direction(region, sit.obs.regions, str(sit.args.get("direction", OUTWARD)))
+    plan = None
     if edge_push(region, tool, sit):
-        return planner.push(region.id, asked, Tool(tool))
-    if tool == Tool.SUCTION:
-        return planner.drag(region.id, asked)
-    return None
+        plan = planner.push(region.id, asked, Tool(tool))
+    elif tool == Tool.SUCTION:
+        plan = planner.drag(region.id, asked)
+    if plan is not None and sit.args.get(SEPARATES) is True:
+        return plan.separating()
+    return plan
 
 
 def acquisition_tools(region: RegionInfo) -> tuple[Tool, ...]:
