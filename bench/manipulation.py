@@ -83,6 +83,20 @@ def _gap(ep: Any, object_id: int) -> float:
     return best
 
 
+def _promised(plan: Any) -> dict[str, Any] | None:
+    """What a push's plan promised (None: the push followed no plan)."""
+    push = getattr(plan, "best", None)
+    if push is None or not hasattr(push, "separation"):
+        return None
+    return {
+        "length": push.length,
+        "separation": push.separation,
+        "clean": push.clean,
+        "rolls": push.rolls,
+        "tool": str(plan.tool),
+    }
+
+
 def episode_with_pushes(job: Job) -> dict[str, Any]:
     """The episode's summary, plus each push judged by truth (moved, separated) and the planners' cost."""
     from heapseg.experiments.jobs import job_episode
@@ -107,6 +121,7 @@ def episode_with_pushes(job: Job) -> dict[str, Any]:
             record = ep.step()  # the same decision (the engine restored), its plans made already
             if kind == ActionKind.PUSH:
                 row: dict[str, Any] = {"event": record.outcome.event if record.outcome else None}
+                row["planned"] = _promised(decision.request.plan)
                 if obj is not None and before is not None:
                     after = ep.cell.d.xpos[ep.cell.body_ids[obj - 1]]
                     row["moved"] = float(np.linalg.norm((after - before)[:2]))
@@ -119,6 +134,28 @@ def push_success(records: Iterable[dict[str, Any]]) -> tuple[float | None, int]:
     rows = [p for r in records for p in r.get("pushes", [])]
     good = sum(1 for p in rows if p.get("moved", 0.0) >= MOVED and p.get("gap", 0.0) >= SEPARATED)
     return (good / len(rows) if rows else None), len(rows)
+
+
+def promises(records: list[dict[str, Any]]) -> str:
+    """Push success split by the plan's promise: a clean push to free space, a shove, or no plan."""
+    names = ("clean, separated", "shove or not freed", "no plan")
+    groups: dict[str, list[dict[str, Any]]] = {name: [] for name in names}
+    for p in (p for r in records for p in r.get("pushes", [])):
+        planned = p.get("planned")
+        if planned is None:
+            groups["no plan"].append(p)
+        elif planned["clean"] and planned["separation"] > 0.0:
+            groups["clean, separated"].append(p)
+        else:
+            groups["shove or not freed"].append(p)
+    parts = []
+    for name, rows in groups.items():
+        if rows:
+            ok = sum(1 for p in rows if p.get("moved", 0.0) >= MOVED and p.get("gap", 0.0) >= SEPARATED)
+            moved = sum(1 for p in rows if p.get("moved", 0.0) >= MOVED)
+            n = len(rows)
+            parts.append(f"{name} {n}: moved {pct(moved / n)}, separated {pct(ok / n)}")
+    return "; ".join(parts) or "no pushes"
 
 
 def per_object(records: list[dict[str, Any]], key: str) -> float | None:
@@ -188,6 +225,9 @@ def report(records: list[dict[str, Any]], seeds: str) -> str:
             f"{mark(median(ms) if ms else None, TARGETS['planner ms per action'], False)}"
             f"   | {num(per_plan, 1)}"
         )
+    lines += ["", "Pushes by what their plan promised (moved and separated, by truth):"]
+    for s in strategies:
+        lines.append(f"  {s}: {promises([r for f in FAMILIES for r in by.get((s, f), [])])}")
     lines += ["", "Apart (suction is expected to fail: strategy 1 should not converge on porous heaps):"]
     for s in strategies:
         parts = []

@@ -13,6 +13,9 @@
 # - "Push until dispersed" pushes the objects that lie on others (target: on_top, outermost first by rule 8):
 #   a dispersed scene is a null digraph, and pushing an object that lies on nothing removes no edge. The
 #   push planner slides each one off what it lies on and clear of its neighbours.
+# - Only pushes the planner expects to set the object apart are made (separates: true): a push that can only
+#   shove the heap along, or leaves the object on what it lay on, moved its object 1 cm in 39 % of tries and
+#   separated it in 2 % (bench/manipulation.py, mail heaps, seeds 100-102). With none, the strategy picks.
 # - After the push budget, an object nothing can pick (rule 4: no feasible grasp or seal) is still pushed,
 #   and when rule 1 forbids the only top-most target, another object is picked: the strategy does not stop
 #   while some object can be taken or moved.
@@ -76,10 +79,10 @@ transitions:
   # --- Look, Push_Until_Dispersed, Pick, Look ----------------------------------------------------------------
   - from: [OVERLAPPED, AMBIGUOUS, UNSTABLE]
     action: push
-    args: {tool: auto, target: on_top, direction: outward}
+    args: {tool: auto, target: on_top, direction: outward, separates: true}
     when: counters.pushes < params.max_pushes
     priority: 20
-    note: push until dispersed, what lies on others, outermost first, radially outward (rule 8)
+    note: push until dispersed, what lies on others and a push can set apart, outermost first (rule 8)
   - from: [OVERLAPPED, AMBIGUOUS, UNSTABLE]
     action: pick
     args: {tool: auto, target: topmost}

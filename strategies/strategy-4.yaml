@@ -7,6 +7,11 @@
 #
 # Convergence (heapseg verify): successful picks remove vertices; picks and pushes are bounded by rule 1 and
 # the push budget; failures by the failure and action budgets, which stop.
+#
+# Where this departs from the paper (issue 11): a partially visible object is pushed first only when the
+# planner expects the push to set it apart (separates: true); a push that could only shove the heap along
+# moved its object 1 cm in 43 % of tries and separated it in 6 % (bench/manipulation.py, mail heaps, seeds
+# 100-102). Otherwise the strategy picks, and pushes what cannot be picked (rule 4) as before.
 format: heapseg-strategy/1
 name: strategy-4
 description: Look, Push_Partially_Visible, Pick, Push, Look (Fig. 9).
@@ -68,7 +73,7 @@ transitions:
   # --- Look, Push_Partially_Visible, Pick, Push, Look ----------------------------------------------------------
   - from: "@scene"
     action: push
-    args: {tool: auto, target: partially_visible, direction: outward}
+    args: {tool: auto, target: partially_visible, direction: outward, separates: true}
     when: partially_visible() > 0 and counters.pushes < params.max_pushes
     priority: 30
     note: displace the partially visible objects first (rule 7), outermost first (rule 8)
