@@ -50,6 +50,9 @@ function small(min) {
       const px = parseFloat(getComputedStyle(el).fontSize);
       if (shown(el) && px < floor) out.push(`${el.id || el.tagName}: ${px}px`);
     }
+    // The range image's intent labels are drawn on its canvas, scaled to how large the image is shown.
+    const range = window.heapseg.range;
+    if (range.cssPerPixel() > 0 && range.intentLabelCss() < floor) out.push(`range intent label ${range.intentLabelCss().toFixed(1)}px`);
     // A graph's label renders at its font size times the graph's zoom.
     for (const id of ["automaton", "digraph"]) {
       const cy = window.heapseg[id].cy;

@@ -6,7 +6,7 @@ import "./range.css";
 import { byId, esc } from "../dom";
 import type { Frame, Intent, IntentShape } from "../generated/messages";
 import type { Page, Panel, PanelModule } from "../panel";
-import { colourAt } from "../range/paint";
+import { colourAt, labelPx } from "../range/paint";
 import { providePicture } from "../range/picture";
 import type { FromWorker, ImageData16, ToWorker } from "../range/protocol";
 import { depthAt, type Scale } from "../range/scale";
@@ -49,6 +49,7 @@ export class RangePanel implements Panel {
   scale: Scale | null = null;
   /** The intent drawn over the image (live while an action runs, else the shown step's). */
   intentShapes: IntentShape[] = [];
+  private sentZoom = 0;
 
   constructor(root: HTMLElement, page: Page) {
     root.innerHTML = MARKUP;
@@ -64,6 +65,7 @@ export class RangePanel implements Panel {
     const offscreen = this.canvas.transferControlToOffscreen();
     this.send({ kind: "canvas", canvas: offscreen }, [offscreen]);
     providePicture(() => this.png());
+    new ResizeObserver(() => this.zoom()).observe(this.canvas);
     this.canvas.addEventListener("mousemove", (e) => this.hover(e));
     this.canvas.addEventListener("mouseleave", () => { this.tip.hidden = true; });
     this.canvas.addEventListener("click", (e) => {
@@ -72,6 +74,26 @@ export class RangePanel implements Panel {
       const region = this.labels[p.v * this.w + p.u] ?? 0;
       page.select(page.state.frame?.regions.find((x) => x.id === region)?.object_id ?? 0, region);
     });
+  }
+
+  /** CSS pixels per image pixel on the screen now (0 before any image). */
+  cssPerPixel(): number {
+    const r = this.canvas.getBoundingClientRect();
+    return this.w && this.h ? Math.min(r.width / this.w, r.height / this.h) : 0;
+  }
+
+  /** The intent labels' height on the screen, CSS pixels (the e2e tests read it). */
+  intentLabelCss(): number {
+    return labelPx(this.cssPerPixel()) * this.cssPerPixel();
+  }
+
+  /** The worker draws the intent's labels at a size that reads the same however large the image is shown. */
+  private zoom(): void {
+    const z = this.cssPerPixel();
+    if (z > 0 && Math.abs(z - this.sentZoom) > 1e-3) {
+      this.sentZoom = z;
+      this.send({ kind: "zoom", cssPerPixel: z });
+    }
   }
 
   frame(f: Frame, previous: Frame | null): void {
@@ -141,6 +163,7 @@ export class RangePanel implements Panel {
       this.scale = m.scale;
       this.label();
       this.colourBar();
+      this.zoom();
     }
     this.idle();
   }

@@ -46,13 +46,23 @@ export function paint(px: Uint8ClampedArray, img: Image, s: Scale, selected: num
 const INTENT = "#19d47c";
 const REJECTED = "#a8a8a8";
 
-/** The robot's intent over the image: points as rings, paths as arrows, polygons outlined, with labels. */
-export function drawIntent(g: OffscreenCanvasRenderingContext2D | CanvasRenderingContext2D, shapes: readonly IntentShape[]): void {
+/** CSS pixels the intent's labels read at on the screen, however large the image is shown (the
+ * presentation mode asks 12 of every label). */
+export const LABEL_CSS_PX = 13;
+
+/** The labels' size in image pixels when the canvas shows `cssPerPixel` CSS pixels per image pixel. */
+export function labelPx(cssPerPixel: number): number {
+  return cssPerPixel > 0 ? Math.max(6, Math.ceil(LABEL_CSS_PX / cssPerPixel)) : 11;
+}
+
+/** The robot's intent over the image: points as rings, paths as arrows, polygons outlined, with labels
+ * `fontPx` image pixels high. */
+export function drawIntent(g: OffscreenCanvasRenderingContext2D | CanvasRenderingContext2D, shapes: readonly IntentShape[], fontPx = 11): void {
   g.save();
   g.lineWidth = 2;
   g.strokeStyle = INTENT;
   g.fillStyle = INTENT;
-  g.font = "bold 11px sans-serif";
+  g.font = `bold ${fontPx}px sans-serif`;
   for (const s of shapes) {
     const p = s.pixels;
     if (!p.length) continue;
@@ -75,7 +85,7 @@ export function drawIntent(g: OffscreenCanvasRenderingContext2D | CanvasRenderin
     // The label beside the first point, kept inside the image.
     const [u, v] = p[0]!;
     const tw = g.measureText(s.label).width;
-    const x = u! + 8 + tw > g.canvas.width ? u! - 8 - tw : u! + 8, y = v! - 6 < 10 ? v! + 16 : v! - 6;
+    const x = u! + 8 + tw > g.canvas.width ? u! - 8 - tw : u! + 8, y = v! - 6 < fontPx ? v! + 6 + fontPx : v! - 6;
     g.lineWidth = 3;
     g.setLineDash([]);
     g.strokeStyle = "#000a";

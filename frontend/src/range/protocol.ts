@@ -13,6 +13,8 @@ export type ToWorker =
   | { kind: "image"; image: ImageData16 }
   | { kind: "selected"; region: number }
   | { kind: "intent"; shapes: IntentShape[] }
+  /** The canvas is shown at `cssPerPixel` CSS pixels per image pixel (the intent's labels keep their size). */
+  | { kind: "zoom"; cssPerPixel: number }
   /** The painted colours at pixels (u, v), for tests. */
   | { kind: "probe"; id: number; points: [number, number][] }
   /** The image as PNG (export). */

@@ -4,7 +4,7 @@
 // each image with its scale and pixels (the panel's hover and click read them).
 import { decode } from "@msgpack/msgpack";
 import type { IntentShape } from "../generated/messages";
-import { drawIntent, paint, type Image } from "./paint";
+import { drawIntent, labelPx, paint, type Image } from "./paint";
 import type { FromWorker, ImageData16, ToWorker } from "./protocol";
 import { scaleOf, type Scale } from "./scale";
 
@@ -14,6 +14,7 @@ let image: Image | null = null;
 let scale: Scale | null = null;
 let selected = 0;
 let intent: IntentShape[] = [];
+let fontPx = 11;
 let lookStep = -1;
 let rgba: ImageData | null = null;
 
@@ -52,7 +53,7 @@ function draw(): void {
   if (!rgba || rgba.width !== image.width || rgba.height !== image.height) rgba = new ImageData(image.width, image.height);
   paint(rgba.data, image, scale, selected);
   g.putImageData(rgba, 0, 0);
-  if (intent.length) drawIntent(g, intent);
+  if (intent.length) drawIntent(g, intent, fontPx);
 }
 
 function probe(points: [number, number][]): [number, number, number][] {
@@ -78,6 +79,7 @@ async function handle(m: ToWorker): Promise<void> {
       case "image": show(m.image); break;
       case "selected": selected = m.region; draw(); break;
       case "intent": intent = m.shapes; draw(); break;
+      case "zoom": if (labelPx(m.cssPerPixel) !== fontPx) { fontPx = labelPx(m.cssPerPixel); draw(); } break;
       case "rewind": lookStep = -1; break;
       case "probe": post({ kind: "probe", id: m.id, rgb: probe(m.points) }); break;
       case "png": post({ kind: "png", id: m.id, blob: canvas && image ? await canvas.convertToBlob({ type: "image/png" }) : null }); break;
