@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from heapseg.control.planners.plans import PushPlan
 from heapseg.experiments import aggregate, evaluate, make_backend, parse_seeds, plan
 from heapseg.experiments.plan import Job
 
@@ -85,13 +86,12 @@ def _gap(ep: Any, object_id: int) -> float:
 
 def _promised(plan: Any) -> dict[str, Any] | None:
     """What a push's plan promised (None: the push followed no plan)."""
-    push = getattr(plan, "best", None)
-    if push is None or not hasattr(push, "separation"):
+    if not isinstance(plan, PushPlan) or (push := plan.best) is None:
         return None
     return {
         "length": push.length,
         "separation": push.separation,
-        "clean": push.clean,
+        "frees": push.frees,
         "rolls": push.rolls,
         "tool": str(plan.tool),
     }
@@ -130,9 +130,18 @@ def episode_with_pushes(job: Job) -> dict[str, Any]:
         return {**ep.summary().to_dict(), "pushes": pushes, "planner_ms": planner_ms, "plans": plans}
 
 
+def _moved(push: dict[str, Any]) -> bool:
+    return bool(push.get("moved", 0.0) >= MOVED)
+
+
+def _separated(push: dict[str, Any]) -> bool:
+    """A push succeeded: it moved its object and left it apart from every other (by truth)."""
+    return _moved(push) and push.get("gap", 0.0) >= SEPARATED
+
+
 def push_success(records: Iterable[dict[str, Any]]) -> tuple[float | None, int]:
     rows = [p for r in records for p in r.get("pushes", [])]
-    good = sum(1 for p in rows if p.get("moved", 0.0) >= MOVED and p.get("gap", 0.0) >= SEPARATED)
+    good = sum(1 for p in rows if _separated(p))
     return (good / len(rows) if rows else None), len(rows)
 
 
@@ -144,16 +153,15 @@ def promises(records: list[dict[str, Any]]) -> str:
         planned = p.get("planned")
         if planned is None:
             groups["no plan"].append(p)
-        elif planned["clean"] and planned["separation"] > 0.0:
+        elif planned["frees"]:
             groups["clean, separated"].append(p)
         else:
             groups["shove or not freed"].append(p)
     parts = []
     for name, rows in groups.items():
         if rows:
-            ok = sum(1 for p in rows if p.get("moved", 0.0) >= MOVED and p.get("gap", 0.0) >= SEPARATED)
-            moved = sum(1 for p in rows if p.get("moved", 0.0) >= MOVED)
             n = len(rows)
+            moved, ok = sum(map(_moved, rows)), sum(map(_separated, rows))
             parts.append(f"{name} {n}: moved {pct(moved / n)}, separated {pct(ok / n)}")
     return "; ".join(parts) or "no pushes"
 

@@ -84,7 +84,8 @@ export class RangePanel implements Panel {
 
   /** The intent labels' height on the screen, CSS pixels (the e2e tests read it). */
   intentLabelCss(): number {
-    return labelPx(this.cssPerPixel()) * this.cssPerPixel();
+    const z = this.cssPerPixel();
+    return labelPx(z) * z;
   }
 
   /** The worker draws the intent's labels at a size that reads the same however large the image is shown. */

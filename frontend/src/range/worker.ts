@@ -79,7 +79,7 @@ async function handle(m: ToWorker): Promise<void> {
       case "image": show(m.image); break;
       case "selected": selected = m.region; draw(); break;
       case "intent": intent = m.shapes; draw(); break;
-      case "zoom": if (labelPx(m.cssPerPixel) !== fontPx) { fontPx = labelPx(m.cssPerPixel); draw(); } break;
+      case "zoom": { const px = labelPx(m.cssPerPixel); if (px !== fontPx) { fontPx = px; draw(); } break; }
       case "rewind": lookStep = -1; break;
       case "probe": post({ kind: "probe", id: m.id, rgb: probe(m.points) }); break;
       case "png": post({ kind: "png", id: m.id, blob: canvas && image ? await canvas.convertToBlob({ type: "image/png" }) : null }); break;

@@ -224,7 +224,7 @@ def test_a_box_pushed_off_another_is_promised_free_only_clear_of_what_it_lay_on(
             np.maximum(np.abs(outline[:, 0]) - 0.06, 0), np.maximum(np.abs(outline[:, 1]) - 0.06, 0)
         )
         assert gap.min() >= DEFAULT_PARAMS.separation - slack, (c.direction, c.length, gap.min())
-    separating = plan.separating()
+    separating = plan.separating
     assert separating.best is not None and separating.best.frees
     assert separating.best.score == max(c.score for c in frees)
 
@@ -238,7 +238,7 @@ def test_a_plan_kept_to_separating_pushes_rejects_the_shoves() -> None:
     plan = plan_push(scene, middle.id, (1.0, 0.0))
     along = [c for c in plan.candidates if c.direction == (1.0, 0.0) and c.feasible]
     assert along and not any(c.frees for c in along), "along the row every push shoves the next box"
-    kept = plan.separating()
+    kept = plan.separating
     assert len(kept.candidates) == len(plan.candidates)
     for before, after in zip(plan.candidates, kept.candidates, strict=True):
         if before.feasible and not before.frees:

@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from enum import StrEnum
+from functools import cached_property
 from typing import Any
 
 from heapseg.errors import HeapsegError
@@ -214,9 +215,11 @@ class PushPlan(_Chosen):
     tool: Tool = Tool.PUSH_TOOL
     """What pushes: the push tool's blade, the suction cup's side, the gripper's closed fingers."""
 
+    @cached_property
     def separating(self) -> PushPlan:
         """This plan kept to the pushes that leave the object apart (a clean path to free space, off what it
-        lies on): the best of those, or none; the other feasible candidates are rejected as `NOT_FREED`."""
+        lies on): the best of those, or none; the other feasible candidates are rejected as `NOT_FREED`.
+        Made once per plan (the planner keeps its plans; the rules ask several times a decision)."""
         kept = tuple(
             replace(c, rejection=Rejection.NOT_FREED) if c.feasible and not c.frees else c
             for c in self.candidates

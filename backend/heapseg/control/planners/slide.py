@@ -67,7 +67,12 @@ def _slide_path(
     # The k-th least distance, not the least: a border cell's rounding can land it on an obstacle cell
     # diagonal to it without any overlap; a real collision covers more of the border at once.
     k = max(1, len(pts) // JITTER_FRACTION)
-    clearance = np.partition(np.asarray(lookup(hm, free, moved), np.float64), k, axis=-1)[..., k]  # (D, L)
+
+    def least(distance: F32) -> F64:
+        """(D, L): the k-th least of `distance` over the moved outline's points."""
+        return np.partition(np.asarray(lookup(hm, distance, moved), np.float64), k, axis=-1)[..., k]
+
+    clearance = least(free)
     long_enough = steps[None, :] >= p.min_push
     within = steps[None, :] <= room_walls[:, None] + 1e-9
     room = (within & long_enough).any(axis=1)
@@ -87,9 +92,7 @@ def _slide_path(
         # what it lay on included (measured against only what stood higher than its underside, a push
         # "left it free" that dropped it against its neighbours).
         landed = (hm.top > hm.workspace.surface_z + p.object_tolerance) & ~(target.body | target.shadow)
-        clearance = np.partition(
-            np.asarray(lookup(hm, distance_to(landed, hm.cell), moved), np.float64), k, axis=-1
-        )[..., k]
+        clearance = least(distance_to(landed, hm.cell))
         enough = allowed & (clearance >= p.separation) & (on == 0.0)
         best_free = np.argmax(np.where(allowed, -on + 1e-3 * clearance, -np.inf), axis=1)
     pick = np.where(enough.any(axis=1), np.argmax(enough, axis=1), best_free)

@@ -123,7 +123,7 @@ def planned_push(region: RegionInfo, sit: Situation, tool: str) -> PushPlan | No
     elif tool == Tool.SUCTION:
         plan = planner.drag(region.id, asked)
     if plan is not None and sit.args.get(SEPARATES) is True:
-        return plan.separating()
+        return plan.separating
     return plan
 
 
