@@ -112,6 +112,7 @@ def test_without_a_direction_every_way_is_weighed() -> None:
     heading=st.floats(-180.0, 180.0),
 )
 @example(x=0.0, y=-0.16796875, yaw=-40.0, heading=0.0)  # a contact 4.08 mm off a 40-degree side
+@example(x=-0.24, y=0.0, yaw=28.0, heading=0.0)  # 4.43 mm: a shadow cell of the ring, on the far side
 def test_a_push_touches_the_object_and_keeps_it_in_the_tray(
     x: float, y: float, yaw: float, heading: float
 ) -> None:
@@ -124,9 +125,12 @@ def test_a_push_touches_the_object_and_keeps_it_in_the_tray(
     u = (math.cos(math.radians(heading)), math.sin(math.radians(heading)))
     plan = plan_push(scene, region.id, u)
     slack = scene.heightmap.cell * (1 + math.sqrt(0.5))  # a cell of blur, half a cell's diagonal of raster
+    # The object's cells take in the ring of no-return cells round its region (`PlanningScene.target`):
+    # on the side away from the camera that ring lies in its shadow, a cell beyond its outline.
+    beyond = slack + scene.heightmap.cell
     for c in plan.candidates:
         along, across = box_frame(x, y, yaw, c.contact)
-        assert abs(along) <= size[0] / 2 + slack and abs(across) <= size[1] / 2 + slack
+        assert abs(along) <= size[0] / 2 + beyond and abs(across) <= size[1] / 2 + beyond
         assert abs(along) >= size[0] / 2 - slack or abs(across) >= size[1] / 2 - slack
     already = wall_margin(scene.target(region.id, 0.01).edge)
     for c in plan.candidates:
