@@ -122,6 +122,13 @@ test("defect 5 and intent: sensors sampled through a suction pick, threshold lin
   const shapes = await page.evaluate(() => window.heapseg.range.intentShapes);
   assert.ok(shapes.some((s) => s.kind === "point" && s.pixels.length === 1), "the target point on the range image");
   assert.match(await page.textContent("#range-intent"), new RegExp(`step ${f.step}: pick with suction region ${f.request.target_region}`));
+  // The labels on the range image (readable-sized: see the presentation tests) stay inside it and apart.
+  const { boxes, width, height } = await page.evaluate(() => window.heapseg.range.labelBoxes());
+  assert.ok(boxes.length >= 2, `labels drawn: ${boxes.length}`);
+  const inside = (b) => b.x >= 0 && b.y >= 0 && b.x + b.w <= width && b.y + b.h <= height;
+  assert.deepEqual(boxes.filter((b) => !inside(b)), [], `labels inside the ${width}x${height} image`);
+  const apart = (a, b) => a.x + a.w <= b.x || b.x + b.w <= a.x || a.y + a.h <= b.y || b.y + b.h <= a.y;
+  assert.ok(boxes.every((a, i) => boxes.slice(i + 1).every((b) => apart(a, b))), `labels apart: ${JSON.stringify(boxes)}`);
   await shot(page, "e2e-b2-sensors");
 });
 

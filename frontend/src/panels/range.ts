@@ -6,7 +6,7 @@ import "./range.css";
 import { byId, esc } from "../dom";
 import type { Frame, Intent, IntentShape } from "../generated/messages";
 import type { Page, Panel, PanelModule } from "../panel";
-import { colourAt, labelPx } from "../range/paint";
+import { colourAt, labelPx, type LabelBox } from "../range/paint";
 import { providePicture } from "../range/picture";
 import type { FromWorker, ImageData16, ToWorker } from "../range/protocol";
 import { depthAt, type Scale } from "../range/scale";
@@ -132,6 +132,12 @@ export class RangePanel implements Panel {
     return this.ask({ kind: "probe", id: 0, points }).then((m) => (m.kind === "probe" ? m.rgb : []));
   }
 
+  /** Where the intent's labels were drawn (image pixels), and the image's size. */
+  labelBoxes(): Promise<{ boxes: LabelBox[]; width: number; height: number }> {
+    return this.ask({ kind: "labels", id: 0 })
+      .then((m) => (m.kind === "labels" ? m : { boxes: [], width: 0, height: 0 }));
+  }
+
   /** The image as shown, as PNG (null before any). */
   png(): Promise<Blob | null> {
     return this.ask({ kind: "png", id: 0 }).then((m) => (m.kind === "png" ? m.blob : null));
@@ -147,7 +153,7 @@ export class RangePanel implements Panel {
   }
 
   private reply(m: FromWorker): void {
-    if (m.kind === "probe" || m.kind === "png") {
+    if (m.kind === "probe" || m.kind === "png" || m.kind === "labels") {
       this.replies.get(m.id)?.(m);
       this.replies.delete(m.id);
       return;

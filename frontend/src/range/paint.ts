@@ -55,9 +55,30 @@ export function labelPx(cssPerPixel: number): number {
   return cssPerPixel > 0 ? Math.max(6, Math.ceil(LABEL_CSS_PX / cssPerPixel)) : 11;
 }
 
+/** A label's box on the image: top-left corner, width and height (image pixels). */
+export interface LabelBox { x: number; y: number; w: number; h: number }
+
+const overlaps = (a: LabelBox, b: LabelBox): boolean =>
+  a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h;
+
+/** Where a `w` x `h` label of the point (u, v) goes on a `width` x `height` image: beside it (right, else
+ * left; above, else below), inside the image, and moved down (then up) past the labels already `placed`
+ * (with a few shapes at once they stacked on each other; overlapping only when the image has no room). */
+export function placeLabel(u: number, v: number, w: number, h: number, width: number, height: number,
+  placed: readonly LabelBox[]): LabelBox {
+  const x = Math.max(0, Math.min(u + 8 + w > width ? u - 8 - w : u + 8, width - w));
+  const y0 = Math.max(0, Math.min(v - 6 - h >= 0 ? v - 6 - h : v + 6, height - h));
+  const free = (y: number): boolean => !placed.some((b) => overlaps(b, { x, y, w, h }));
+  for (let y = y0; y + h <= height; y += 1) if (free(y)) return { x, y, w, h };
+  for (let y = y0; y >= 0; y -= 1) if (free(y)) return { x, y, w, h };
+  return { x, y: y0, w, h };
+}
+
 /** The robot's intent over the image: points as rings, paths as arrows, polygons outlined, with labels
- * `fontPx` image pixels high. */
-export function drawIntent(g: OffscreenCanvasRenderingContext2D | CanvasRenderingContext2D, shapes: readonly IntentShape[], fontPx = 11): void {
+ * `fontPx` image pixels high; returns where the labels went. */
+export function drawIntent(g: OffscreenCanvasRenderingContext2D | CanvasRenderingContext2D, shapes: readonly IntentShape[],
+  fontPx = 11): LabelBox[] {
+  const placed: LabelBox[] = [];
   g.save();
   g.lineWidth = 2;
   g.strokeStyle = INTENT;
@@ -82,18 +103,21 @@ export function drawIntent(g: OffscreenCanvasRenderingContext2D | CanvasRenderin
       g.stroke();
       if (s.kind === "path" && p.length >= 2) arrowHead(g, p[p.length - 2]!, p[p.length - 1]!);
     }
-    // The label beside the first point, kept inside the image.
+    // The label beside the first point.
+    if (!s.label) continue;
     const [u, v] = p[0]!;
-    const tw = g.measureText(s.label).width;
-    const x = u! + 8 + tw > g.canvas.width ? u! - 8 - tw : u! + 8, y = v! - 6 < fontPx ? v! + 6 + fontPx : v! - 6;
+    const box = placeLabel(u!, v!, g.measureText(s.label).width, fontPx + 2, g.canvas.width, g.canvas.height, placed);
+    placed.push(box);
     g.lineWidth = 3;
     g.setLineDash([]);
+    g.textBaseline = "top";
     g.strokeStyle = "#000a";
-    g.strokeText(s.label, x, y);
-    g.fillText(s.label, x, y);
+    g.strokeText(s.label, box.x, box.y + 1);
+    g.fillText(s.label, box.x, box.y + 1);
     g.lineWidth = 2;
   }
   g.restore();
+  return placed;
 }
 
 function arrowHead(g: OffscreenCanvasRenderingContext2D | CanvasRenderingContext2D, a: number[], b: number[]): void {

@@ -1,6 +1,7 @@
 // The messages between the range panel (main thread) and its worker, which decodes and paints the range
 // images off the main thread (the 3D view fills that one without a GPU).
 import type { IntentShape } from "../generated/messages";
+import type { LabelBox } from "./paint";
 import type { Scale } from "./scale";
 
 export interface ImageData16 { step: number; width: number; height: number; depth: Uint8Array; labels: Uint8Array; live: boolean }
@@ -19,6 +20,8 @@ export type ToWorker =
   | { kind: "probe"; id: number; points: [number, number][] }
   /** The image as PNG (export). */
   | { kind: "png"; id: number }
+  /** Where the intent's labels were drawn, for tests. */
+  | { kind: "labels"; id: number }
   /** The timeline went back or was reset: a Look image of a lower step is expected next. */
   | { kind: "rewind" };
 
@@ -28,4 +31,5 @@ export type FromWorker =
       scale: Scale | null; depth: Uint16Array; labels: Uint16Array }
   | { kind: "probe"; id: number; rgb: [number, number, number][] }
   | { kind: "png"; id: number; blob: Blob | null }
+  | { kind: "labels"; id: number; boxes: LabelBox[]; width: number; height: number }
   | { kind: "error"; message: string };

@@ -4,7 +4,7 @@
 // each image with its scale and pixels (the panel's hover and click read them).
 import { decode } from "@msgpack/msgpack";
 import type { IntentShape } from "../generated/messages";
-import { drawIntent, labelPx, paint, type Image } from "./paint";
+import { drawIntent, labelPx, paint, type Image, type LabelBox } from "./paint";
 import type { FromWorker, ImageData16, ToWorker } from "./protocol";
 import { scaleOf, type Scale } from "./scale";
 
@@ -15,6 +15,7 @@ let scale: Scale | null = null;
 let selected = 0;
 let intent: IntentShape[] = [];
 let fontPx = 11;
+let labelled: LabelBox[] = [];
 let lookStep = -1;
 let rgba: ImageData | null = null;
 
@@ -42,6 +43,7 @@ function show(m: ImageData16): void {
 
 function draw(): void {
   if (!canvas || !g) return;
+  labelled = [];
   if (!image || !scale) {
     g.clearRect(0, 0, canvas.width, canvas.height);
     return;
@@ -53,7 +55,7 @@ function draw(): void {
   if (!rgba || rgba.width !== image.width || rgba.height !== image.height) rgba = new ImageData(image.width, image.height);
   paint(rgba.data, image, scale, selected);
   g.putImageData(rgba, 0, 0);
-  if (intent.length) drawIntent(g, intent, fontPx);
+  if (intent.length) labelled = drawIntent(g, intent, fontPx);
 }
 
 function probe(points: [number, number][]): [number, number, number][] {
@@ -82,6 +84,7 @@ async function handle(m: ToWorker): Promise<void> {
       case "zoom": { const px = labelPx(m.cssPerPixel); if (px !== fontPx) { fontPx = px; draw(); } break; }
       case "rewind": lookStep = -1; break;
       case "probe": post({ kind: "probe", id: m.id, rgb: probe(m.points) }); break;
+      case "labels": post({ kind: "labels", id: m.id, boxes: labelled, width: canvas?.width ?? 0, height: canvas?.height ?? 0 }); break;
       case "png": post({ kind: "png", id: m.id, blob: canvas && image ? await canvas.convertToBlob({ type: "image/png" }) : null }); break;
     }
   } catch (e) {
