@@ -10,6 +10,8 @@ from pathlib import Path
 import pytest
 
 from heapseg.control import Engine, EngineError, Observation, load_strategy
+from heapseg.control import engine as engine_module
+from heapseg.control.model import Transition
 from heapseg.control.vocabulary import DEFAULT_PUSH_DISTANCE
 
 from ._world import box, flat, obs, run, strategy
@@ -42,10 +44,45 @@ def test_priority_choice_and_alternatives() -> None:
     assert d.transition is not None and d.transition.action == "pick"  # equal priority: file order
     assert d.choice == "priority" and "highest priority (5)" in d.reason
     alts = {a.label.split("(")[0].split(" ")[0]: a for a in d.alternatives}
-    assert [a.enabled for a in d.alternatives] == [False, True, True, True]
+    assert [a.enabled for a in d.alternatives] == [False, True, False, False]
+    assert [a.weighed for a in d.alternatives] == [True, True, False, False]
     assert alts["shake"].reason == "guard is false"
     assert dict(alts["shake"].guard_values) == {"counters.shakes": 0, "params.limit": 2}
-    assert alts["push"].request is not None and alts["push"].request.kind == "push"
+    # Below the pick, nothing was resolved: a push's plans cost milliseconds and could not change the choice.
+    assert alts["push"].request is None and alts["push"].reason.startswith("not weighed: ")
+    assert "2 below it not weighed" in d.reason
+
+
+def test_only_what_the_choice_needs_is_resolved(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A priority choice resolves transitions from the highest priority down to the first enabled one, and
+    a gate disables without resolving (rule 3: a push while a pick is enabled)."""
+    s = strategy(
+        """
+        rules: {acquisition_priority: true}
+        transitions:
+          - {from: START, action: look}
+          - {from: OVERLAPPED, action: push, args: {target: any}, priority: 9}
+          - {from: OVERLAPPED, action: pick, args: {target: any}, priority: 5}
+          - {from: OVERLAPPED, action: shake, priority: 1}
+        """
+    )
+    resolved: list[str] = []
+    real = engine_module.resolve
+
+    def counting(t: Transition, *args: object) -> object:
+        resolved.append(t.action)
+        return real(t, *args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(engine_module, "resolve", counting)
+    e = Engine(s)
+    world = obs("OVERLAPPED", [box(1)])
+    run(e, [("OVERLAPPED", world)])
+    resolved.clear()
+    d = e.decide(world)
+    assert d.request.kind == "pick" and resolved == ["pick"]
+    push, _, shake = d.alternatives
+    assert push.weighed and not push.enabled and "rule 3" in push.reason
+    assert not shake.weighed
 
 
 def test_guard_values_of_the_chosen_transition() -> None:
@@ -273,8 +310,8 @@ def test_rule_9_flats_by_suction_and_rule_10_tool_choice() -> None:
     run(e, [("DISPERSED", sheet)])
     d = e.decide(sheet)
     assert (d.request.tool, d.request.point) == ("suction", (0.1, 0.1, 0.01))
-    push = next(a for a in d.alternatives if a.request is not None and a.request.kind == "push").request
-    assert push is not None and push.tool == "suction" and push.point == (0.1, 0.1, 0.01)
+    push = e.manual_request("push", sheet, sheet.regions[0])  # as the push transition would make it
+    assert push.tool == "suction" and push.point == (0.1, 0.1, 0.01)
     parcel = obs("DISPERSED", [box(2, 0.0, 0.1, yaw_deg=30.0)])
     assert e.decide(parcel).request.tool == "gripper"
     assert e.decide(parcel).request.yaw_deg == 30.0

@@ -12,7 +12,7 @@ from heapseg.control import ActionRequest, Engine, RegionInfo, load_strategy
 from heapseg.control.memory import Context
 from heapseg.control.planners import Rejection
 from heapseg.control.planners.heightmap import tray_points
-from heapseg.control.resolve import request_for
+from heapseg.control.resolve import request_for, resolve
 from heapseg.vocabulary import ActionKind, Tool
 from perception.synthetic import Box, Cylinder
 
@@ -96,10 +96,13 @@ def test_what_no_tool_can_take_is_pushed_not_picked() -> None:
     picks = [a for a in decision.alternatives if a.request is not None and a.request.kind == "pick"]
     assert all(a.request is not None and a.request.target_region != region.id for a in picks)
     assert any("rule 4" in n for a in picks if a.request for n in a.request.notes)
-    # The push (below the picks by rule 3) would displace the cube first: rule 4.
-    pushes = [a.request for a in decision.alternatives if a.request is not None and a.request.kind == "push"]
-    assert pushes and pushes[0].target_region == region.id
-    assert any("rule 4: displacing the top-most regions no tool can take first" in n for n in pushes[0].notes)
+    # The push (disabled by rule 3 while a pick is enabled, so not resolved) would displace the cube first:
+    # rule 4.
+    push_transition = next(t for t in engine.strategy.outgoing("DISPERSED") if t.action == "push")
+    ctx = Context(state="DISPERSED", repeats=0, last=None, last_tool=None)
+    push, _ = resolve(push_transition, engine.strategy, obs, ctx)
+    assert push is not None and push.target_region == region.id
+    assert any("rule 4: displacing the top-most regions no tool can take first" in n for n in push.notes)
 
 
 def test_a_push_contact_lies_on_the_objects_pixels_and_the_blade_comes_down_where_planned() -> None:
@@ -136,8 +139,9 @@ def test_a_tube_against_the_wall_is_rolled_and_a_stop_would_name_it_with_each_to
     engine = Engine(load_strategy(ROOT / "strategies/strategy-2.yaml"))
     engine.state = "DISPERSED"
     decision = engine.decide(obs)
-    picks = [a for a in decision.alternatives if a.label.startswith("pick")]
+    picks = [a for a in decision.alternatives if a.label.startswith("pick") and a.weighed]  # above the push
     named = f"region {tube.id}, a tube at ({tube.centroid[0]:.2f}, {tube.centroid[1]:.2f}) m"
     assert picks and all(named in a.reason and str(Rejection.FINGER_ON_WALL) in a.reason for a in picks)
     assert decision.request.kind == ActionKind.PUSH and decision.request.rolls
     assert decision.request.direction is not None and decision.request.direction[0] > 0.99
+

@@ -52,10 +52,14 @@ from heapseg.control.rules.targets import same_object_tolerance
 from heapseg.control.vocabulary import COUNTERS, PERCEIVED, StateKind
 from heapseg.vocabulary import ActionKind, Pathological, Role, Tool
 
+Resolved = tuple[ActionRequest | None, str]
+"""A transition's request, or None and why it cannot be made."""
+
 
 def blocked(alternatives: tuple[Alternative, ...]) -> str:
-    """Why each disabled alternative is disabled, one clause each (the transition's label, the reason)."""
-    reasons = [f"{a.label}: {a.reason}" for a in alternatives if not a.enabled]
+    """Why each disabled alternative is disabled, one clause each (the transition's label, the reason); those
+    not weighed are left out."""
+    reasons = [f"{a.label}: {a.reason}" for a in alternatives if a.weighed and not a.enabled]
     return "; ".join(reasons) if reasons else "no outgoing transition"
 
 
@@ -103,24 +107,47 @@ class _Inputs:
 
 
 class _Alt:
-    """One outgoing transition while the engine decides (a `heapseg.control.rules.spec.Candidate`)."""
+    """One outgoing transition while the engine decides (a `heapseg.control.rules.spec.Candidate`). Its
+    request is resolved the first time someone asks whether it is enabled: a pick or a push costs the
+    planners milliseconds, and a transition a gate disables, or one below the priority that fires, is
+    never asked."""
 
-    def __init__(self, t: Transition) -> None:
+    def __init__(self, t: Transition, resolve_request: Callable[[Transition], Resolved]) -> None:
         self.t = t
         self.kind = t.action
         self.role = ACTIONS[t.action].role
         self.reason = ""
         self.reads: dict[str, Value] = {}
         self.request: ActionRequest | None = None
+        self._resolve = resolve_request
 
     @property
     def enabled(self) -> bool:
+        """Its guard holds, no gate disabled it, and its request resolves (resolved now if not yet)."""
+        if not self.reason and self.request is None:
+            self.request, why = self._resolve(self.t)
+            if self.request is None:
+                self.reason = why
         return not self.reason
+
+    @property
+    def possible(self) -> bool:
+        """Not known to be disabled (its request perhaps not resolved yet)."""
+        return not self.reason
+
+    @property
+    def weighed(self) -> bool:
+        """Whether it is known to be enabled or not."""
+        return bool(self.reason) or self.request is not None
 
     def disable(self, reason: str) -> None:
         self.reason = reason
 
-    def freeze(self) -> Alternative:
+    def freeze(self, fired: _Alt | None) -> Alternative:
+        if not self.weighed:
+            assert fired is not None  # only a priority choice leaves some unweighed, below the one it took
+            why = f"not weighed: {fired.t.label} fired first (priority {fired.t.priority:g})"
+            return Alternative(self.t.index, self.t.label, False, why, frozen_map(self.reads), None, False)
         return Alternative(
             self.t.index, self.t.label, self.enabled, self.reason, frozen_map(self.reads), self.request
         )
@@ -166,7 +193,7 @@ class Engine:
         strategy = self.strategy
         inputs = _Inputs(self, obs)
         ctx = self._context()
-        alts = [_Alt(t) for t in strategy.outgoing(self.state)]
+        alts = [_Alt(t, lambda t: resolve(t, strategy, obs, ctx)) for t in strategy.outgoing(self.state)]
         for alt in alts:
             if alt.t.when is not None:
                 try:
@@ -176,15 +203,24 @@ class Engine:
                     continue
                 if not ok:
                     alt.reason = "guard is false"
-                    continue
-            alt.request, why = resolve(alt.t, strategy, obs, ctx)
-            if alt.request is None:
-                alt.reason = why
         self._gate(alts, lambda rule: rule.allow)
         self._gate(alts, lambda rule: rule.prioritise)
-        enabled = [a for a in alts if a.enabled]
-        frozen = tuple(a.freeze() for a in alts)
-        if not enabled:
+        chosen: _Alt | None
+        if strategy.choice == "random":
+            enabled = [a for a in alts if a.enabled]
+            if len(enabled) > 1:
+                chosen = enabled[self._rng.randrange(len(enabled))]
+            else:
+                chosen = enabled[0] if enabled else None
+            reason = f"random choice among {len(enabled)} enabled (seed {self.seed})"
+        else:  # the first enabled by priority, then file order: those below it are not resolved
+            by_priority = sorted(alts, key=lambda a: (-a.t.priority, a.t.index))
+            chosen = next((a for a in by_priority if a.enabled), None)
+            unweighed = sum(not a.weighed for a in alts)
+            below = f"; {unweighed} below it not weighed" if unweighed else ""
+            reason = f"highest priority ({chosen.t.priority:g}) enabled{below}" if chosen else ""
+        frozen = tuple(a.freeze(chosen) for a in alts)
+        if chosen is None:
             return Decision(
                 self.step,
                 self.state,
@@ -195,12 +231,6 @@ class Engine:
                 "none",
                 f"no transition out of {self.state} is enabled: stop ({blocked(frozen)})",
             )
-        if strategy.choice == "random":
-            chosen = enabled[self._rng.randrange(len(enabled))] if len(enabled) > 1 else enabled[0]
-            reason = f"random choice among {len(enabled)} enabled (seed {self.seed})"
-        else:
-            chosen = max(enabled, key=lambda a: (a.t.priority, -a.t.index))
-            reason = f"highest priority ({chosen.t.priority:g}) of {len(enabled)} enabled"
         assert chosen.request is not None
         return Decision(
             self.step,

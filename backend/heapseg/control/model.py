@@ -131,6 +131,9 @@ class Alternative:
     """Why it is disabled ('' when enabled)."""
     guard_values: Mapping[str, Value]
     request: ActionRequest | None
+    weighed: bool = True
+    """False: a priority choice took a transition before this one, whose request was never resolved (so
+    whether it was enabled is not known; `enabled` is False)."""
 
 
 @dataclass(frozen=True)

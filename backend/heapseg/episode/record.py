@@ -44,7 +44,13 @@ class StepRecord:
             "why": d.reason,
             "guard_values": {k: _plain(v) for k, v in d.guard_values.items()},
             "alternatives": [
-                {"index": a.transition, "label": a.label, "enabled": a.enabled, "reason": a.reason}
+                {
+                    "index": a.transition,
+                    "label": a.label,
+                    "enabled": a.enabled,
+                    "reason": a.reason,
+                    "weighed": a.weighed,
+                }
                 for a in d.alternatives
             ],
             "action": self.request.to_dict(),

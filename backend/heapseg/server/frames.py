@@ -93,7 +93,7 @@ def frame(
     edges, cycles = views.digraph(look)
     d = rec.decision if rec is not None else None
     alternatives = [
-        M.AlternativeView(a.transition, a.label, a.enabled, a.reason)
+        M.AlternativeView(a.transition, a.label, a.enabled, a.reason, a.weighed)
         for a in (d.alternatives if d is not None else ())
     ]
     shown_objects = where if where is not None else objects(ep)

@@ -14,7 +14,7 @@ from typing import Any, Literal
 
 from heapseg.control.diagram import Diagram, DiagramEdge, DiagramState
 
-PROTOCOL_VERSION = 4
+PROTOCOL_VERSION = 5
 """Bumped whenever a message changes; the client sends its version in `client_hello`."""
 
 
@@ -36,6 +36,8 @@ class AlternativeView:
     label: str
     enabled: bool
     reason: str
+    weighed: bool
+    """False: a transition of higher priority fired before this one was resolved (enabled or not unknown)."""
 
 
 @dataclass(frozen=True)

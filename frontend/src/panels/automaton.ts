@@ -186,7 +186,7 @@ export class AutomatonPanel implements Panel {
     this.highlight(f.automaton_state, f.fired_transition, f.state_before);
     const guards = Object.entries(f.guard_values).map(([k, v]) => `${k} = ${v}`).join(", ");
     const alt = (a: AlternativeView): string => {
-      const cls = a.transition === f.fired_transition ? "fired" : a.enabled ? "enabled" : "disabled";
+      const cls = a.transition === f.fired_transition ? "fired" : a.enabled ? "enabled" : a.weighed ? "disabled" : "unweighed";
       return `<li class="alt ${cls}" title="t${a.transition}: ${esc(a.label)}">${esc(this.name(a.transition))}` +
         `${a.reason ? ` <span class="muted">— ${esc(a.reason)}</span>` : ""}</li>`;
     };

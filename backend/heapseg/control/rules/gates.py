@@ -17,11 +17,11 @@ LOCAL = (Role.ACQUISITION, Role.LOCAL_DISPLACEMENT)
 def _acquisition_first(
     cfg: RuleConfig, state: str, counters: Mapping[str, int], alternatives: Sequence[Candidate]
 ) -> None:
-    acquisition = next((a for a in alternatives if a.enabled and a.role is Role.ACQUISITION), None)
+    acquisition = next((a for a in alternatives if a.role is Role.ACQUISITION and a.enabled), None)
     if acquisition is None:
         return
     for a in alternatives:
-        if a.enabled and a.role is Role.LOCAL_DISPLACEMENT:
+        if a.role is Role.LOCAL_DISPLACEMENT and a.possible:
             a.disable(f"rule {cfg.number} ({cfg.name}): a {acquisition.kind} is enabled")
 
 
@@ -46,13 +46,13 @@ def _global_first(scene: SceneState) -> Gate:
         if state != scene:
             return
         limit = int(cfg.params["max_shakes"])
-        shakes = [a for a in alternatives if a.enabled and a.role is Role.GLOBAL_DISPLACEMENT]
+        shakes = [a for a in alternatives if a.role is Role.GLOBAL_DISPLACEMENT and a.enabled]
         if counters["shakes"] >= limit:
             for a in shakes:
                 a.disable(f"rule {cfg.number} ({cfg.name}): {limit} shakes done")
         elif shakes:
             for a in alternatives:
-                if a.enabled and a.role in LOCAL:
+                if a.role in LOCAL and a.possible:
                     a.disable(f"rule {cfg.number} ({cfg.name}): displace globally (shake) first")
 
     return gate
