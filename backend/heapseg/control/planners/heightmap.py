@@ -195,12 +195,17 @@ def _segment_samples(x: F32, y: F32, z: F32, valid: Mask, cell: float) -> tuple[
 
 
 def build_height_map(
-    image: RangeImage, labels: I32 | None = None, cell: float | None = None, pad: float = 0.02
+    image: RangeImage,
+    labels: I32 | None = None,
+    cell: float | None = None,
+    pad: float = 0.02,
+    points: tuple[F32, F32, F32, Mask] | None = None,
 ) -> HeightMap:
     """The height map of `image` (region ids from `labels`, the Look's, when given).
 
     `cell` defaults to 1.2 ground sample distances (at least 2 mm), so every cell of the tray floor holds
-    at least one pixel; the grid covers the workspace plus `pad` on every side (the walls' band).
+    at least one pixel; the grid covers the workspace plus `pad` on every side (the walls' band). `points`:
+    `tray_points(image)`, when made already.
     """
     ws = image.workspace
     gsd = ground_sample_distance(image.camera, ws.surface_z)
@@ -208,7 +213,7 @@ def build_height_map(
     x0, y0 = ws.x_min - pad, ws.y_min - pad
     cols = int(np.ceil((ws.x_max + pad - x0) / size)) + 1
     rows = int(np.ceil((ws.y_max + pad - y0) / size)) + 1
-    x, y, z, valid = tray_points(image)
+    x, y, z, valid = points if points is not None else tray_points(image)
 
     def flat_index(px: F32, py: F32) -> NDArray[np.intp]:
         c = np.rint((px - x0) / size).astype(np.intp)
@@ -235,10 +240,7 @@ def build_height_map(
     top2 = top.reshape(rows, cols)
     _fill_holes(top2)
     hidden = top2 > seen.reshape(rows, cols) + np.float32(HIDDEN_TOLERANCE)
-    cx = x0 + np.arange(cols) * size
-    cy = y0 + np.arange(rows) * size
-    inside = ((cx >= ws.x_min) & (cx <= ws.x_max))[None, :] & ((cy >= ws.y_min) & (cy <= ws.y_max))[:, None]
-    walls = cv2.distanceTransform(inside.view(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_5) * np.float32(size)
+    inside, walls = _interior(ws, float(x0), float(y0), size, rows, cols)
     coarse = _pool(top2, float(x0), float(y0), size)
     return HeightMap(
         top2,
@@ -253,6 +255,19 @@ def build_height_map(
         hidden,
         coarse,
     )
+
+
+@lru_cache(maxsize=8)
+def _interior(ws: Workspace, x0: float, y0: float, size: float, rows: int, cols: int) -> tuple[Mask, F32]:
+    """The grid's cells inside the workspace, and each cell's distance to the nearest outside (metres): the
+    same for every Look of one cell (read-only)."""
+    cx = x0 + np.arange(cols) * size
+    cy = y0 + np.arange(rows) * size
+    inside = ((cx >= ws.x_min) & (cx <= ws.x_max))[None, :] & ((cy >= ws.y_min) & (cy <= ws.y_max))[:, None]
+    walls = cv2.distanceTransform(inside.view(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_5) * np.float32(size)
+    for a in (inside, walls):
+        a.setflags(write=False)
+    return inside, walls
 
 
 def _pool(top: F32, x0: float, y0: float, cell: float) -> CoarseMap:

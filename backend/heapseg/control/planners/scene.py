@@ -129,8 +129,8 @@ class PlanningScene:
                 f"labels are {labels.shape[1]}x{labels.shape[0]} but the range image is "
                 f"{image.depth.shape[1]}x{image.depth.shape[0]}: not the Look of this image"
             )
-        hm = build_height_map(image, labels)
-        x, y, z, valid = tray_points(image)
+        x, y, z, valid = points = tray_points(image)
+        hm = build_height_map(image, labels, points=points)
         by_id = MappingProxyType({r.id: r for r in regions})
         below = MappingProxyType(dict(supports or {}))
         return PlanningScene(hm, labels, x, y, z, valid, by_id, hand, params, below)

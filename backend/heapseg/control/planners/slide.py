@@ -67,10 +67,11 @@ def _slide_path(
     # The k-th least distance, not the least: a border cell's rounding can land it on an obstacle cell
     # diagonal to it without any overlap; a real collision covers more of the border at once.
     k = max(1, len(pts) // JITTER_FRACTION)
+    moved_cells = hm.index(moved)  # once: every distance map is read at the same cells
 
     def least(distance: F32) -> F64:
         """(D, L): the k-th least of `distance` over the moved outline's points."""
-        return np.partition(np.asarray(lookup(hm, distance, moved), np.float64), k, axis=-1)[..., k]
+        return np.partition(np.asarray(distance[moved_cells], np.float64), k, axis=-1)[..., k]
 
     clearance = least(free)
     long_enough = steps[None, :] >= p.min_push
