@@ -12,7 +12,9 @@ from heapseg.control import ActionRequest, Engine, RegionInfo, load_strategy
 from heapseg.control.memory import Context
 from heapseg.control.planners import Rejection
 from heapseg.control.planners.heightmap import tray_points
+from heapseg.control.planners.plans import MAX_SCORE
 from heapseg.control.resolve import request_for, resolve
+from heapseg.control.rules.tools import CHANGE_FACTOR
 from heapseg.vocabulary import ActionKind, Tool
 from perception.synthetic import Box, Cylinder
 
@@ -145,3 +147,21 @@ def test_a_tube_against_the_wall_is_rolled_and_a_stop_would_name_it_with_each_to
     assert decision.request.kind == ActionKind.PUSH and decision.request.rolls
     assert decision.request.direction is not None and decision.request.direction[0] > 0.99
 
+
+def test_a_tool_whose_plan_could_not_win_is_not_planned() -> None:
+    """Suction in the hand, on a block's flat top: the seal promises more than a grasp could after a tool
+    change whatever its plan (a score is at most MAX_SCORE), so no grasp is planned; the choice is the one
+    the grasp's plan would not have changed, and the note says what was not weighed."""
+    s = load_strategy(ROOT / "strategies/strategy-1.yaml")
+    obs, _ = staged(row_of_three(), Tool.SUCTION)
+    region = nearest(obs.regions)
+    planner = obs.planner
+    assert planner is not None
+    ctx = Context(state="DISPERSED", repeats=0, last=None, last_tool=None)
+    req = request_for(ActionKind.PICK, {"tool": "auto"}, s, obs, ctx, region)
+    seal = planner.suction(region.id)
+    assert seal is not None and seal.score > MAX_SCORE * CHANGE_FACTOR
+    assert req.tool == Tool.SUCTION and planner.plans == 1, "the seal alone was planned"
+    assert any("gripper not planned (at most 0.70)" in n for n in req.notes), req.notes
+    grasp = planner.grasp(region.id)  # planned now: it could not have won
+    assert grasp is not None and grasp.score * CHANGE_FACTOR < seal.score

@@ -15,7 +15,7 @@ from heapseg.control.planners.clearance import unit_axes
 from heapseg.control.planners.params import PlannerParams
 from heapseg.control.planners.plans import Push, PushPlan, Rejection, SuctionPlan, Vec2
 from heapseg.control.planners.push import SHOVE_FACTOR, directions_around
-from heapseg.control.planners.scene import PlanningScene
+from heapseg.control.planners.scene import PlanningScene, Target
 from heapseg.control.planners.slide import slide_path
 from heapseg.control.planners.suction import plan_suction
 from heapseg.vocabulary import Tool
@@ -30,7 +30,7 @@ def plan_drag(
     seals = seals if seals is not None else plan_suction(scene, region_id)
     seal = seals.best
     no_seal = _rejection(seals.why_not)
-    target = scene.target(region_id, p.max_push + p.separation + 0.01)
+    target = drag_target(scene, region_id)
     angles, turns = directions_around(direction, p.push_turns_deg, p.push_directions)
     u_ax, _ = unit_axes(angles)
     length, separation, room, clean, _free = slide_path(scene, target, u_ax)
@@ -73,6 +73,13 @@ def plan_drag(
     candidates.sort(key=lambda c: (c.rejection is not None, -c.score))
     best = candidates[0] if candidates and candidates[0].feasible else None
     return PushPlan(region_id, best, tuple(candidates), Tool.SUCTION)
+
+
+def drag_target(scene: PlanningScene, region_id: int) -> Target:
+    """Region `region_id` as a drag moves it: the height map as far round it as its longest path reaches,
+    with the free space at its end (the cup is sealed on it: no approach)."""
+    p = scene.params
+    return scene.target(region_id, p.max_push + p.separation + 0.01)
 
 
 def _rejection(why: str) -> Rejection:

@@ -12,12 +12,12 @@ from collections.abc import Callable
 from dataclasses import replace
 from typing import TypeVar
 
-from heapseg.control.planners.drag import plan_drag
+from heapseg.control.planners.drag import drag_target, plan_drag
 from heapseg.control.planners.grasp import plan_grasp
 from heapseg.control.planners.hand import DEFAULT_HAND, HandGeometry
 from heapseg.control.planners.params import DEFAULT_PARAMS, PlannerParams
-from heapseg.control.planners.plans import GraspPlan, PlanningError, PushPlan, SuctionPlan, Vec2
-from heapseg.control.planners.push import plan_push
+from heapseg.control.planners.plans import GraspPlan, PlanningError, PushPlan, Rejection, SuctionPlan, Vec2
+from heapseg.control.planners.push import may_free, plan_push, push_target
 from heapseg.control.planners.roll import plan_roll, rollable
 from heapseg.control.planners.scene import PlanningScene
 from heapseg.control.planners.suction import plan_suction
@@ -85,14 +85,20 @@ class Planner:
             self._seals[region_id] = self._made(lambda: plan_suction(self.scene, region_id), region_id)
         return self._seals[region_id]
 
-    def push(self, region_id: int, direction: Vec2 | None, tool: Tool = Tool.PUSH_TOOL) -> PushPlan | None:
+    def push(
+        self, region_id: int, direction: Vec2 | None, tool: Tool = Tool.PUSH_TOOL, separating: bool = False
+    ) -> PushPlan | None:
         """An edge push of `region_id` with `tool` along `direction` or near it (any way when None); a tube
-        no edge push can move is rolled (`planners.roll`)."""
+        no edge push can move is rolled (`planners.roll`). `separating`: kept to the pushes that set the
+        object apart (`PushPlan.separating`)."""
         asked = _rounded(direction)
+        if separating and not self._may_free(region_id, asked, tool):
+            return PushPlan(region_id, None, (), tool, unplanned=Rejection.NOT_FREED)
         key = (region_id, asked, str(tool))
         if key not in self._pushes:
             self._pushes[key] = self._made(lambda: self._edge_or_roll(region_id, asked, tool), region_id)
-        return self._pushes[key]
+        plan = self._pushes[key]
+        return plan.separating if separating and plan is not None else plan
 
     def _edge_or_roll(self, region_id: int, asked: Vec2 | None, tool: Tool) -> PushPlan:
         """The edge push; for a tube with none, the roll (its candidates after the edge push's rejected)."""
@@ -104,14 +110,36 @@ class Planner:
             return replace(edge, candidates=edge.candidates + roll.candidates)
         return replace(roll, candidates=roll.candidates + edge.candidates)
 
-    def drag(self, region_id: int, direction: Vec2 | None) -> PushPlan | None:
-        """A suction drag of `region_id` (a flat, rule 9) along `direction` or near it (any way when None)."""
+    def drag(self, region_id: int, direction: Vec2 | None, separating: bool = False) -> PushPlan | None:
+        """A suction drag of `region_id` (a flat, rule 9) along `direction` or near it (any way when None);
+        `separating` as for `push`."""
         asked = _rounded(direction)
+        if separating and not self._may_free(region_id, asked, None):
+            return PushPlan(region_id, None, (), Tool.SUCTION, unplanned=Rejection.NOT_FREED)
         if (region_id, asked) not in self._drags:
             seals = self.suction(region_id)
             plan = self._made(lambda: plan_drag(self.scene, region_id, asked, seals), region_id)
             self._drags[region_id, asked] = plan
-        return self._drags[region_id, asked]
+        plan = self._drags[region_id, asked]
+        return plan.separating if separating and plan is not None else plan
+
+    def _may_free(self, region_id: int, asked: Vec2 | None, tool: Tool | None) -> bool:
+        """Whether a push of `region_id` around `asked` with `tool` (None: a drag) may set it apart
+        (`push.may_free`, on the window that push sees; always for a tube, whose roll goes other ways).
+        No plan is needed to know that it cannot: the object's path is every pusher's."""
+        if not self.knows(region_id):
+            return True  # no plan either
+        t0 = time.perf_counter()
+        try:
+            if rollable(self.scene, region_id):
+                return True
+            scene = self.scene
+            seen = drag_target(scene, region_id) if tool is None else push_target(scene, region_id, tool)
+            return may_free(scene, seen, asked)
+        except PlanningError:
+            return True  # a sliver with no pixel of its own: no plan either
+        finally:
+            self.seconds += time.perf_counter() - t0
 
     def _made(self, make: Callable[[], T], region_id: int) -> T | None:
         if not self.knows(region_id):

@@ -27,6 +27,11 @@ class PlanningError(HeapsegError):
     """A planner was asked about something the Look does not hold (names what and which)."""
 
 
+MAX_SCORE = 1.0
+"""Every planner's score lies in [0, MAX_SCORE]: a product of factors that are each at most 1. What a plan
+not made yet can promise (the rules skip a tool whose plan could not change their choice)."""
+
+
 class Rejection(StrEnum):
     """Why a candidate was not chosen (its value is a short sentence for traces and the page)."""
 
@@ -213,6 +218,13 @@ class PushPlan(_Chosen):
     best: Push | None
     candidates: tuple[Push, ...]
     tool: Tool = Tool.PUSH_TOOL
+    unplanned: Rejection | None = None
+    """Why no candidate was made: what rejects every one, known before (`Planner.push`'s `separating`)."""
+
+    @property
+    def why_not(self) -> str:
+        return str(self.unplanned) if self.unplanned is not None else super().why_not
+
     """What pushes: the push tool's blade, the suction cup's side, the gripper's closed fingers."""
 
     @cached_property

@@ -54,8 +54,7 @@ def plan_push(
     p, hand = scene.params, scene.hand
     pusher = hand.pusher(tool)
     bt, bw = pusher.half
-    behind = max(p.setbacks) + 2 * bt + max(hand.palm_half)
-    target = scene.target(region_id, max(p.max_push + p.separation, behind) + p.blade_margin + 0.01)
+    target = push_target(scene, region_id, tool)
     hm, region, c0 = target.window, target.region, target.centroid_xy
     mid_z = 0.5 * (target.bottom_z + region.top_z)
     lowest = target.bottom_z + 2 * p.height_tolerance  # clear of what the object stands on
@@ -163,6 +162,25 @@ def plan_push(
     candidates.sort(key=lambda c: (c.rejection is not None, -c.score))
     best = candidates[0] if candidates and candidates[0].feasible else None
     return PushPlan(region_id, best, tuple(candidates), tool)
+
+
+def push_target(scene: PlanningScene, region_id: int, tool: Tool) -> Target:
+    """Region `region_id` as `tool` pushes it at its edge: the height map as far round it as the push
+    reaches (its longest path with the free space at its end, or the approach behind the object)."""
+    p, hand = scene.params, scene.hand
+    behind = max(p.setbacks) + 2 * hand.pusher(tool).half[0] + max(hand.palm_half)
+    return scene.target(region_id, max(p.max_push + p.separation, behind) + p.blade_margin + 0.01)
+
+
+def may_free(scene: PlanningScene, target: Target, direction: Vec2 | None) -> bool:
+    """Whether some direction a push weighs around `direction` slides `target` clean to free space, off what
+    it lies on: what a push that sets it apart needs, whatever pushes it (an edge push and a drag slide it
+    the same way; a roll's directions are across a tube, not these). The object's path alone, no plan."""
+    p = scene.params
+    angles, _ = directions_around(direction, p.push_turns_deg, p.push_directions)
+    u_ax, _ = unit_axes(angles)
+    _, separation, room, clean, _ = slide_path(scene, target, u_ax)
+    return bool((room & clean & (separation > 0.0)).any())
 
 
 def _setbacks(

@@ -13,12 +13,12 @@ request built by hand); the rules' hooks refine it with the strategy's parameter
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 from heapseg.control.geometry import push_direction
 from heapseg.control.memory import LastAction, same_target
 from heapseg.control.observation import RegionInfo
-from heapseg.control.planners.plans import Grasp, PushPlan, Seal
+from heapseg.control.planners.plans import MAX_SCORE, Grasp, PushPlan, Seal
 from heapseg.control.rules.spec import RuleConfig, RuleSpec, Situation
 from heapseg.control.vocabulary import AUTO, OUTWARD, SEPARATES
 from heapseg.vocabulary import Role, Shape, Tool
@@ -117,14 +117,12 @@ def planned_push(region: RegionInfo, sit: Situation, tool: str) -> PushPlan | No
     if planner is None or tool not in EDGE_PUSHERS:
         return None
     asked = push_direction(region, sit.obs.regions, str(sit.args.get("direction", OUTWARD)))
-    plan = None
+    separating = sit.args.get(SEPARATES) is True
     if edge_push(region, tool, sit):
-        plan = planner.push(region.id, asked, Tool(tool))
-    elif tool == Tool.SUCTION:
-        plan = planner.drag(region.id, asked)
-    if plan is not None and sit.args.get(SEPARATES) is True:
-        return plan.separating
-    return plan
+        return planner.push(region.id, asked, Tool(tool), separating)
+    if tool == Tool.SUCTION:
+        return planner.drag(region.id, asked, separating)
+    return None
 
 
 def acquisition_tools(region: RegionInfo) -> tuple[Tool, ...]:
@@ -134,10 +132,12 @@ def acquisition_tools(region: RegionInfo) -> tuple[Tool, ...]:
 
 def graspable(region: RegionInfo, sit: Situation) -> bool:
     """Whether a tool rules 9 and 10 allow has a feasible plan for `region` (without a range image: the
-    Look's judgement by size, `RegionInfo.graspable`)."""
+    Look's judgement by size, `RegionInfo.graspable`). The tool in the hand is asked first: the tool choice
+    weighs its plan first too."""
     if sit.obs.planner is None:
         return region.graspable
-    return any(planned_pick(region, sit, tool) is not None for tool in acquisition_tools(region))
+    tools = sorted(acquisition_tools(region), key=lambda tool: tool != held_tool(sit))
+    return any(planned_pick(region, sit, tool) is not None for tool in tools)
 
 
 def why_not_graspable(region: RegionInfo, sit: Situation) -> str:
@@ -169,28 +169,51 @@ def failed_tools(region: RegionInfo, sit: Situation) -> set[str]:
     return {str(f.tool) for f in failures if f.tool is not None and same_target(region, f, sit.tolerance)}
 
 
+def discount(region: RegionInfo, sit: Situation, tool: str) -> float:
+    """What a plan's score is multiplied by for `tool`: a factor for each tool change from the tool in the
+    hand, and for a failure of the same tool on the same object. It is also the most a plan of `tool` can
+    be worth (a score is at most `MAX_SCORE`), before the plan is made."""
+    value = CHANGE_FACTOR ** tool_changes(held_tool(sit), tool)
+    return value * FAILED_FACTOR if tool in failed_tools(region, sit) else value
+
+
 def expected_value(region: RegionInfo, sit: Situation, tool: str) -> float:
     """A pick of `region` with `tool`: its plan's score, discounted for the tool changes it costs and for a
     failure of the same tool on the same object (0 with no feasible plan)."""
     plan = planned_pick(region, sit, tool)
-    if plan is None:
-        return 0.0
-    value = plan.score * CHANGE_FACTOR ** tool_changes(held_tool(sit), tool)
-    return value * FAILED_FACTOR if tool in failed_tools(region, sit) else value
+    return 0.0 if plan is None else plan.score * discount(region, sit, tool)
 
 
 def push_value(region: RegionInfo, sit: Situation, tool: str) -> float:
     """An edge push of `region` with `tool`: its plan's score, discounted like a pick's (0: no plan)."""
     plan = planned_push(region, sit, tool)
-    if plan is None or plan.best is None:
-        return 0.0
-    value = plan.score * CHANGE_FACTOR ** tool_changes(held_tool(sit), tool)
-    return value * FAILED_FACTOR if tool in failed_tools(region, sit) else value
+    return 0.0 if plan is None or plan.best is None else plan.score * discount(region, sit, tool)
+
+
+Value = Callable[[RegionInfo, Situation, str], float]
+"""What an action of `region` with a tool promises (`expected_value`, `push_value`)."""
+
+
+def weighed(
+    region: RegionInfo, sit: Situation, tools: tuple[Tool, ...], value: Value
+) -> dict[Tool, float | None]:
+    """`value` of each of `tools` for `region`, most promising first (the tool in the hand, then the fewest
+    changes); None for a tool not planned because it cannot beat one weighed already, whatever its plan
+    (its `discount` times `MAX_SCORE` is less): a plan costs milliseconds."""
+    held = held_tool(sit)
+    bound = {tool: MAX_SCORE * discount(region, sit, tool) for tool in tools}
+    values: dict[Tool, float | None] = dict.fromkeys(tools)
+    best = 0.0
+    for tool in sorted(tools, key=lambda t: (-bound[t], t != held)):
+        if bound[tool] >= best:
+            values[tool] = v = value(region, sit, tool)
+            best = max(best, v)
+    return values
 
 
 def best_pick_value(region: RegionInfo, sit: Situation) -> float:
     """The most a pick of `region` promises with the tools rules 9 and 10 allow."""
-    return max(expected_value(region, sit, tool) for tool in acquisition_tools(region))
+    return max(v or 0.0 for v in weighed(region, sit, acquisition_tools(region), expected_value).values())
 
 
 # ------------------------------------------------------------------ rule 9
@@ -222,23 +245,26 @@ def _by_plans(region: RegionInfo, sit: Situation, notes: list[str]) -> str | Non
     push tool, the cup or the fingers), with a note saying why; None when none has a plan."""
     held = held_tool(sit)
     if sit.role is Role.LOCAL_DISPLACEMENT:
-        values = {tool: push_value(region, sit, tool) for tool in EDGE_PUSHERS}
+        values = weighed(region, sit, EDGE_PUSHERS, push_value)
     else:
-        values = {tool: expected_value(region, sit, tool) for tool in (Tool.GRIPPER, Tool.SUCTION)}
-    best = max(values, key=lambda tool: (values[tool], tool == held))
-    if values[best] <= 0.0:
+        values = weighed(region, sit, (Tool.GRIPPER, Tool.SUCTION), expected_value)
+    best = max(values, key=lambda tool: (values[tool] or 0.0, tool == held))
+    top = values[best] or 0.0
+    if top <= 0.0:
         return None
-    others = ", ".join(
-        f"{tool} {value:.2f}" if value > 0.0 else f"no {tool} plan"
-        for tool, value in values.items()
-        if tool != best
-    )
+
+    def said(tool: Tool, value: float | None) -> str:
+        if value is None:
+            return f"{tool} not planned (at most {MAX_SCORE * discount(region, sit, tool):.2f})"
+        return f"{tool} {value:.2f}" if value > 0.0 else f"no {tool} plan"
+
+    others = ", ".join(said(tool, value) for tool, value in values.items() if tool != best)
     changes = tool_changes(held, best)
     cost = f", {changes} tool change{'s' if changes > 1 else ''}" if changes else ", the tool in the hand"
     failed = [tool for tool in values if tool != best and tool in failed_tools(region, sit)]
     after = f", {' and '.join(failed)} failed on it" if failed else ""
     doing = "pushed at the edge with the" if sit.role is Role.LOCAL_DISPLACEMENT else "by the"
-    notes.append(f"rule 10: {doing} {best} by the plans ({values[best]:.2f}{cost}; {others}{after})")
+    notes.append(f"rule 10: {doing} {best} by the plans ({top:.2f}{cost}; {others}{after})")
     return best
 
 

@@ -1,0 +1,89 @@
+"""The planners on one Look: a push kept to separating pushes is not planned when no way sets the object
+apart, and the short cut answers what the plan would."""
+
+from __future__ import annotations
+
+import pytest
+
+from heapseg.control.planners import Rejection
+from heapseg.control.planners.planner import Planner
+from heapseg.perception.look import perceive
+from heapseg.vocabulary import Tool
+from perception.synthetic import Box, Primitive, plate, render
+
+from ._staging import region_at
+
+TOOLS = (Tool.PUSH_TOOL, Tool.SUCTION, Tool.GRIPPER)
+DIRECTIONS = ((1.0, 0.0), (0.0, -1.0), None)
+
+
+def planner(objects: list[Primitive]) -> Planner:
+    image = render(objects)
+    return Planner(image, perceive(image))
+
+
+def boxed_in() -> list[Primitive]:
+    """A 4 cm cube with a tall block 1 cm off each side: every way it goes it runs into one."""
+    off = 0.02 + 0.01 + 0.03
+    tall = [Box.resting(x, y, (0.06, 0.06, 0.08)) for x, y in ((off, 0), (-off, 0), (0, off), (0, -off))]
+    return [Box.resting(0.0, 0.0, (0.04, 0.04, 0.04)), *tall]
+
+
+def test_a_separating_push_of_an_object_no_way_frees_is_not_planned() -> None:
+    p = planner(boxed_in())
+    cube = region_at(p.look, 0.0, 0.0)
+    for tool in TOOLS:
+        plan = p.push(cube.id, (1.0, 0.0), tool, separating=True)
+        assert plan is not None and plan.best is None and plan.why_not == Rejection.NOT_FREED
+    assert p.plans == 0, "no tool's plan was made: the object's path alone says no"
+
+
+def shoved_only() -> list[Primitive]:
+    """A 4 cm cube with blocks 5 mm off three sides and 4 cm off the fourth (-x): the closed fingers fit
+    behind it and shove it along +x into the block ahead, which no separating push may do."""
+    near, behind = 0.005, 0.04
+    return [
+        Box.resting(0.0, 0.0, (0.04, 0.04, 0.04)),
+        Box.resting(0.02 + near + 0.03, 0, (0.06, 0.2, 0.06)),
+        Box.resting(-(0.02 + behind + 0.03), 0, (0.06, 0.2, 0.06)),
+        Box.resting(0, 0.02 + near + 0.02, (0.04, 0.04, 0.06)),
+        Box.resting(0, -(0.02 + near + 0.02), (0.04, 0.04, 0.06)),
+    ]
+
+
+def test_a_shove_is_no_separating_push() -> None:
+    p = planner(shoved_only())
+    cube = region_at(p.look, 0.0, 0.0)
+    plain = p.push(cube.id, (1.0, 0.0), Tool.GRIPPER)
+    assert plain is not None and plain.best is not None and not plain.best.frees
+    kept = p.push(cube.id, (1.0, 0.0), Tool.GRIPPER, separating=True)
+    assert kept is not None and kept.best is None
+
+
+@pytest.mark.parametrize(
+    "objects",
+    [
+        boxed_in(),
+        shoved_only(),
+        [Box.resting(x, 0.0, (0.06, 0.08, 0.05)) for x in (-0.064, 0.0, 0.064)],
+        [Box.resting(0.0, 0.0, (0.12, 0.12, 0.03)), Box.resting(0.03, 0.0, (0.05, 0.05, 0.04), z0=0.03)],
+        [Box.resting(-0.05, 0.0, (0.10, 0.12, 0.04)), plate(0.0, 0.0, (0.14, 0.10, 0.004), z0=0.04)],
+    ],
+    ids=["boxed-in", "shoved", "row", "box-on-box", "flat-on-box"],
+)
+def test_the_short_cut_answers_what_the_separating_plan_would(objects: list[Primitive]) -> None:
+    """For every region, pusher and direction: the best separating push with the short cut is the plan's."""
+    image = render(objects)
+    look = perceive(image)
+    quick = Planner(image, look)
+    for region in look.regions:
+        for direction in DIRECTIONS:
+            for tool in TOOLS:
+                fast = quick.push(region.id, direction, tool, separating=True)
+                slow = Planner(image, look).push(region.id, direction, tool)
+                assert fast is not None and slow is not None
+                assert fast.best == slow.separating.best, (region.id, direction, tool)
+            fast = quick.drag(region.id, direction, separating=True)
+            slow = Planner(image, look).drag(region.id, direction)
+            assert fast is not None and slow is not None
+            assert fast.best == slow.separating.best, (region.id, direction, "drag")
