@@ -68,3 +68,16 @@ def test_points_agree_with_range_image_points() -> None:
     s = compute_surface(img, 1, 0.0)
     ref = img.points()
     assert np.allclose(np.stack([s.x, s.y, s.z], -1), ref, atol=1e-5)
+
+
+def test_a_strip_of_floor_between_a_tube_and_the_wall_is_not_an_object() -> None:
+    """A tube lying 8 mm from the -x wall: the floor between them is too narrow for the tray mask's opening
+    and was left as a region 0.4 mm high, a "flat" the tube lay on (UNSTABLE, and a thing nothing can pick
+    or push, which held strategy 4's pushes to it by rule 7). It lies within the tray's tolerance: tray."""
+    radius = 0.0175
+    tube = Cylinder.lying(-0.295 + 0.008 + radius, -0.04, radius, 0.197, yaw_deg=90.0)
+    image = render([tube], noise=NOISE)
+    look = perceive(image)
+    assert [str(r.shape) for r in look.regions] == ["tube"]
+    assert look.state == SceneState.DISPERSED
+    assert set(np.unique(look.labels)) == {0, look.regions[0].id}

@@ -72,11 +72,15 @@ def perceive(image: RangeImage, params: LookParams = DEFAULT_PARAMS) -> LookResu
     steps = evidence.above(params.on_top_min_px * s, params.on_top_min_fraction)
     flush = evidence.flush(params.end_cap_min_px * s, params.on_top_min_fraction)
     labels = reclaim(surface, seg, vor, params)
-    regions = measure_regions(surface, labels, seg.count, steps, image.workspace.surface_z, params, flush)
+    ws = image.workspace
+    regions = measure_regions(surface, labels, seg.count, steps, ws.surface_z, params, flush)
+    # A region no higher than the tray's tolerance is floor that the tray mask's opening left out (a strip
+    # under 3 px wide between an object and a wall, say): tray, not an object nor what one lies on.
+    regions = tuple(r for r in regions if r.top_z > ws.surface_z + ws.surface_tolerance)
     graph = on_top_of(regions, steps, surface.gsd)
     kept = np.zeros(seg.count + 1, np.int32)
     for r in regions:
         kept[r.id] = r.id
-    if len(regions) < seg.count:  # some regions were too small to measure: clear them
+    if len(regions) < seg.count:  # some regions were too small to measure, or floor: clear them
         labels = np.take(kept, labels)
     return LookResult(scene_state(graph), regions, graph, labels, (time.perf_counter() - t0) * 1e3)
