@@ -9,16 +9,16 @@ A run, as the runner drives it::
         ...execute decision.request; Look again (unless it was a stop); detect pathological states...
         engine.advance(decision, next_state, obs)  # obs: the new Look, outcome, sensors, tool
 
-`decide` evaluates every outgoing transition of the current state: its guard (recording the values it
-read), then its target and tool (rules 1, 2, 4, 7-10, in `heapseg.control.resolve`), then the rules that
-choose between actions (`heapseg.control.rules.gates`): first those that say what the scene allows now (rules
-5 and 6: shake before local displacement in AMBIGUOUS / UNSTABLE, at most ``max_shakes``), then those that
-rank what is left (rule 3: a pick beats a push). Each rule acts on the kinds that consult it
-(`heapseg.control.catalogue`).
-Among the enabled transitions, ``choice: priority`` takes the highest priority, then file order; ``choice:
-random`` draws uniformly with the engine's seeded generator. When nothing is enabled the decision has no
-transition and asks for a stop (fatal unless at the goal); the verifier warns about states where this can
-happen.
+`decide` evaluates the guard of every outgoing transition of the current state (recording the values it
+read), then the rules that choose between actions (`heapseg.control.rules.gates`): first those that say what
+the scene allows now (rules 5 and 6: shake before local displacement in AMBIGUOUS / UNSTABLE, at most
+``max_shakes``), then those that rank what is left (rule 3: a pick beats a push). Each rule acts on the
+kinds that consult it (`heapseg.control.catalogue`). A transition's target and tool (rules 1, 2, 4, 7-10, in
+`heapseg.control.resolve`) are resolved when the choice or a gate needs to know whether it is enabled.
+Among the enabled transitions, ``choice: priority`` takes the highest priority, then file order (what lies
+below the one it takes is not resolved: "not weighed"); ``choice: random`` resolves them all and draws
+uniformly with the engine's seeded generator. When nothing is enabled the decision has no transition and
+asks for a stop (fatal unless at the goal); the verifier warns about states where this can happen.
 
 Counter semantics are in `heapseg.control.vocabulary.COUNTERS`; which counter an action moves, and whether it
 breaks a run of shakes, its catalogue entry says (its `counter` and its role).
