@@ -218,14 +218,13 @@ class PushPlan(_Chosen):
     best: Push | None
     candidates: tuple[Push, ...]
     tool: Tool = Tool.PUSH_TOOL
+    """What pushes: the push tool's blade, the suction cup's side, the gripper's closed fingers."""
     unplanned: Rejection | None = None
     """Why no candidate was made: what rejects every one, known before (`Planner.push`'s `separating`)."""
 
     @property
     def why_not(self) -> str:
         return str(self.unplanned) if self.unplanned is not None else super().why_not
-
-    """What pushes: the push tool's blade, the suction cup's side, the gripper's closed fingers."""
 
     @cached_property
     def separating(self) -> PushPlan:
