@@ -38,6 +38,21 @@ def test_a_separating_push_of_an_object_no_way_frees_is_not_planned() -> None:
     assert p.plans == 0, "no tool's plan was made: the object's path alone says no"
 
 
+def test_a_separating_push_of_an_object_something_lies_on_is_not_planned() -> None:
+    """A flat lying on a box: a push or a drag of the box carries the flat along, so none is planned."""
+    p = planner([Box.resting(0.0, 0.0, (0.10, 0.12, 0.04)), plate(0.03, 0.0, (0.10, 0.08, 0.004), z0=0.04)])
+    box = min(p.look.regions, key=lambda r: r.centroid[2])
+    assert p.look.graph.in_degree(box.id) == 1, "the Look sees the flat on the box"
+    for tool in TOOLS:
+        plan = p.push(box.id, (1.0, 0.0), tool, separating=True)
+        assert plan is not None and plan.best is None and plan.why_not == Rejection.CARRIES
+    drag = p.drag(box.id, None, separating=True)
+    assert drag is not None and drag.best is None and drag.why_not == Rejection.CARRIES
+    assert p.plans == 0
+    shove = p.push(box.id, (-1.0, 0.0), Tool.PUSH_TOOL)
+    assert shove is not None and shove.best is not None and not shove.best.frees
+
+
 def shoved_only() -> list[Primitive]:
     """A 4 cm cube with blocks 5 mm off three sides and 4 cm off the fourth (-x): the closed fingers fit
     behind it and shove it along +x into the block ahead, which no separating push may do."""

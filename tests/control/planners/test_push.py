@@ -250,3 +250,36 @@ def test_a_plan_kept_to_separating_pushes_rejects_the_shoves() -> None:
         else:
             assert after == before
     assert kept.best is None or kept.best.frees
+
+
+def test_a_box_with_another_on_it_is_never_promised_free() -> None:
+    """A 5 cm box on the middle of a wider, low one: pushed, the lower box carries it along (it rests on it
+    by friction), so no push of the lower box, any way, promises to leave it apart; it may still be shoved."""
+    under = Box.resting(0.0, 0.0, (0.12, 0.12, 0.03))
+    scene, look = stage([under, Box.resting(0.0, 0.0, (0.05, 0.05, 0.04), z0=0.03)])
+    low = min(look.regions, key=lambda r: r.centroid[2])  # the wide box's ring round the small one
+    high = max(look.regions, key=lambda r: r.centroid[2])
+    assert look.graph.has_edge(high.id, low.id), "the Look sees the small box on the wide one"
+    plan = plan_push(scene, low.id, None)
+    feasible = [c for c in plan.candidates if c.feasible]
+    assert feasible, "the wide box can still be pushed"
+    assert not any(c.frees or c.separation > 0.0 for c in feasible)
+    assert plan.separating.best is None
+
+
+def test_a_flat_on_the_end_of_a_tube_is_dragged_off_all_of_it_not_only_its_seen_part() -> None:
+    """A 12 cm flat over the last 6 cm of a 16 cm tube: the tube goes on under it, in line with its seen
+    part, so a drag that promises to set the flat apart takes every part of it off the whole tube (the
+    seen part alone let a 2 cm drag look like one)."""
+    tube = Cylinder.lying(-0.02, 0.0, 0.015, 0.16)
+    scene, look = stage([tube, plate(0.06, 0.0, (0.12, 0.12, 0.003), z0=0.03)])
+    flat = next(r for r in look.regions if r.shape == "flat")
+    plan = plan_drag(scene, flat.id, None)
+    frees = [c for c in plan.candidates if c.feasible and c.frees]
+    assert frees, "some drag sets it apart (the tray is free all round)"
+    grid = np.stack(np.meshgrid(np.linspace(0.0, 0.12, 25), np.linspace(-0.06, 0.06, 25)), -1).reshape(-1, 2)
+    slack = scene.heightmap.cell
+    for c in frees:
+        moved = grid + c.length * np.asarray(c.direction)
+        on_tube = (np.abs(moved[:, 0] + 0.02) < 0.08 - slack) & (np.abs(moved[:, 1]) < 0.015 - slack)
+        assert not on_tube.any(), (c.direction, c.length)

@@ -6,8 +6,11 @@ import re
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from heapseg.control.planners import PlanningError, PlanningScene, plan_grasp, plan_push, plan_suction
+from heapseg.control.planners.scene import _continued
 from heapseg.perception.look import perceive
 from perception.synthetic import Box, render
 
@@ -70,3 +73,33 @@ def test_a_tall_box_near_the_corner_casts_its_shadow_on_its_own_target() -> None
     assert len(shadow) > 0
     # Behind the box, away from the camera (which looks down from above the tray's centre).
     assert (shadow[:, 0] + shadow[:, 1] > 0.18 + 0.14).mean() > 0.9
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    angle=st.floats(0.0, 180.0),
+    length=st.integers(20, 40),
+    width=st.integers(4, 12),
+    tube=st.booleans(),
+)
+def test_a_support_goes_on_under_the_object_in_line_with_its_seen_outline(
+    angle: float, length: int, width: int, tube: bool
+) -> None:
+    """A support seen as a strip of cells at any angle: under the object it goes on along its length, and
+    (a box's, not a tube's) across its width within its seen length; nowhere else."""
+    a = np.radians(angle)
+    along, across = np.array([np.sin(a), np.cos(a)]), np.array([np.cos(a), -np.sin(a)])  # (row, col)
+    centre = np.array([100.0, 100.0])
+    s, t = np.meshgrid(np.arange(-length / 2, length / 2, 0.5), np.arange(-width / 2, width / 2, 0.5))
+    pts = centre + s.reshape(-1, 1) * along + t.reshape(-1, 1) * across
+    seen = np.unique(np.round(pts).astype(np.intp), axis=0)
+    body = np.ones((200, 200), bool)
+    out = _continued(seen, body, 1, along_only=tube)
+
+    def cell(p: np.ndarray) -> bool:
+        r, c = np.round(p).astype(int)
+        return bool(out[r, c])
+
+    assert cell(centre + 60 * along), "it goes on along its length"
+    assert not cell(centre + 60 * across + 60 * along), "not off to the side and beyond its end"
+    assert cell(centre + 60 * across) is (not tube), "across: a box's width may go on, a tube's not"

@@ -92,8 +92,8 @@ class Planner:
         no edge push can move is rolled (`planners.roll`). `separating`: kept to the pushes that set the
         object apart (`PushPlan.separating`)."""
         asked = _rounded(direction)
-        if separating and not self._may_free(region_id, asked, tool):
-            return PushPlan(region_id, None, (), tool, unplanned=Rejection.NOT_FREED)
+        if separating and (why := self._cannot_free(region_id, asked, tool)) is not None:
+            return PushPlan(region_id, None, (), tool, unplanned=why)
         key = (region_id, asked, str(tool))
         if key not in self._pushes:
             self._pushes[key] = self._made(lambda: self._edge_or_roll(region_id, asked, tool), region_id)
@@ -114,8 +114,8 @@ class Planner:
         """A suction drag of `region_id` (a flat, rule 9) along `direction` or near it (any way when None);
         `separating` as for `push`."""
         asked = _rounded(direction)
-        if separating and not self._may_free(region_id, asked, None):
-            return PushPlan(region_id, None, (), Tool.SUCTION, unplanned=Rejection.NOT_FREED)
+        if separating and (why := self._cannot_free(region_id, asked, None)) is not None:
+            return PushPlan(region_id, None, (), Tool.SUCTION, unplanned=why)
         if (region_id, asked) not in self._drags:
             seals = self.suction(region_id)
             plan = self._made(lambda: plan_drag(self.scene, region_id, asked, seals), region_id)
@@ -123,21 +123,24 @@ class Planner:
         plan = self._drags[region_id, asked]
         return plan.separating if separating and plan is not None else plan
 
-    def _may_free(self, region_id: int, asked: Vec2 | None, tool: Tool | None) -> bool:
-        """Whether a push of `region_id` around `asked` with `tool` (None: a drag) may set it apart
-        (`push.may_free`, on the window that push sees; always for a tube, whose roll goes other ways).
-        No plan is needed to know that it cannot: the object's path is every pusher's."""
+    def _cannot_free(self, region_id: int, asked: Vec2 | None, tool: Tool | None) -> Rejection | None:
+        """Why no push of `region_id` around `asked` with `tool` (None: a drag) can set it apart, or None
+        when one may: something lies on it (`Target.riders`), or no path frees it (`push.may_free`, on the
+        window that push sees; never said of a tube, whose roll goes other ways). No plan is needed to know
+        that it cannot: the object's path is every pusher's."""
         if not self.knows(region_id):
-            return True  # no plan either
+            return None  # no plan either
         t0 = time.perf_counter()
         try:
-            if rollable(self.scene, region_id):
-                return True
             scene = self.scene
             seen = drag_target(scene, region_id) if tool is None else push_target(scene, region_id, tool)
-            return may_free(scene, seen, asked)
+            if seen.riders:
+                return Rejection.CARRIES
+            if rollable(scene, region_id) or may_free(scene, seen, asked):
+                return None
+            return Rejection.NOT_FREED
         except PlanningError:
-            return True  # a sliver with no pixel of its own: no plan either
+            return None  # a sliver with no pixel of its own: no plan either
         finally:
             self.seconds += time.perf_counter() - t0
 

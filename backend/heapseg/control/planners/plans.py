@@ -55,6 +55,7 @@ class Rejection(StrEnum):
     NO_ROOM = "no room to push it: the tray wall is right ahead"
     NO_LANDING = "the pusher does not fit on the tube's back: a wall or an object is behind it"
     NOT_FREED = "the push would not leave it apart: it shoves what is ahead or stays on what it lies on"
+    CARRIES = "something lies on it: a push carries that along and leaves nothing apart"
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,7 @@ from types import MappingProxyType
 
 import cv2
 import numpy as np
+from numpy.typing import NDArray
 
 from heapseg.control.planners.hand import DEFAULT_HAND, HandGeometry
 from heapseg.control.planners.heightmap import (
@@ -70,10 +71,13 @@ class Target:
     support: Mask
     """Cells of `window` of what the object lies on: each region it lies on (the Look's On-Top-Of edges from
     it) as the convex hull of its seen cells, grown by `SUPPORT_GROWTH` (their edges the Look leaves
-    unlabelled), the object's own cells included: what lies under the object is hidden, and the seen part
-    alone made the least push the one that looked most "off" (it only slid the object onto more of what
-    it lay on). Empty when it lies on the tray: a push that moves every part of it off these has undone the
-    edges."""
+    unlabelled), and the object's own cells in line with that region's outline: what lies under the object
+    is hidden, and the seen part alone made the least push the one that looked most "off" (it only slid
+    the object onto more of what it lay on; a tube under a flat goes on under it). Empty when it lies on
+    the tray: a push that moves every part of it off these has undone the edges."""
+    riders: tuple[int, ...] = ()
+    """Regions lying on the object (the Look's On-Top-Of edges into it). A push carries them along: they
+    rest on it by friction, and pinned by them it may not move at all."""
 
     @property
     def centroid_xy(self) -> F64:
@@ -194,17 +198,41 @@ class PlanningScene:
         under = sorted(self.supports.get(region_id, ()))
         support = np.zeros(window.shape, bool)
         if under:
-            grow = 2 * max(1, round(SUPPORT_GROWTH / window.cell)) + 1
+            grow = max(1, round(SUPPORT_GROWTH / window.cell))
             hulls = np.zeros(window.shape, np.uint8)
-            for u in under:  # what the object hides of each is taken to lie within its seen outline's hull
+            hidden_support = np.zeros(window.shape, bool)
+            for u in under:
                 rc = np.argwhere(window.labels == u)
                 if len(rc):
                     hull = cv2.convexHull(np.ascontiguousarray(rc[:, ::-1], np.int32))
                     cv2.fillConvexPoly(hulls, hull, 1)
-            support = cv2.dilate(hulls, np.ones((grow, grow), np.uint8)).view(bool)
+                    tube = self.regions[u].shape == Shape.TUBE if u in self.regions else False
+                    hidden_support |= _continued(rc, full[1], grow, along_only=tube)
+            support = cv2.dilate(hulls, np.ones((2 * grow + 1, 2 * grow + 1), np.uint8)).view(bool)
+            support = support | hidden_support
         for a in (*full, edge, support):
             a.setflags(write=False)
-        return Target(region, window, full[0], full[1], full[2], edge, float(bottom), support)
+        riders = tuple(sorted(u for u, below in self.supports.items() if region_id in below))
+        return Target(region, window, full[0], full[1], full[2], edge, float(bottom), support, riders)
+
+
+def _continued(seen: NDArray[np.intp], body: Mask, grow: int, along_only: bool) -> Mask:
+    """The cells of `body` a support seen at cells `seen` (K, 2: rows, cols) may reach under it: those in
+    line with the support's seen outline (its least-area rectangle, grown by `grow` cells) along either of
+    its axes, or only along its length for a tube (a box or flat hidden at one end goes on either way; a
+    tube only along its axis)."""
+    (cx, cy), (w, h), angle = cv2.minAreaRect(np.ascontiguousarray(seen[:, ::-1], np.float32))
+    a = np.radians(angle)
+    e1, e2 = np.array([np.cos(a), np.sin(a)]), np.array([-np.sin(a), np.cos(a)])  # along w, along h
+    rows, cols = np.nonzero(body)
+    rel = np.stack([cols - cx, rows - cy], axis=-1)
+    in_w = np.abs(rel @ e1) <= w / 2 + grow  # within the outline's extent along e1: in line along e2
+    in_h = np.abs(rel @ e2) <= h / 2 + grow  # in line along e1
+    lengthwise = in_h if w >= h else in_w
+    keep = lengthwise if along_only else in_w | in_h
+    out = np.zeros(body.shape, bool)
+    out[rows[keep], cols[keep]] = True
+    return out
 
 
 def _distance_cells(mask: Mask) -> F32:

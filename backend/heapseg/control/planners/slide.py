@@ -54,7 +54,8 @@ def _slide_path(
     leaves the heap as it was); when no length within reach does that, the push goes as far off as it can
     and promises no separation (the object still touches what it lies on).
     Where something is right ahead (in a heap, most ways), the push shoves it along: `shove_length`, within
-    the walls, and no separation is promised."""
+    the walls, and no separation is promised. Nor is it for an object others lie on (`Target.riders`): they
+    come along."""
     p, hm = scene.params, target.window
     obstacles = (hm.top > target.bottom_z + p.object_tolerance) & ~(
         target.body | target.shadow | target.support
@@ -103,6 +104,8 @@ def _slide_path(
     separation = np.where(clean, clearance[rows, pick], 0.0)
     if on is not None:  # still partly on what it lay on: touching it, whatever is free around
         separation = np.where(on[rows, pick] > 0.0, 0.0, separation)
+    if target.riders:  # what lies on it rides along: still touching it, wherever it ends
+        separation = np.zeros_like(separation)
     return (
         np.asarray(np.where(room, length, 0.0), np.float64),
         np.asarray(separation, np.float64),
