@@ -12,8 +12,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from heapseg.control.planners import DEFAULT_HAND, Rejection, plan_suction
-from perception.synthetic import Box, Cylinder, plate, rotation
+from heapseg.control.planners import DEFAULT_HAND, PlanningScene, Rejection, plan_suction
+from heapseg.perception.look import perceive
+from perception.synthetic import Box, Cylinder, plate, render, rotation
 
 from ._staging import region_at, stage
 
@@ -150,3 +151,21 @@ def test_the_rejected_representatives_come_in_the_same_order_in_every_process() 
         for seed in range(4)
     }
     assert len(seen) == 1
+
+
+def test_a_flat_whose_creases_the_look_left_unlabelled_still_takes_a_seal() -> None:
+    """A 20 x 14 cm flat on a box, its region crossed every 2 cm by lines of pixels the Look left
+    unlabelled (as it does along a flexible flat's creases): those pixels lie level with the flat, so they
+    are its surface, not holes, and the cup seals on it (it overhung everywhere before)."""
+    objects = [Box.resting(0.0, 0.0, (0.22, 0.16, 0.04)), plate(0.0, 0.0, (0.20, 0.14, 0.003), z0=0.04)]
+    image = render(objects, noise=0.0003, seed=0)
+    look = perceive(image)
+    flat = max(look.regions, key=lambda r: r.centroid[2])
+    labels = look.labels.copy()
+    rows, cols = np.nonzero(labels == flat.id)
+    creased = (rows % 10 == 0) | (cols % 10 == 0)
+    labels[rows[creased], cols[creased]] = 0
+    scene = PlanningScene.from_labels(image, labels, look.regions)
+    plan = plan_suction(scene, flat.id)
+    assert plan.best is not None, plan.why_not
+    assert abs(plan.best.point[2] - 0.043) < 0.002

@@ -26,6 +26,12 @@ MAX_SEALS = 400
 """About this many seal points are weighed on a large region (the lattice coarsens to keep to it)."""
 RUNNERS_UP = 5
 """Feasible seals kept beside the best (the page shows them)."""
+LEVEL = 0.0015
+"""m: a seen cell of the object that no region claims (the Look leaves the pixels along a flat's creases and
+wrinkles unlabelled) is the region's surface when it lies this near the region's cells around it; a hole
+shows something lower (a flat is 2 mm thick and more; range noise is 0.3 mm)."""
+LEVEL_WINDOW = 5
+"""Cells per side of the neighbourhood a cell's level is compared with (about a centimetre)."""
 
 
 def plan_suction(scene: PlanningScene, region_id: int) -> SuctionPlan:
@@ -34,7 +40,7 @@ def plan_suction(scene: PlanningScene, region_id: int) -> SuctionPlan:
     r_cup = hand.cup_radius
     target = scene.target(region_id, max(hand.palm_half) + r_cup + 0.01)
     hm, c0 = target.window, target.centroid_xy
-    cells = target.cells
+    cells = target.cells | _level_with(hm, target.cells, target.body, LEVEL)
     all_r, all_c = np.nonzero(cells)
     border = _distance_inside(cells) * hm.cell
     # A lattice over the region, coarser on large regions (at most about MAX_SEALS seal points where the
@@ -126,6 +132,22 @@ def _representatives(score: F64, feasible: Mask, rejection: np.ndarray) -> list[
         if k not in keep:
             keep.append(k)
     return keep
+
+
+def _level_with(hm: HeightMap, cells: Mask, body: Mask, tolerance: float) -> Mask:
+    """The cells of `body` outside `cells` whose top lies within `tolerance` of the mean top of the `cells`
+    around them (`LEVEL_WINDOW`): the same surface, left unlabelled."""
+    gaps = body & ~cells
+    if not gaps.any():
+        return gaps
+    weight = cells.astype(np.float32)
+    top = np.where(cells, hm.top, 0.0).astype(np.float32)
+    size = (LEVEL_WINDOW, LEVEL_WINDOW)
+    total = cv2.boxFilter(top, -1, size, normalize=False, borderType=cv2.BORDER_CONSTANT)
+    count = cv2.boxFilter(weight, -1, size, normalize=False, borderType=cv2.BORDER_CONSTANT)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        around = total / count
+    return gaps & (count > 0.5) & (np.abs(hm.top - around) <= tolerance)
 
 
 def _distance_inside(cells: Mask) -> F64:
