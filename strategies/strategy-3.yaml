@@ -4,6 +4,12 @@
 # object is not graspable (rule 4); an ambiguous heap is shaken first, then pushed (rule 5: globally, then
 # locally); an unstable heap is shaken (rule 6), then handled like an overlapped one.
 #
+# Where this departs from the paper's few words (issue 11): rules 5 and 6 count the shakes since a pick or
+# push last changed the scene state (until_changed), so once shaking has failed to settle the heap, picks and
+# pushes go on without a shake between them while the state stays the same. Counted in a row, every pick on a
+# heap with a tube was followed by two more shakes (2.3 actions per object on mail heaps, seeds 100-102; 1.4
+# with until_changed).
+#
 # Convergence (heapseg verify): successful picks remove vertices; picks and pushes are bounded by rule 1,
 # shakes by rules 5 and 6; failures by the failure and action budgets, which stop.
 format: heapseg-strategy/1
@@ -30,8 +36,8 @@ rules:
   topological_acquisition: true                      # rule 2
   acquisition_priority: true                         # rule 3
   displace_non_graspable: true                       # rule 4
-  ambiguous_global_then_local: {enabled: true, max_shakes: 2}   # rule 5
-  unstable_global: {enabled: true, max_shakes: 2}    # rule 6
+  ambiguous_global_then_local: {enabled: true, max_shakes: 2, until_changed: true}   # rule 5
+  unstable_global: {enabled: true, max_shakes: 2, until_changed: true}    # rule 6
   outermost_first: true                              # rule 8
   flats_by_suction: true                             # rule 9
   boxes_tubes_gripper_edges: true                    # rule 10

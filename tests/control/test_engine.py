@@ -206,6 +206,37 @@ def test_shake_counter_in_a_guard_strategy_1() -> None:
     assert kinds == ["shake", "shake", "pick"]
 
 
+def test_once_shaking_failed_the_picks_go_on_until_the_scene_changes() -> None:
+    """until_changed (rules 5 and 6): two shakes left the heap UNSTABLE, so after a pick that leaves it
+    UNSTABLE the next is a pick again, not a shake; a pick that changes the scene state (OVERLAPPED) lets the
+    next instability be shaken again. Without until_changed, every pick is followed by two more shakes."""
+
+    def kinds_after(until_changed: bool, states: list[str]) -> list[str]:
+        s = strategy(
+            f"""
+            rules: {{unstable_global: {{max_shakes: 2, until_changed: {str(until_changed).lower()}}}}}
+            transitions:
+              - {{from: START, action: look}}
+              - {{from: UNSTABLE, action: shake, priority: 20}}
+              - {{from: "@scene", action: pick, args: {{target: topmost}}, priority: 10}}
+            """
+        )
+        e = Engine(s)
+        heap = obs("UNSTABLE", [box(1, shape="tube"), box(2, 0.1, topmost=False)], [(1, 2)])
+        run(e, [("UNSTABLE", heap)])
+        kinds = []
+        for after in states:
+            d = e.decide(dataclasses.replace(heap, scene=e.state))
+            kinds.append(d.request.kind)
+            e.advance(d, after, dataclasses.replace(heap, scene=after))
+        return kinds
+
+    states = ["UNSTABLE"] * 4 + ["OVERLAPPED", "UNSTABLE", "UNSTABLE", "UNSTABLE"]
+    shaken_again = ["shake", "shake", "pick", "pick", "pick", "pick", "shake", "shake"]
+    assert kinds_after(True, states) == shaken_again
+    assert kinds_after(False, states[:5]) == ["shake", "shake", "pick", "shake", "shake"]
+
+
 def test_rule_2_topological_order() -> None:
     s = strategy(
         """

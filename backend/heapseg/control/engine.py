@@ -274,8 +274,11 @@ class Engine:
             c[spec.counter] += 1
         if spec.role is Role.GLOBAL_DISPLACEMENT:
             c["shakes"] += 1
+            c["shakes_unchanged"] += 1
         elif spec.role.moves_robot:
             c["shakes"] = 0
+            if next_state != decision.state and strategy.states[next_state].kind in PERCEIVED:
+                c["shakes_unchanged"] = 0
         if spec.role.moves_robot:
             current = LastAction(kind, req.target_region, req.target_centroid, req.tool)
             same = self._same(current, same_object_tolerance(strategy.rules))

@@ -86,6 +86,10 @@ path to free space, off what it lies on); a region with none is not a target. Ne
 
 COUNTERS: Final = {
     "shakes": "consecutive shakes (reset by any other manipulation: pick, push, get_tool, release_tool)",
+    "shakes_unchanged": (
+        "shakes since a pick or push last changed the scene state (the Look after it showed another "
+        "state): how often shaking has failed to settle what it shook"
+    ),
     "repeats": (
         "consecutive runs of the same action on the same target (looks and stops don't break it; "
         "0 after a pick that removed its object)"

@@ -47,9 +47,12 @@ def _global_first(scene: SceneState) -> Gate:
             return
         limit = int(cfg.params["max_shakes"])
         shakes = [a for a in alternatives if a.role is Role.GLOBAL_DISPLACEMENT and a.enabled]
-        if counters["shakes"] >= limit:
+        until_changed = bool(cfg.params["until_changed"])
+        done = counters["shakes_unchanged" if until_changed else "shakes"]
+        if done >= limit:
+            since = " since a pick or push last changed the scene state" if until_changed else ""
             for a in shakes:
-                a.disable(f"rule {cfg.number} ({cfg.name}): {limit} shakes done")
+                a.disable(f"rule {cfg.number} ({cfg.name}): {limit} shakes done{since}")
         elif shakes:
             for a in alternatives:
                 if a.role in LOCAL and a.possible:
@@ -66,10 +69,13 @@ def _bounds_shakes(scene: SceneState) -> Bounds:
 AMBIGUOUS_GLOBAL_THEN_LOCAL = RuleSpec(
     "ambiguous_global_then_local",
     5,
-    {"max_shakes": 2},
+    {"max_shakes": 2, "until_changed": False},
     "Ambiguous scenes are first displaced globally then locally.",
     "In AMBIGUOUS, while counters.shakes < max_shakes and a shake is enabled, picks and pushes are "
-    "disabled; at max_shakes, shakes are disabled. The verifier counts these shakes as bounded.",
+    "disabled; at max_shakes, shakes are disabled. until_changed: count counters.shakes_unchanged "
+    "instead (the shakes since a pick or push last changed the scene state): once shaking has failed, "
+    "the picks and pushes go on without shaking again while the scene stays in that state. The verifier "
+    "counts these shakes as bounded.",
     allow=_global_first(SceneState.AMBIGUOUS),
     bounds=_bounds_shakes(SceneState.AMBIGUOUS),
 )
@@ -77,7 +83,7 @@ AMBIGUOUS_GLOBAL_THEN_LOCAL = RuleSpec(
 UNSTABLE_GLOBAL = RuleSpec(
     "unstable_global",
     6,
-    {"max_shakes": 2},
+    {"max_shakes": 2, "until_changed": False},
     "Unstable scenes are displaced globally.",
     "The same as rule 5, in UNSTABLE.",
     allow=_global_first(SceneState.UNSTABLE),
