@@ -12,6 +12,11 @@
 # planner expects the push to set it apart (separates: true); a push that could only shove the heap along
 # moved its object 1 cm in 43 % of tries and separated it in 6 % (bench/manipulation.py, mail heaps, seeds
 # 100-102). Otherwise the strategy picks, and pushes what cannot be picked (rule 4) as before.
+# The planner expects no push of an object that something lies on to set it apart: what lies on it rides
+# along (of the 88 pushes it planned as separating before it knew, most of them of partially visible
+# objects, 22 % left the object apart; seeds 100-102). So in effect the strategy picks the top-most objects
+# first and pushes what cannot be picked; the rule 7 transition stays, and the decision says why it does not
+# fire ("something lies on it: a push carries that along").
 format: heapseg-strategy/1
 name: strategy-4
 description: Look, Push_Partially_Visible, Pick, Push, Look (Fig. 9).
