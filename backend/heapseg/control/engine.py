@@ -277,8 +277,8 @@ class Engine:
             c["shakes_unchanged"] += 1
         elif spec.role.moves_robot:
             c["shakes"] = 0
-            if next_state != decision.state and strategy.states[next_state].kind in PERCEIVED:
-                c["shakes_unchanged"] = 0
+        if spec.role in (Role.ACQUISITION, Role.LOCAL_DISPLACEMENT) and obs.scene not in (None, self.scene):
+            c["shakes_unchanged"] = 0  # the Look after it shows another scene state
         if spec.role.moves_robot:
             current = LastAction(kind, req.target_region, req.target_centroid, req.tool)
             same = self._same(current, same_object_tolerance(strategy.rules))
