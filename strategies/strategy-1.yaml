@@ -8,10 +8,9 @@
 #
 # "If shaking fails": rules 5 and 6 count the shakes since a pick last changed the scene state
 # (until_changed). Once two shakes have left the heap unstable, the picks go on without shaking between them
-# while it stays so; a pick that changes the state lets the next instability be shaken again. (Counted in a
-# row instead, every pick on a heap with a tube was followed by two more shakes: 2.0 actions per object on
-# mail heaps, bench/manipulation.py, seeds 30-35; 1.2 with until_changed on seeds 100-102, and every mail
-# heap there cleared.)
+# while it stays so; a pick that changes the state lets the next instability be shaken again. Counted in a
+# row instead, every pick on a heap with a tube was followed by two more shakes (bench/manipulation.py, mail,
+# packed and cavity heaps, seeds 100-102: 1.91 actions per object in a row, 1.20 with until_changed).
 #
 # Convergence (heapseg verify): every successful pick removes a vertex; picks are bounded by rule 1, shakes by
 # rules 5 and 6 (max_shakes), and every failure is bounded by the failure and action budgets, which stop.

@@ -7,8 +7,8 @@
 # Where this departs from the paper's few words (issue 11): rules 5 and 6 count the shakes since a pick or
 # push last changed the scene state (until_changed), so once shaking has failed to settle the heap, picks and
 # pushes go on without a shake between them while the state stays the same. Counted in a row, every pick on a
-# heap with a tube was followed by two more shakes (2.3 actions per object on mail heaps, seeds 100-102; 1.4
-# with until_changed).
+# heap with a tube was followed by two more shakes (bench/manipulation.py, mail, packed and cavity heaps,
+# seeds 100-102: 2.29 actions per object in a row, 1.40 with until_changed).
 #
 # Convergence (heapseg verify): successful picks remove vertices; picks and pushes are bounded by rule 1,
 # shakes by rules 5 and 6; failures by the failure and action budgets, which stop.
