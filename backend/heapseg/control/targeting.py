@@ -180,7 +180,8 @@ def choose_target(args: Mapping[str, object], sit: Situation) -> tuple[RegionInf
         dropped = _excluded(ordered, sit)  # no planning: the first target they keep ends the search
         ordered = _roomy(ordered, args, sit, notes, lambda r: r.id not in dropped)
         if not ordered:
-            return None, notes, f"no {what} region has room to be pushed"
+            why = f": {notes[-1]}" if notes else ""  # what each plan said (something lies on it, ...)
+            return None, notes, f"no {what} region has room to be pushed{why}"
     for spec, cfg in sit.active:
         if spec.exclude is not None:
             ordered, why = spec.exclude(cfg, ordered, sit, notes)

@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import pytest
 
+from heapseg.control import Engine
 from heapseg.control.planners import Rejection
 from heapseg.control.planners.planner import Planner
+from heapseg.episode.observe import observation
 from heapseg.perception.look import perceive
 from heapseg.vocabulary import Tool
 from perception.synthetic import Box, Primitive, plate, render
 
+from .._world import run, strategy
 from ._staging import region_at
 
 TOOLS = (Tool.PUSH_TOOL, Tool.SUCTION, Tool.GRIPPER)
@@ -102,3 +105,26 @@ def test_the_short_cut_answers_what_the_separating_plan_would(objects: list[Prim
             slow = Planner(image, look).drag(region.id, direction)
             assert fast is not None and slow is not None
             assert fast.best == slow.separating.best, (region.id, direction, "drag")
+
+
+def test_the_decision_says_why_a_separating_push_of_a_covered_object_is_off() -> None:
+    """Strategy 4's rule 7 push of the box a flat lies on: the alternative names the plan's reason (it said
+    only "no region has room to be pushed")."""
+    image = render(
+        [Box.resting(0.0, 0.0, (0.10, 0.12, 0.04)), plate(0.03, 0.0, (0.10, 0.08, 0.004), z0=0.04)]
+    )
+    look = perceive(image)
+    seen = observation(look, workspace=(0.30, 0.225), planner=Planner(image, look))
+    s = strategy(
+        """
+        transitions:
+          - {from: START, action: look}
+          - {from: "@scene", action: push, args: {target: partially_visible, separates: true}, priority: 5}
+          - {from: "@scene", action: stop}
+        """
+    )
+    e = Engine(s)
+    run(e, [(seen.scene, seen)])
+    push = next(a for a in e.decide(seen).alternatives if a.label.startswith("push"))
+    assert not push.enabled
+    assert str(Rejection.CARRIES) in push.reason
